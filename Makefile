@@ -1,0 +1,55 @@
+# focusnbv: `make demo` and `make test` do all set-up on a fresh Debian 12 machine
+# (as root) through `make setup`, which installs only what is missing.
+
+MUJOCO_VERSION := 3.17.0
+MUJOCO_DIR     := .mujoco
+MUJOCO_LIB     := $(MUJOCO_DIR)/lib/libmujoco.so.$(MUJOCO_VERSION)
+APT_PACKAGES   := liboctomap-dev pkg-config g++ libegl1 libegl-mesa0 libgl1-mesa-dri
+CARGO          ?= cargo
+PYTHON         ?= python3
+
+.PHONY: setup apt mujoco build demo test bench clean-mujoco
+
+setup: apt mujoco
+
+# Installs the Debian packages that are not there yet; does nothing when all are.
+apt:
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "setup: installing$$missing"; \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	fi
+
+# MuJoCo's runtime and headers come from the PyPI wheel (no other download is possible).
+mujoco: $(MUJOCO_LIB)
+
+$(MUJOCO_LIB):
+	@echo "setup: fetching the MuJoCo $(MUJOCO_VERSION) runtime (PyPI wheel)"
+	@rm -rf $(MUJOCO_DIR)/wheel && mkdir -p $(MUJOCO_DIR)/wheel $(MUJOCO_DIR)/lib
+	$(PYTHON) -m pip download --quiet --no-deps --only-binary=:all: \
+	  --python-version 3.11 --platform manylinux_2_28_x86_64 \
+	  -d $(MUJOCO_DIR)/wheel mujoco==$(MUJOCO_VERSION)
+	cd $(MUJOCO_DIR)/wheel && $(PYTHON) -m zipfile -e mujoco-$(MUJOCO_VERSION)-*.whl unpacked
+	rm -rf $(MUJOCO_DIR)/include && cp -r $(MUJOCO_DIR)/wheel/unpacked/mujoco/include $(MUJOCO_DIR)/include
+	cp $(MUJOCO_DIR)/wheel/unpacked/mujoco/libmujoco.so.$(MUJOCO_VERSION) $(MUJOCO_DIR)/lib/
+	ln -sf libmujoco.so.$(MUJOCO_VERSION) $(MUJOCO_DIR)/lib/libmujoco.so
+	rm -rf $(MUJOCO_DIR)/wheel
+	@echo "setup: MuJoCo $(MUJOCO_VERSION) is in $(MUJOCO_DIR)/lib"
+
+build: setup
+	$(CARGO) build --release
+
+demo: setup
+	$(CARGO) run --release -- scan --object chair --views 40 --out out/demo-scan
+
+test: setup
+	$(CARGO) test --release -- --test-threads=2
+
+bench: setup
+	$(CARGO) run --release -- bench all
+
+clean-mujoco:
+	rm -rf $(MUJOCO_DIR)

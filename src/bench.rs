@@ -1,0 +1,76 @@
+//! `focusnbv bench`: medians of the hot paths, in milliseconds.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use crate::config::{CameraConfig, MapConfig, ViewSpaceConfig};
+use crate::error::Result;
+use crate::map::ground_truth::GroundTruth;
+use crate::map::{metrics, Map};
+use crate::planning::view_space;
+use crate::scan::{median, ScanRig};
+use crate::sim::camera::{depth_to_cloud, Cloud};
+use crate::sim::objects;
+
+/// Bench results: name -> median milliseconds (and a few counts).
+pub type BenchResults = BTreeMap<String, f64>;
+
+fn time_ms(f: impl FnOnce() -> Result<()>) -> Result<f64> {
+    let t = Instant::now();
+    f()?;
+    Ok(t.elapsed().as_secs_f64() * 1e3)
+}
+
+/// Perception at one image size: the camera visits `frames` forward views
+/// around the default object, each frame integrated into one growing map (as
+/// in an episode). Keys get the given suffix.
+fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut BenchResults) -> Result<()> {
+    let object = objects::builtin("chair").expect("built-in object");
+    let map_cfg = MapConfig::default();
+    let views = view_space::generate(&ViewSpaceConfig::default());
+    let mut rig = ScanRig::new(&object, camera)?;
+    let mut map = Map::new(&map_cfg, camera)?;
+    let mut img = rig.camera.render(&mut rig.scene)?;
+    let mut cloud = Cloud::default();
+    let (mut render, mut convert, mut integrate, mut voxels) = (vec![], vec![], vec![], vec![]);
+    for i in 0..frames {
+        // forward views, stepping round the circle
+        let v = &views[(i * 5 * 3) % views.len() / 5 * 5];
+        rig.place(&v.pose);
+        render.push(time_ms(|| rig.camera.render_into(&mut rig.scene, &mut img))?);
+        convert.push(time_ms(|| {
+            depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
+            Ok(())
+        })?);
+        let t = Instant::now();
+        let st = map.integrate(&cloud)?;
+        integrate.push(t.elapsed().as_secs_f64() * 1e3);
+        voxels.push((st.free_updates + st.occupied_updates) as f64);
+    }
+    out.insert(format!("render{suffix}_ms"), median(&render));
+    out.insert(format!("cloud{suffix}_ms"), median(&convert));
+    out.insert(format!("integrate{suffix}_ms"), median(&integrate));
+    out.insert(format!("integrate{suffix}_voxels"), median(&voxels));
+    if suffix.is_empty() {
+        let gt = GroundTruth::compute(&object, map_cfg.resolution_m, map_cfg.gt_z_min_m);
+        let mut ent = vec![];
+        let mut cov = vec![];
+        for _ in 0..5 {
+            ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt).map(|_| ()))?);
+            cov.push(time_ms(|| metrics::coverage(&map.tree, &gt).map(|_| ()))?);
+        }
+        out.insert("metrics_ms".into(), median(&ent));
+        out.insert("coverage_ms".into(), median(&cov));
+    }
+    Ok(())
+}
+
+/// Perception benchmark: render, cloud conversion, integration and metrics at
+/// the default camera and at 640 x 480.
+pub fn perception(frames: usize) -> Result<BenchResults> {
+    let mut out = BenchResults::new();
+    perception_at(&CameraConfig::default(), frames, "", &mut out)?;
+    let big = CameraConfig { width: 640, height: 480, ..CameraConfig::default() };
+    perception_at(&big, frames.div_ceil(2), "_640", &mut out)?;
+    Ok(out)
+}

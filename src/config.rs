@@ -1,0 +1,173 @@
+//! Parameters with the paper's defaults (Table I) and DESIGN.md's conventions.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// The depth camera. The vertical FoV is exact; MuJoCo renders square pixels,
+/// so the horizontal FoV follows from the image aspect:
+/// hfov = 2 atan(width / height * tan(vfov / 2)). 160 x 123 gives 73.8 deg.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CameraConfig {
+    pub width: u32,
+    pub height: u32,
+    pub vfov_deg: f64,
+    /// Sensor range: returns beyond it (and no returns) only clear space up to it.
+    pub max_range_m: f64,
+    /// Returns below this height are floor: integrated as free space only.
+    pub floor_z_m: f64,
+    /// Simulated seconds between integrated frames while the robot moves.
+    pub integration_period_s: f64,
+}
+
+impl Default for CameraConfig {
+    fn default() -> Self {
+        Self {
+            width: 160,
+            height: 123,
+            vfov_deg: 60.0,
+            max_range_m: 4.5,
+            floor_z_m: 0.02,
+            integration_period_s: 0.5,
+        }
+    }
+}
+
+impl CameraConfig {
+    /// Horizontal field of view in degrees, as MuJoCo renders it.
+    pub fn hfov_deg(&self) -> f64 {
+        let aspect = self.width as f64 / self.height as f64;
+        2.0 * (aspect * (self.vfov_deg.to_radians() / 2.0).tan()).atan().to_degrees()
+    }
+
+    pub fn validate(&self) -> Result<()> {
+        if !(8..=4096).contains(&self.width) || !(8..=4096).contains(&self.height) {
+            return Err(Error::Input(format!(
+                "camera.width/height = {} x {}: expected 8..4096 pixels each",
+                self.width, self.height
+            )));
+        }
+        if !(self.vfov_deg > 1.0 && self.vfov_deg < 170.0) {
+            return Err(Error::Input(format!("camera.vfov_deg = {}: expected 1..170 degrees", self.vfov_deg)));
+        }
+        if !(self.max_range_m > 0.0 && self.max_range_m <= 50.0) {
+            return Err(Error::Input(format!("camera.max_range_m = {}: expected 0 < range <= 50 m", self.max_range_m)));
+        }
+        if !self.floor_z_m.is_finite() {
+            return Err(Error::Input("camera.floor_z_m must be finite".into()));
+        }
+        if !(self.integration_period_s > 0.0 && self.integration_period_s.is_finite()) {
+            return Err(Error::Input(format!(
+                "camera.integration_period_s = {}: expected a positive number of seconds",
+                self.integration_period_s
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The OctoMap and the metrics box.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MapConfig {
+    pub resolution_m: f64,
+    pub prob_hit: f64,
+    pub prob_miss: f64,
+    pub clamping_min: f64,
+    pub clamping_max: f64,
+    /// Metrics box (entropy, counts): x and y in +-size/2, z from z_min.
+    pub box_size_xy_m: f64,
+    pub box_height_m: f64,
+    pub box_z_min_m: f64,
+    /// Ground-truth surface samples below this height are the object's hidden bottom.
+    pub gt_z_min_m: f64,
+}
+
+impl Default for MapConfig {
+    fn default() -> Self {
+        Self {
+            resolution_m: 0.03,
+            prob_hit: 0.7,
+            prob_miss: 0.4,
+            clamping_min: 0.12,
+            clamping_max: 0.97,
+            box_size_xy_m: 5.5,
+            box_height_m: 4.0,
+            box_z_min_m: 0.05,
+            gt_z_min_m: 0.01,
+        }
+    }
+}
+
+impl MapConfig {
+    pub fn validate(&self) -> Result<()> {
+        if !(self.resolution_m >= 0.005 && self.resolution_m <= 1.0) {
+            return Err(Error::Input(format!(
+                "map.resolution_m = {}: expected 0.005..1.0 m",
+                self.resolution_m
+            )));
+        }
+        if !(self.box_size_xy_m > 0.0 && self.box_height_m > 0.0) {
+            return Err(Error::Input("map.box_size_xy_m and map.box_height_m must be > 0".into()));
+        }
+        validate_sensor_model(&self.sensor_model())
+    }
+
+    pub fn sensor_model(&self) -> octomap_sys::SensorModel {
+        octomap_sys::SensorModel {
+            prob_hit: self.prob_hit,
+            prob_miss: self.prob_miss,
+            clamping_min: self.clamping_min,
+            clamping_max: self.clamping_max,
+            occupancy_threshold: 0.5,
+        }
+    }
+}
+
+fn validate_sensor_model(m: &octomap_sys::SensorModel) -> Result<()> {
+    let ok = |v: f64| v.is_finite() && v > 0.0 && v < 1.0;
+    if !(ok(m.prob_hit) && m.prob_hit > 0.5) {
+        return Err(Error::Input(format!("map.prob_hit = {}: expected 0.5 < p < 1", m.prob_hit)));
+    }
+    if !(ok(m.prob_miss) && m.prob_miss < 0.5) {
+        return Err(Error::Input(format!("map.prob_miss = {}: expected 0 < p < 0.5", m.prob_miss)));
+    }
+    if !(ok(m.clamping_min) && ok(m.clamping_max) && m.clamping_min < m.clamping_max) {
+        return Err(Error::Input(format!(
+            "map.clamping_min/max = {}/{}: expected 0 < min < max < 1",
+            m.clamping_min, m.clamping_max
+        )));
+    }
+    Ok(())
+}
+
+/// The candidate view space: positions on a vertical cylinder around the
+/// object axis, several orientations each.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ViewSpaceConfig {
+    pub positions: u32,
+    pub radius_m: f64,
+    pub height_m: f64,
+    /// Yaw (left, right) and pitch (up, down) offsets of the four extra orientations.
+    pub offset_deg: f64,
+}
+
+impl Default for ViewSpaceConfig {
+    fn default() -> Self {
+        Self { positions: 40, radius_m: 3.0, height_m: 0.45, offset_deg: 30.0 }
+    }
+}
+
+impl ViewSpaceConfig {
+    pub fn validate(&self) -> Result<()> {
+        if self.positions == 0 || self.positions > 10_000 {
+            return Err(Error::Input(format!("views.positions = {}: expected 1..10000", self.positions)));
+        }
+        if !(self.radius_m > 0.0 && self.radius_m.is_finite()) || !self.height_m.is_finite() {
+            return Err(Error::Input("views.radius_m must be > 0 and views.height_m finite".into()));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,17 @@
+//! focusnbv: reconstruction-aware whole-body control of mobile manipulators.
+//!
+//! The pipeline, one module per stage: [`sim`] (MuJoCo scene, objects, depth
+//! camera) -> [`map`] (OctoMap and metrics) -> [`planning`] (view space) ->
+//! [`scan`] and [`bench`] drive them. Geometry shared by stages is in
+//! [`geometry`], parameters in [`config`].
+
+pub mod bench;
+pub mod config;
+pub mod error;
+pub mod geometry;
+pub mod map;
+pub mod planning;
+pub mod scan;
+pub mod sim;
+
+pub use error::{Error, Result};

@@ -1,0 +1,134 @@
+//! The `focusnbv` command line.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::{Parser, Subcommand};
+
+use focusnbv::config::{CameraConfig, MapConfig};
+use focusnbv::scan::{self, ScanOptions};
+use focusnbv::sim::objects;
+
+#[derive(Parser)]
+#[command(name = "focusnbv", version, about = "Reconstruction-aware whole-body control of mobile manipulators (MuJoCo + OctoMap)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Teleport the camera to candidate views, integrate one depth frame at
+    /// each; writes DIR/map.bt and DIR/scan.json.
+    Scan {
+        /// Built-in object name (see `objects list`) or a path to an .obj/.stl mesh.
+        #[arg(long)]
+        object: String,
+        /// Number of views, spread evenly over the 200-view space (default: all).
+        #[arg(long)]
+        views: Option<usize>,
+        /// Map resolution in metres.
+        #[arg(long, default_value_t = 0.03)]
+        resolution: f64,
+        /// Longest side of an imported mesh, metres.
+        #[arg(long, default_value_t = objects::DEFAULT_MESH_SIZE_M)]
+        mesh_size: f64,
+        /// Depth image width and height in pixels.
+        #[arg(long, default_value_t = 160)]
+        width: u32,
+        #[arg(long, default_value_t = 123)]
+        height: u32,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Built-in objects.
+    Objects {
+        #[command(subcommand)]
+        what: ObjectsCommand,
+    },
+    /// Benchmarks of the hot paths (medians in milliseconds).
+    Bench {
+        #[arg(value_enum, default_value_t = BenchWhat::All)]
+        what: BenchWhat,
+        /// Print one JSON object instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Frames per measurement.
+        #[arg(long, default_value_t = 24)]
+        frames: usize,
+    },
+}
+
+#[derive(Subcommand)]
+enum ObjectsCommand {
+    /// Print the built-in object names, one a line.
+    List,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum BenchWhat {
+    Perception,
+    All,
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Objects { what: ObjectsCommand::List } => {
+            for name in objects::BUILTIN {
+                println!("{name}");
+            }
+        }
+        Command::Scan { object, views, resolution, mesh_size, width, height, out } => {
+            let opts = ScanOptions {
+                object,
+                views,
+                camera: CameraConfig { width, height, ..CameraConfig::default() },
+                map: MapConfig { resolution_m: resolution, ..MapConfig::default() },
+                mesh_size_m: mesh_size,
+                ..ScanOptions::default()
+            };
+            let report = scan::run(&opts, &out, |i, n, s| {
+                eprintln!(
+                    "[scan] view {i:>3}/{n} (#{:>3})  coverage {:.3}  entropy {:.0}  known {:.2} m3  integrate {:.1} ms",
+                    s.view, s.metrics.coverage, s.metrics.entropy, s.metrics.covered_volume_m3, s.integrate_ms
+                );
+            })?;
+            println!("object            {}", report.object);
+            println!("views             {} of {}", report.steps.len(), report.views_total);
+            println!("coverage          {:.4}", report.coverage);
+            println!("entropy (nats)    {:.1}", report.entropy);
+            println!("known volume (m3) {:.3}", report.covered_volume_m3);
+            println!("GT voxels         {}", report.ground_truth_voxels);
+            println!("render (median)   {:.2} ms", report.render_ms_median);
+            println!("integrate (med.)  {:.2} ms", report.integrate_ms_median);
+            println!("wall              {:.1} s", report.wall_s);
+            println!("wrote {} and {}", out.join("map.bt").display(), out.join("scan.json").display());
+        }
+        Command::Bench { what, json, frames } => {
+            let results = match what {
+                BenchWhat::Perception | BenchWhat::All => focusnbv::bench::perception(frames.max(1))?,
+            };
+            if json {
+                println!("{}", serde_json::to_string(&results).context("serialising results")?);
+            } else {
+                for (k, v) in &results {
+                    println!("{k:<24} {v:>10.3}");
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            let input = e.downcast_ref::<focusnbv::Error>().is_some_and(|e| e.is_input());
+            ExitCode::from(if input { 2 } else { 1 })
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! Reconstruction metrics on the OctoMap: entropy over the metrics box,
+//! coverage against the ground truth, known volume and voxel counts.
+
+use serde::Serialize;
+
+use crate::config::MapConfig;
+use crate::error::Result;
+use crate::map::ground_truth::GroundTruth;
+use crate::map::{coord_to_key, key_to_coord, voxel_entropy, Key, OcTree};
+
+/// The metrics box in keys: cells whose centres lie inside it (inclusive ranges).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KeyBox {
+    pub min: [i64; 3],
+    pub max: [i64; 3],
+}
+
+impl KeyBox {
+    pub fn from_config(cfg: &MapConfig) -> Self {
+        let r = cfg.resolution_m;
+        let h = cfg.box_size_xy_m / 2.0;
+        let lo = [-h, -h, cfg.box_z_min_m];
+        let hi = [h, h, cfg.box_z_min_m + cfg.box_height_m];
+        let mut min = [0; 3];
+        let mut max = [0; 3];
+        for i in 0..3 {
+            // first / last cell centre inside [lo, hi]
+            min[i] = coord_to_key(lo[i], r);
+            if key_to_coord(min[i], r) < lo[i] {
+                min[i] += 1;
+            }
+            max[i] = coord_to_key(hi[i], r);
+            if key_to_coord(max[i], r) > hi[i] {
+                max[i] -= 1;
+            }
+        }
+        Self { min, max }
+    }
+
+    pub fn cells(&self) -> u64 {
+        (0..3).map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64).product()
+    }
+
+    pub fn contains(&self, k: &Key) -> bool {
+        let c = [k.x as i64, k.y as i64, k.z as i64];
+        (0..3).all(|i| c[i] >= self.min[i] && c[i] <= self.max[i])
+    }
+
+    /// Corner coordinates of the box of cells (for OctoMap's bbx iterators).
+    pub fn coord_bounds(&self, resolution: f64) -> ([f64; 3], [f64; 3]) {
+        let lo = self.min.map(|k| key_to_coord(k, resolution));
+        let hi = self.max.map(|k| key_to_coord(k, resolution));
+        (lo, hi)
+    }
+}
+
+/// Metrics of a map.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Fraction of ground-truth voxels that are occupied in the map.
+    pub coverage: f64,
+    /// Sum of voxel entropies (nats) over the box, unknown at p = 0.5.
+    pub entropy: f64,
+    /// Known (free or occupied) volume in the box, m^3.
+    pub covered_volume_m3: f64,
+    pub occupied: u64,
+    pub free: u64,
+    pub unknown: u64,
+}
+
+/// Computes the metrics. Coarse (pruned) leaves are clipped to the box and
+/// weighted by the number of cells they cover.
+pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth) -> Result<Metrics> {
+    let r = cfg.resolution_m;
+    let kb = KeyBox::from_config(cfg);
+    let (lo, hi) = kb.coord_bounds(r);
+    let mut leaves = Vec::new();
+    tree.leaves_in_box(lo, hi, &mut leaves)?;
+    let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
+    let (mut occupied, mut free, mut entropy_known) = (0u64, 0u64, 0.0f64);
+    for leaf in &leaves {
+        let half = if leaf.depth >= octomap_sys::TREE_DEPTH { 0 } else { 1i64 << (octomap_sys::TREE_DEPTH - leaf.depth - 1) };
+        let size = if half == 0 { 1 } else { 2 * half };
+        let key = [leaf.key.x as i64, leaf.key.y as i64, leaf.key.z as i64];
+        let mut n = 1u64;
+        for i in 0..3 {
+            let a = (key[i] - half).max(kb.min[i]);
+            let b = (key[i] - half + size - 1).min(kb.max[i]);
+            n *= (b - a + 1).max(0) as u64;
+        }
+        if n == 0 {
+            continue;
+        }
+        let p = octomap_sys::probability(leaf.log_odds as f64);
+        entropy_known += n as f64 * voxel_entropy(p);
+        if leaf.log_odds >= occ_thres {
+            occupied += n;
+        } else {
+            free += n;
+        }
+    }
+    let total = kb.cells();
+    let unknown = total - occupied - free;
+    let entropy = entropy_known + unknown as f64 * std::f64::consts::LN_2;
+    Ok(Metrics {
+        coverage: coverage(tree, gt)?,
+        entropy,
+        covered_volume_m3: (occupied + free) as f64 * r * r * r,
+        occupied,
+        free,
+        unknown,
+    })
+}
+
+/// Fraction of ground-truth voxels that are occupied in the tree.
+pub fn coverage(tree: &OcTree, gt: &GroundTruth) -> Result<f64> {
+    if gt.is_empty() {
+        return Ok(0.0);
+    }
+    let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
+    let mut hit = 0usize;
+    for k in &gt.keys {
+        let n = tree.search_key(*k, 0)?;
+        if n.known && n.log_odds >= occ_thres {
+            hit += 1;
+        }
+    }
+    Ok(hit as f64 / gt.len() as f64)
+}
+

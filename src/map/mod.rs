@@ -1,0 +1,58 @@
+//! The volumetric map: OctoMap (the map of record), fed with depth-camera
+//! clouds, and the reconstruction metrics computed on it.
+
+pub mod ground_truth;
+pub mod metrics;
+
+pub use octomap_sys::{FrameStats, Key, OcTree};
+
+use crate::config::{CameraConfig, MapConfig};
+use crate::error::Result;
+use crate::sim::camera::Cloud;
+
+/// Key offset of OctoMap's 16-bit keys (`tree_max_val`).
+pub const KEY_OFFSET: i64 = 32768;
+
+/// OctoMap's `coordToKey` for one axis, in pure Rust: the key grid of the map.
+pub fn coord_to_key(coord: f64, resolution: f64) -> i64 {
+    ((1.0 / resolution) * coord).floor() as i64 + KEY_OFFSET
+}
+
+/// OctoMap's `keyToCoord` for one axis: the cell centre.
+pub fn key_to_coord(key: i64, resolution: f64) -> f64 {
+    ((key - KEY_OFFSET) as f64 + 0.5) * resolution
+}
+
+/// Binary entropy in nats of an occupancy probability (0.693 at 0.5).
+pub fn voxel_entropy(p: f64) -> f64 {
+    if p <= 0.0 || p >= 1.0 {
+        return 0.0;
+    }
+    -p * p.ln() - (1.0 - p) * (1.0 - p).ln()
+}
+
+/// The OctoMap with the configured sensor model, and how frames enter it.
+pub struct Map {
+    pub tree: OcTree,
+    pub cfg: MapConfig,
+    pub max_range_m: f64,
+}
+
+impl Map {
+    pub fn new(cfg: &MapConfig, camera: &CameraConfig) -> Result<Self> {
+        cfg.validate()?;
+        let mut tree = OcTree::new(cfg.resolution_m)?;
+        tree.set_sensor_model(&cfg.sensor_model())?;
+        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m })
+    }
+
+    /// Integrates one frame: returns are occupied endpoints with free space up
+    /// to them; floor returns and no-returns only clear space (to max range).
+    pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
+        Ok(self.tree.integrate_frame(&cloud.hits, &cloud.free_ends, cloud.origin, self.max_range_m, false)?)
+    }
+
+    pub fn resolution(&self) -> f64 {
+        self.cfg.resolution_m
+    }
+}

@@ -1,0 +1,169 @@
+//! The depth camera: MuJoCo-rendered depth images and their world-frame point
+//! clouds.
+//!
+//! MuJoCo renders square pixels: the vertical FoV is the camera's `fovy` and
+//! the horizontal one follows from the image aspect ratio. Depth values are
+//! distances along the optical axis (not along the pixel ray). Row 0 of an
+//! image is its top row, column 0 its left column, as a person sees it.
+
+use mujoco_rs::prelude::*;
+use mujoco_rs::renderer::MjRenderer;
+use nalgebra::{Point3, Vector3};
+
+use crate::config::CameraConfig;
+use crate::error::{Error, Result};
+use crate::geometry::{rotation_from_mujoco, CameraPose};
+use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
+
+/// A depth image with the pose and intrinsics it was taken with.
+#[derive(Debug, Clone)]
+pub struct DepthImage {
+    pub width: usize,
+    pub height: usize,
+    /// Row-major, top row first; metres along the optical axis.
+    pub depth: Vec<f32>,
+    pub pose: CameraPose,
+    /// tan of half the horizontal and vertical FoV.
+    pub tan_half_h: f64,
+    pub tan_half_v: f64,
+    /// Far clip plane: pixels at it saw nothing.
+    pub far_m: f64,
+}
+
+impl DepthImage {
+    pub fn at(&self, row: usize, col: usize) -> f32 {
+        self.depth[row * self.width + col]
+    }
+
+    /// Unit ray of a pixel centre in the camera frame (x right, y up, -z forward).
+    pub fn pixel_ray_camera(&self, row: usize, col: usize) -> Vector3<f64> {
+        let x = (2.0 * (col as f64 + 0.5) / self.width as f64 - 1.0) * self.tan_half_h;
+        let y = (1.0 - 2.0 * (row as f64 + 0.5) / self.height as f64) * self.tan_half_v;
+        Vector3::new(x, y, -1.0)
+    }
+
+    /// World point of a pixel at its depth.
+    pub fn pixel_point(&self, row: usize, col: usize) -> Point3<f64> {
+        let d = self.at(row, col) as f64;
+        self.pose.position + self.pose.rotation * (self.pixel_ray_camera(row, col) * d)
+    }
+}
+
+/// A frame ready for the map: sensor origin, returns (occupied endpoints) and
+/// ray ends that only clear space (floor returns, no returns), as xyz triples.
+#[derive(Debug, Clone, Default)]
+pub struct Cloud {
+    pub origin: [f32; 3],
+    pub hits: Vec<f32>,
+    pub free_ends: Vec<f32>,
+}
+
+impl Cloud {
+    pub fn num_hits(&self) -> usize {
+        self.hits.len() / 3
+    }
+    pub fn num_free(&self) -> usize {
+        self.free_ends.len() / 3
+    }
+}
+
+/// Converts a depth image into a world-frame cloud. Returns below `floor_z`
+/// only clear space; pixels that saw nothing within range clear space to
+/// `max_range` along their ray.
+pub fn depth_to_cloud(img: &DepthImage, max_range: f64, floor_z: f64, out: &mut Cloud) {
+    out.hits.clear();
+    out.free_ends.clear();
+    let o = img.pose.position;
+    out.origin = [o.x as f32, o.y as f32, o.z as f32];
+    let r = img.pose.rotation.to_rotation_matrix();
+    let no_return = img.far_m * 0.999;
+    for row in 0..img.height {
+        for col in 0..img.width {
+            let d = img.at(row, col) as f64;
+            let ray = r * img.pixel_ray_camera(row, col);
+            if !d.is_finite() || d >= no_return {
+                let p = o + ray.normalize() * (max_range + 1.0);
+                out.free_ends.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
+                continue;
+            }
+            let p = o + ray * d;
+            let v = [p.x as f32, p.y as f32, p.z as f32];
+            if p.z < floor_z {
+                out.free_ends.extend_from_slice(&v);
+            } else {
+                out.hits.extend_from_slice(&v);
+            }
+        }
+    }
+}
+
+/// Offscreen depth renderer for one MuJoCo camera. The robot's geoms (group
+/// [`ROBOT_GEOM_GROUP`]) and all sites are hidden, so the robot never maps itself.
+pub struct DepthCamera {
+    renderer: MjRenderer,
+    camera_id: usize,
+    cfg: CameraConfig,
+}
+
+impl DepthCamera {
+    pub fn new(scene: &Scene, camera_name: &str, cfg: &CameraConfig) -> Result<Self> {
+        cfg.validate()?;
+        let camera_id = scene.camera_id(camera_name)?;
+        let mut opts = MjvOption::default();
+        opts.geomgroup[ROBOT_GEOM_GROUP] = 0;
+        opts.sitegroup = [0; 6];
+        let renderer = MjRenderer::builder()
+            .width(cfg.width)
+            .height(cfg.height)
+            .rgb(false)
+            .depth(true)
+            .num_visual_internal_geom(0)
+            .camera(MjvCamera::new_fixed(camera_id))
+            .opts(opts)
+            .build(&scene.model)
+            .map_err(|e| Error::Render(format!("cannot create the offscreen depth renderer (EGL): {e:?}")))?;
+        Ok(Self { renderer, camera_id, cfg: *cfg })
+    }
+
+    pub fn config(&self) -> &CameraConfig {
+        &self.cfg
+    }
+
+    /// Current pose of the camera (after `forward` or a step).
+    pub fn pose(&self, scene: &Scene) -> CameraPose {
+        let p = scene.data.cam_xpos()[self.camera_id];
+        let m = scene.data.cam_xmat()[self.camera_id];
+        CameraPose { position: Point3::new(p[0], p[1], p[2]), rotation: rotation_from_mujoco(&m) }
+    }
+
+    /// Renders the depth image of the current state into `img` (reusing its buffer).
+    pub fn render_into(&mut self, scene: &mut Scene, img: &mut DepthImage) -> Result<()> {
+        self.renderer.sync_data(&mut scene.data).map_err(|e| Error::Render(format!("{e:?}")))?;
+        self.renderer.render().map_err(|e| Error::Render(format!("{e:?}")))?;
+        let depth = self.renderer.depth_flat().ok_or_else(|| Error::Render("depth rendering is off".into()))?;
+        img.width = self.cfg.width as usize;
+        img.height = self.cfg.height as usize;
+        img.depth.clear();
+        img.depth.extend_from_slice(depth);
+        img.pose = self.pose(scene);
+        let fovy = scene.model.cam_fovy()[self.camera_id];
+        img.tan_half_v = (fovy.to_radians() / 2.0).tan();
+        img.tan_half_h = img.tan_half_v * img.width as f64 / img.height as f64;
+        img.far_m = (scene.model.vis().map.zfar * scene.model.stat().extent as f32) as f64;
+        Ok(())
+    }
+
+    pub fn render(&mut self, scene: &mut Scene) -> Result<DepthImage> {
+        let mut img = DepthImage {
+            width: 0,
+            height: 0,
+            depth: Vec::new(),
+            pose: CameraPose { position: Point3::origin(), rotation: Default::default() },
+            tan_half_h: 0.0,
+            tan_half_v: 0.0,
+            far_m: 0.0,
+        };
+        self.render_into(scene, &mut img)?;
+        Ok(img)
+    }
+}

@@ -1,0 +1,5 @@
+//! Simulation: scene assembly (MuJoCo), objects, and the depth camera.
+
+pub mod camera;
+pub mod objects;
+pub mod scene;

@@ -1,0 +1,438 @@
+//! Objects to reconstruct: built-in ones made of MuJoCo primitives at the
+//! paper's scale, and triangle meshes imported from OBJ or STL files.
+//!
+//! An object is a list of solid parts in the world frame (z up, resting on the
+//! floor, its bounding cylinder centred at the origin). The same parts give the
+//! MJCF geoms and the dense surface samples of the coverage ground truth.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::error::{Error, Result};
+
+/// A solid primitive in its own frame (centred at the origin).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Half extents.
+    Box { half: Vector3<f64> },
+    /// Axis along local z.
+    Cylinder { radius: f64, half_height: f64 },
+    /// Triangle mesh in world coordinates (its pose is the identity).
+    Mesh { vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]> },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    pub shape: Shape,
+    pub pose: Isometry3<f64>,
+}
+
+impl Part {
+    fn cuboid(center: [f64; 3], size: [f64; 3]) -> Self {
+        Part {
+            shape: Shape::Box { half: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0) },
+            pose: Isometry3::translation(center[0], center[1], center[2]),
+        }
+    }
+
+    /// Vertical cylinder from z0 to z1.
+    fn post(x: f64, y: f64, radius: f64, z0: f64, z1: f64) -> Self {
+        Part {
+            shape: Shape::Cylinder { radius, half_height: (z1 - z0) / 2.0 },
+            pose: Isometry3::translation(x, y, (z0 + z1) / 2.0),
+        }
+    }
+
+    /// True when `p` (world) lies inside the solid by more than `margin`.
+    fn contains(&self, p: &Point3<f64>, margin: f64) -> bool {
+        let q = self.pose.inverse_transform_point(p);
+        match &self.shape {
+            Shape::Box { half } => (0..3).all(|i| q[i].abs() < half[i] - margin),
+            Shape::Cylinder { radius, half_height } => {
+                q.z.abs() < half_height - margin && q.x.hypot(q.y) < radius - margin
+            }
+            Shape::Mesh { .. } => false,
+        }
+    }
+}
+
+/// An object: a name and its parts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    pub name: String,
+    pub parts: Vec<Part>,
+}
+
+/// Names of the built-in objects.
+pub const BUILTIN: [&str; 4] = ["chair", "table", "barrier", "shelf"];
+
+/// Longest side of an imported mesh after scaling, metres.
+pub const DEFAULT_MESH_SIZE_M: f64 = 3.0;
+
+/// A built-in object by name, or an object imported from a mesh file when
+/// `spec` names an existing path or ends in `.obj` / `.stl`.
+pub fn resolve(spec: &str, mesh_size_m: f64) -> Result<Object> {
+    if let Some(o) = builtin(spec) {
+        return Ok(o);
+    }
+    let lower = spec.to_ascii_lowercase();
+    if lower.ends_with(".obj") || lower.ends_with(".stl") || Path::new(spec).exists() {
+        return import_mesh(Path::new(spec), mesh_size_m);
+    }
+    Err(Error::Input(format!(
+        "unknown object '{spec}': expected one of {} or a path to an .obj or .stl mesh",
+        BUILTIN.join(", ")
+    )))
+}
+
+/// A built-in object: sizes are the paper's (ShapeNet models scaled about 5.8x):
+/// 1.5-4 m long, inside a 2 m circle around the axis, at most 3 m tall.
+pub fn builtin(name: &str) -> Option<Object> {
+    let parts = match name {
+        "chair" => {
+            let mut p = vec![
+                Part::cuboid([0.0, 0.0, 1.0], [1.7, 1.7, 0.12]), // seat, top at 1.06 m
+                Part::cuboid([-0.8, 0.0, 1.95], [0.1, 1.7, 1.0]), // backrest panel
+                Part::cuboid([-0.8, 0.0, 2.55], [0.14, 1.9, 0.2]), // top rail
+            ];
+            for (x, y) in [(0.75, 0.75), (0.75, -0.75), (-0.8, 0.75), (-0.8, -0.75)] {
+                p.push(Part::post(x, y, 0.07, 0.0, 0.94));
+            }
+            p.push(Part::cuboid([0.0, 0.75, 0.35], [1.5, 0.06, 0.08])); // side stretchers
+            p.push(Part::cuboid([0.0, -0.75, 0.35], [1.5, 0.06, 0.08]));
+            p
+        }
+        "table" => {
+            let mut p = vec![
+                Part::cuboid([0.0, 0.0, 1.45], [3.0, 1.6, 0.1]), // top
+                Part::cuboid([0.0, 0.0, 0.45], [2.5, 1.2, 0.06]), // lower shelf
+                Part::cuboid([0.0, 0.72, 1.3], [2.7, 0.05, 0.2]), // aprons
+                Part::cuboid([0.0, -0.72, 1.3], [2.7, 0.05, 0.2]),
+            ];
+            for (x, y) in [(1.35, 0.65), (1.35, -0.65), (-1.35, 0.65), (-1.35, -0.65)] {
+                p.push(Part::cuboid([x, y, 0.7], [0.12, 0.12, 1.4]));
+            }
+            p
+        }
+        "barrier" => {
+            let mut p = vec![
+                Part::cuboid([0.0, 0.0, 1.55], [3.4, 0.08, 0.32]), // top plank
+                Part::cuboid([0.0, 0.0, 0.95], [3.4, 0.08, 0.32]), // lower plank
+            ];
+            for x in [-1.45, 1.45] {
+                p.push(Part::post(x, 0.0, 0.08, 0.1, 1.9));
+                p.push(Part::cuboid([x, 0.0, 0.05], [0.25, 1.1, 0.1])); // foot
+            }
+            p
+        }
+        "shelf" => {
+            let mut p = vec![
+                Part::cuboid([0.0, 0.28, 1.2], [2.4, 0.05, 2.4]), // back panel
+                Part::cuboid([-1.175, 0.0, 1.2], [0.05, 0.6, 2.4]), // sides
+                Part::cuboid([1.175, 0.0, 1.2], [0.05, 0.6, 2.4]),
+            ];
+            for z in [0.05, 0.8, 1.55, 2.375] {
+                p.push(Part::cuboid([0.0, 0.0, z], [2.3, 0.6, 0.05]));
+            }
+            p.push(Part::post(-0.4, -0.05, 0.12, 0.825, 1.2)); // a vase on a shelf
+            p
+        }
+        _ => return None,
+    };
+    Some(Object { name: name.to_string(), parts })
+}
+
+/// Imports an OBJ or STL mesh: scaled uniformly so that its longest side is
+/// `size_m`, z up, centred on the z axis and resting on the floor.
+pub fn import_mesh(path: &Path, size_m: f64) -> Result<Object> {
+    if !(size_m > 0.0 && size_m.is_finite()) {
+        return Err(Error::Input(format!("mesh size {size_m} m: expected a positive length")));
+    }
+    let bytes = std::fs::read(path).map_err(|e| Error::input_file(path, format!("cannot read mesh: {e}")))?;
+    let lower = path.to_string_lossy().to_ascii_lowercase();
+    let (mut vertices, triangles) = if lower.ends_with(".stl") {
+        parse_stl(&bytes).map_err(|m| Error::input_file(path, m))?
+    } else {
+        let text = String::from_utf8(bytes).map_err(|_| Error::input_file(path, "OBJ file is not UTF-8 text"))?;
+        parse_obj(&text).map_err(|m| Error::input_file(path, m))?
+    };
+    if triangles.is_empty() {
+        return Err(Error::input_file(path, "mesh has no triangles"));
+    }
+    let (lo, hi) = bounds(&vertices);
+    let ext = hi - lo;
+    let longest = ext.max();
+    if !(longest > 0.0) || !longest.is_finite() {
+        return Err(Error::input_file(path, "mesh is degenerate (zero or non-finite extent)"));
+    }
+    let s = size_m / longest;
+    let c = Vector3::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0, lo.z);
+    for v in &mut vertices {
+        *v = Point3::from((v.coords - c) * s);
+    }
+    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
+    Ok(Object { name, parts: vec![Part { shape: Shape::Mesh { vertices, triangles }, pose: Isometry3::identity() }] })
+}
+
+fn bounds(v: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
+    let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut hi = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for p in v {
+        for i in 0..3 {
+            lo[i] = lo[i].min(p[i]);
+            hi[i] = hi[i].max(p[i]);
+        }
+    }
+    (lo, hi)
+}
+
+type MeshData = (Vec<Point3<f64>>, Vec<[u32; 3]>);
+
+/// Wavefront OBJ: `v` and `f` records (polygons fan-triangulated, `v/vt/vn`
+/// and negative indices accepted); everything else is ignored.
+pub fn parse_obj(text: &str) -> std::result::Result<MeshData, String> {
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    for (ln, line) in text.lines().enumerate() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it
+                    .take(3)
+                    .map(|t| t.parse::<f64>())
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(|_| format!("line {}: malformed vertex '{line}'", ln + 1))?;
+                if c.len() != 3 || c.iter().any(|v| !v.is_finite()) {
+                    return Err(format!("line {}: a vertex needs three finite coordinates", ln + 1));
+                }
+                vertices.push(Point3::new(c[0], c[1], c[2]));
+            }
+            Some("f") => {
+                let mut idx = Vec::new();
+                for t in it {
+                    let first = t.split('/').next().unwrap_or("");
+                    let i: i64 = first.parse().map_err(|_| format!("line {}: malformed face index '{t}'", ln + 1))?;
+                    let n = vertices.len() as i64;
+                    let k = if i > 0 { i - 1 } else { n + i };
+                    if i == 0 || k < 0 || k >= n {
+                        return Err(format!("line {}: face index {i} out of range (1..={n})", ln + 1));
+                    }
+                    idx.push(k as u32);
+                }
+                if idx.len() < 3 {
+                    return Err(format!("line {}: a face needs at least three vertices", ln + 1));
+                }
+                for j in 1..idx.len() - 1 {
+                    triangles.push([idx[0], idx[j], idx[j + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    if vertices.is_empty() {
+        return Err("no vertices ('v' records) found".into());
+    }
+    Ok((vertices, triangles))
+}
+
+/// STL, binary or ASCII. Vertices are welded by exact position.
+pub fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshData, String> {
+    let mut raw: Vec<[f64; 3]> = Vec::new();
+    let is_binary = bytes.len() >= 84 && {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        84 + 50 * n == bytes.len()
+    };
+    if is_binary {
+        let n = (bytes.len() - 84) / 50;
+        for t in 0..n {
+            let base = 84 + 50 * t + 12;
+            for v in 0..3 {
+                let mut p = [0.0; 3];
+                for (c, pc) in p.iter_mut().enumerate() {
+                    let o = base + 12 * v + 4 * c;
+                    *pc = f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64;
+                }
+                raw.push(p);
+            }
+        }
+    } else {
+        let text = std::str::from_utf8(bytes).map_err(|_| "neither a binary nor an ASCII STL file".to_string())?;
+        if !text.trim_start().starts_with("solid") {
+            return Err("neither a binary STL (size does not match its triangle count) nor an ASCII STL ('solid ...')".into());
+        }
+        for (ln, line) in text.lines().enumerate() {
+            let mut it = line.split_whitespace();
+            if it.next() == Some("vertex") {
+                let c: Vec<f64> = it
+                    .map(|t| t.parse::<f64>())
+                    .collect::<std::result::Result<_, _>>()
+                    .map_err(|_| format!("line {}: malformed vertex", ln + 1))?;
+                if c.len() != 3 {
+                    return Err(format!("line {}: a vertex needs three coordinates", ln + 1));
+                }
+                raw.push([c[0], c[1], c[2]]);
+            }
+        }
+        if raw.len() % 3 != 0 {
+            return Err("vertex count is not a multiple of three".into());
+        }
+    }
+    if raw.iter().flatten().any(|v| !v.is_finite()) {
+        return Err("non-finite vertex coordinate".into());
+    }
+    let mut map = std::collections::HashMap::new();
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::with_capacity(raw.len() / 3);
+    for tri in raw.chunks(3) {
+        let mut t = [0u32; 3];
+        for (k, p) in tri.iter().enumerate() {
+            let key = p.map(f64::to_bits);
+            t[k] = *map.entry(key).or_insert_with(|| {
+                vertices.push(Point3::new(p[0], p[1], p[2]));
+                (vertices.len() - 1) as u32
+            });
+        }
+        if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
+            triangles.push(t);
+        }
+    }
+    Ok((vertices, triangles))
+}
+
+impl Object {
+    /// Axis-aligned bounds of the object in the world.
+    pub fn bounds(&self) -> (Point3<f64>, Point3<f64>) {
+        bounds(&self.surface_samples(0.05))
+    }
+
+    /// Radius of the smallest vertical cylinder about the z axis holding it.
+    pub fn footprint_radius(&self) -> f64 {
+        self.surface_samples(0.05).iter().map(|p| p.x.hypot(p.y)).fold(0.0, f64::max)
+    }
+
+    /// Dense samples of the object's outer surface, at most `spacing` apart.
+    /// Samples strictly inside another part (joints between parts) are left out:
+    /// no sensor can see them.
+    pub fn surface_samples(&self, spacing: f64) -> Vec<Point3<f64>> {
+        let mut out = Vec::new();
+        for (i, part) in self.parts.iter().enumerate() {
+            let start = out.len();
+            sample_part(part, spacing, &mut out);
+            let others: Vec<&Part> = self.parts.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, p)| p).collect();
+            if !others.is_empty() {
+                let mut kept = start;
+                for k in start..out.len() {
+                    let p = out[k];
+                    if !others.iter().any(|o| o.contains(&p, 1e-3)) {
+                        out[kept] = p;
+                        kept += 1;
+                    }
+                }
+                out.truncate(kept);
+            }
+        }
+        out
+    }
+
+    /// MJCF `<asset>` children (meshes) for this object.
+    pub fn mjcf_assets(&self) -> String {
+        let mut s = String::new();
+        for (i, part) in self.parts.iter().enumerate() {
+            if let Shape::Mesh { vertices, triangles } = &part.shape {
+                let _ = write!(s, "<mesh name=\"object_mesh_{i}\" vertex=\"");
+                for v in vertices {
+                    let _ = write!(s, "{} {} {} ", v.x, v.y, v.z);
+                }
+                s.push_str("\" face=\"");
+                for t in triangles {
+                    let _ = write!(s, "{} {} {} ", t[0], t[1], t[2]);
+                }
+                s.push_str("\"/>\n");
+            }
+        }
+        s
+    }
+
+    /// MJCF geoms of the object (static, in the world body).
+    pub fn mjcf_geoms(&self) -> String {
+        let mut s = String::new();
+        for (i, part) in self.parts.iter().enumerate() {
+            let t = part.pose.translation.vector;
+            let q = part.pose.rotation.quaternion();
+            let pose = format!("pos=\"{} {} {}\" quat=\"{} {} {} {}\"", t.x, t.y, t.z, q.w, q.i, q.j, q.k);
+            let common = format!("name=\"object_{i}\" group=\"0\" rgba=\"0.75 0.6 0.45 1\"");
+            let _ = match &part.shape {
+                Shape::Box { half } => {
+                    writeln!(s, "<geom {common} type=\"box\" size=\"{} {} {}\" {pose}/>", half.x, half.y, half.z)
+                }
+                Shape::Cylinder { radius, half_height } => {
+                    writeln!(s, "<geom {common} type=\"cylinder\" size=\"{radius} {half_height}\" {pose}/>")
+                }
+                Shape::Mesh { .. } => writeln!(s, "<geom {common} type=\"mesh\" mesh=\"object_mesh_{i}\" {pose}/>"),
+            };
+        }
+        s
+    }
+}
+
+fn sample_part(part: &Part, h: f64, out: &mut Vec<Point3<f64>>) {
+    let tf = |p: Point3<f64>| part.pose * p;
+    match &part.shape {
+        Shape::Box { half } => {
+            for axis in 0..3 {
+                let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+                let nu = (2.0 * half[u] / h).ceil().max(1.0) as usize;
+                let nv = (2.0 * half[v] / h).ceil().max(1.0) as usize;
+                for sign in [-1.0, 1.0] {
+                    for iu in 0..=nu {
+                        for iv in 0..=nv {
+                            let mut p = Point3::origin();
+                            p[axis] = sign * half[axis];
+                            p[u] = -half[u] + 2.0 * half[u] * iu as f64 / nu as f64;
+                            p[v] = -half[v] + 2.0 * half[v] * iv as f64 / nv as f64;
+                            out.push(tf(p));
+                        }
+                    }
+                }
+            }
+        }
+        Shape::Cylinder { radius, half_height } => {
+            let na = (std::f64::consts::TAU * radius / h).ceil().max(8.0) as usize;
+            let nz = (2.0 * half_height / h).ceil().max(1.0) as usize;
+            for ia in 0..na {
+                let a = std::f64::consts::TAU * ia as f64 / na as f64;
+                for iz in 0..=nz {
+                    let z = -half_height + 2.0 * half_height * iz as f64 / nz as f64;
+                    out.push(tf(Point3::new(radius * a.cos(), radius * a.sin(), z)));
+                }
+            }
+            let nr = (radius / h).ceil().max(1.0) as usize;
+            for z in [-*half_height, *half_height] {
+                out.push(tf(Point3::new(0.0, 0.0, z)));
+                for ir in 1..=nr {
+                    let r = radius * ir as f64 / nr as f64;
+                    let n = (std::f64::consts::TAU * r / h).ceil().max(6.0) as usize;
+                    for ia in 0..n {
+                        let a = std::f64::consts::TAU * ia as f64 / n as f64;
+                        out.push(tf(Point3::new(r * a.cos(), r * a.sin(), z)));
+                    }
+                }
+            }
+        }
+        Shape::Mesh { vertices, triangles } => {
+            for t in triangles {
+                let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
+                let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
+                let n = (longest / h).ceil().max(1.0) as usize;
+                for i in 0..=n {
+                    for j in 0..=(n - i) {
+                        let (u, v) = (i as f64 / n as f64, j as f64 / n as f64);
+                        out.push(tf(a + (b - a) * u + (c - a) * v));
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,205 @@
+//! Scene assembly: robot + object + obstacles + floor + lights (+ a free
+//! "scan rig" camera for teleported scans), composed into one MuJoCo model.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use mujoco_rs::prelude::*;
+
+use crate::config::CameraConfig;
+use crate::error::{Error, Result};
+use crate::sim::objects::Object;
+
+/// Geom group of robot geoms: not rendered into depth images.
+pub const ROBOT_GEOM_GROUP: usize = 2;
+
+/// Name of the teleportable camera used by `scan` (a mocap body).
+pub const SCAN_RIG_BODY: &str = "scan_rig";
+pub const SCAN_CAMERA: &str = "scan_camera";
+
+/// Which robot model to put in the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RobotKind {
+    Wheeled,
+}
+
+impl RobotKind {
+    pub fn model_file(&self) -> &'static str {
+        match self {
+            RobotKind::Wheeled => "wheeled_manipulator.xml",
+        }
+    }
+}
+
+/// A static obstacle (a box or a vertical cylinder standing on the floor).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Obstacle {
+    Box { center: [f64; 3], half: [f64; 3], yaw_rad: f64 },
+    Cylinder { center_xy: [f64; 2], radius: f64, height: f64 },
+}
+
+/// What goes into a scene.
+#[derive(Debug, Clone)]
+pub struct SceneSpec<'a> {
+    pub object: &'a Object,
+    pub robot: Option<RobotKind>,
+    pub obstacles: Vec<Obstacle>,
+    pub camera: CameraConfig,
+    /// Adds the teleportable scan camera.
+    pub scan_rig: bool,
+}
+
+/// The directory of the MJCF models (`models/` of the source tree, or
+/// `FOCUSNBV_MODELS` when set).
+pub fn models_dir() -> PathBuf {
+    if let Ok(d) = std::env::var("FOCUSNBV_MODELS") {
+        return PathBuf::from(d);
+    }
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models")
+}
+
+/// The inner content of a robot MJCF file (its `<mujoco>` wrapper and
+/// `<compiler>` removed), ready to merge into a scene.
+fn robot_fragment(path: &Path) -> Result<String> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let start = text
+        .find("<mujoco")
+        .and_then(|i| text[i..].find('>').map(|j| i + j + 1))
+        .ok_or_else(|| Error::input_file(path, "no <mujoco> element"))?;
+    let end = text.rfind("</mujoco>").ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
+    let mut body = text[start..end].to_string();
+    while let Some(i) = body.find("<compiler") {
+        let j = body[i..].find("/>").map(|j| i + j + 2).ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
+        body.replace_range(i..j, "");
+    }
+    Ok(body)
+}
+
+/// Sets the `fovy` of every `<camera>` in an MJCF fragment (the configured
+/// vertical FoV wins over the model file's).
+fn set_camera_fovy(xml: &str, vfov_deg: f64) -> String {
+    let mut out = String::with_capacity(xml.len());
+    let mut rest = xml;
+    while let Some(i) = rest.find("<camera") {
+        let end = rest[i..].find('>').map(|j| i + j).unwrap_or(rest.len());
+        let tag = &rest[i..end];
+        let tag = match tag.find("fovy=\"") {
+            Some(a) => {
+                let b = tag[a + 6..].find('"').map(|b| a + 6 + b + 1).unwrap_or(tag.len());
+                format!("{}fovy=\"{vfov_deg}\"{}", &tag[..a], &tag[b..])
+            }
+            None => format!("{tag} fovy=\"{vfov_deg}\""),
+        };
+        out.push_str(&rest[..i]);
+        out.push_str(&tag);
+        rest = &rest[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
+    let mut s = String::new();
+    for (i, o) in obstacles.iter().enumerate() {
+        let _ = match o {
+            Obstacle::Box { center: c, half: h, yaw_rad } => writeln!(
+                s,
+                "<geom name=\"obstacle_{i}\" type=\"box\" size=\"{} {} {}\" pos=\"{} {} {}\" euler=\"0 0 {}\" \
+                 contype=\"1\" conaffinity=\"2\" rgba=\"0.45 0.5 0.6 1\"/>",
+                h[0],
+                h[1],
+                h[2],
+                c[0],
+                c[1],
+                c[2],
+                yaw_rad.to_degrees()
+            ),
+            Obstacle::Cylinder { center_xy: c, radius, height } => writeln!(
+                s,
+                "<geom name=\"obstacle_{i}\" type=\"cylinder\" size=\"{radius} {}\" pos=\"{} {} {}\" \
+                 contype=\"1\" conaffinity=\"2\" rgba=\"0.45 0.5 0.6 1\"/>",
+                height / 2.0,
+                c[0],
+                c[1],
+                height / 2.0
+            ),
+        };
+    }
+    s
+}
+
+/// The scene as MJCF text.
+pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
+    spec.camera.validate()?;
+    let robot = match spec.robot {
+        Some(r) => set_camera_fovy(&robot_fragment(&models_dir().join(r.model_file()))?, spec.camera.vfov_deg),
+        None => String::new(),
+    };
+    let (w, h) = (spec.camera.width.max(640), spec.camera.height.max(480));
+    let rig = if spec.scan_rig {
+        format!(
+            "<body name=\"{SCAN_RIG_BODY}\" mocap=\"true\" pos=\"3 0 0.45\">\
+             <camera name=\"{SCAN_CAMERA}\" fovy=\"{}\"/></body>",
+            spec.camera.vfov_deg
+        )
+    } else {
+        String::new()
+    };
+    // Depth is rendered with near = znear * extent and far = zfar * extent:
+    // extent 1 gives a 1 cm near plane and a 50 m far plane.
+    Ok(format!(
+        r#"<mujoco model="focusnbv_scene">
+  <compiler angle="degree" autolimits="true"/>
+  <option timestep="0.005" integrator="implicitfast"/>
+  <statistic extent="1" center="0 0 1"/>
+  <visual>
+    <global offwidth="{w}" offheight="{h}"/>
+    <quality offsamples="0" shadowsize="0"/>
+    <map znear="0.01" zfar="50"/>
+    <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6"/>
+  </visual>
+  <asset>
+{assets}  </asset>
+  <worldbody>
+    <light name="sun" directional="true" pos="0 0 8" dir="0 0 -1" castshadow="false"/>
+    <geom name="floor" type="plane" size="30 30 0.1" contype="0" conaffinity="0" rgba="0.55 0.55 0.55 1"/>
+{object}{obstacles}    {rig}
+  </worldbody>
+{robot}
+</mujoco>
+"#,
+        assets = spec.object.mjcf_assets(),
+        object = spec.object.mjcf_geoms(),
+        obstacles = obstacle_geoms(&spec.obstacles),
+    ))
+}
+
+/// A loaded scene: the MuJoCo model and its data.
+pub struct Scene {
+    pub model: Rc<MjModel>,
+    pub data: MjData<Rc<MjModel>>,
+}
+
+impl Scene {
+    pub fn build(spec: &SceneSpec) -> Result<Self> {
+        let xml = scene_xml(spec)?;
+        let model = MjModel::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
+        let model = Rc::new(model);
+        let mut data = MjData::new(model.clone());
+        data.forward();
+        Ok(Self { model, data })
+    }
+
+    pub fn camera_id(&self, name: &str) -> Result<usize> {
+        self.model
+            .name_to_id(MjtObjBase::mjOBJ_CAMERA, name)
+            .ok_or_else(|| Error::Mujoco(format!("no camera named '{name}' in the scene")))
+    }
+
+    pub fn body_id(&self, name: &str) -> Result<usize> {
+        self.model
+            .name_to_id(MjtObjBase::mjOBJ_BODY, name)
+            .ok_or_else(|| Error::Mujoco(format!("no body named '{name}' in the scene")))
+    }
+}

@@ -1,0 +1,55 @@
+// Thin C++ shim over OctoMap 1.9 for the cxx bridge. Everything that can fail
+// throws std::exception; cxx turns that into a Rust Result.
+#pragma once
+#include <memory>
+#include <octomap/OcTree.h>
+#include "rust/cxx.h"
+
+namespace focusnbv {
+
+struct Key;
+struct NodeInfo;
+struct RayHit;
+struct Leaf;
+struct ChangedKey;
+struct FrameStats;
+
+// Subclass so that the shim reaches OctoMap's protected state (change
+// detection set, clamping) without copying the library.
+class Tree : public octomap::OcTree {
+ public:
+  explicit Tree(double resolution);
+
+  // insertPointCloud(), exactly as OctoMap does it.
+  void insert_point_cloud(rust::Slice<const float> xyz, float ox, float oy, float oz,
+                          double max_range, bool lazy_eval, bool discretize);
+  // The same updates as insertPointCloud() (one per distinct key, occupied
+  // wins), plus rays that only clear space; faster dedup and cache-friendly order.
+  FrameStats integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends,
+                             float ox, float oy, float oz, double max_range, bool lazy_eval);
+
+  NodeInfo search_key(uint16_t x, uint16_t y, uint16_t z, uint32_t depth) const;
+  NodeInfo search_coord(double x, double y, double z) const;
+  Key coord_to_key_checked(double x, double y, double z) const;
+  void key_to_coord_xyz(uint16_t x, uint16_t y, uint16_t z, double &cx, double &cy, double &cz) const;
+  RayHit cast_ray_to(double ox, double oy, double oz, double dx, double dy, double dz,
+                     bool ignore_unknown, double max_range) const;
+  bool compute_ray_keys_into(double ox, double oy, double oz, double ex, double ey, double ez,
+                             rust::Vec<Key> &out) const;
+  void leaves_in_bbx(double minx, double miny, double minz, double maxx, double maxy,
+                     double maxz, rust::Vec<Leaf> &out) const;
+  void set_bbx(double minx, double miny, double minz, double maxx, double maxy, double maxz);
+  void changed_keys_into(rust::Vec<ChangedKey> &out) const;
+  void write_binary_file(rust::Str path);
+  void update_inner();
+  std::size_t num_leaves() const;
+
+ private:
+  mutable octomap::KeyRay keyray_;  // 100k keys: allocate once, reuse
+  std::vector<uint64_t> free_bits_, occ_bits_;
+};
+
+std::unique_ptr<Tree> new_tree(double resolution);
+std::unique_ptr<Tree> read_binary_file(rust::Str path);
+
+}  // namespace focusnbv

@@ -1,0 +1,454 @@
+//! Thin bridge over OctoMap 1.9 (Debian's `liboctomap-dev`) and a safe
+//! [`OcTree`] that owns the tree.
+//!
+//! The unsafe surface is the `cxx` bridge below; C++ exceptions come back as
+//! [`Error`]s and no raw pointer leaves this crate. Coordinates are metres in the
+//! world frame; keys are OctoMap's 16-bit voxel keys at the finest depth (16).
+
+use std::path::Path;
+use std::pin::Pin;
+
+#[cxx::bridge(namespace = "focusnbv")]
+mod ffi {
+    /// A voxel key at the finest depth.
+    #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+    struct Key {
+        x: u16,
+        y: u16,
+        z: u16,
+    }
+
+    /// Result of a node search: `known` is false for unknown space.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct NodeInfo {
+        known: bool,
+        log_odds: f32,
+    }
+
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct RayHit {
+        hit: bool,
+        x: f32,
+        y: f32,
+        z: f32,
+    }
+
+    /// A leaf of the tree: `depth` < 16 marks a pruned (coarse) leaf that
+    /// covers 2^(16 - depth) cells per axis starting at its key's cell.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct Leaf {
+        key: Key,
+        depth: u32,
+        log_odds: f32,
+    }
+
+    #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+    struct ChangedKey {
+        key: Key,
+        /// True when the node was created by the change (it was unknown).
+        created: bool,
+    }
+
+    /// Counters of one [`OcTree::integrate_frame`] call.
+    #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+    struct FrameStats {
+        ray_voxels: usize,
+        free_updates: usize,
+        occupied_updates: usize,
+    }
+
+    unsafe extern "C++" {
+        include!("octomap-sys/include/shim.h");
+
+        type Tree;
+
+        fn new_tree(resolution: f64) -> Result<UniquePtr<Tree>>;
+        fn read_binary_file(path: &str) -> Result<UniquePtr<Tree>>;
+        fn write_binary_file(self: Pin<&mut Tree>, path: &str) -> Result<()>;
+
+        fn getResolution(self: &Tree) -> f64;
+        fn setProbHit(self: Pin<&mut Tree>, p: f64);
+        fn setProbMiss(self: Pin<&mut Tree>, p: f64);
+        fn setClampingThresMin(self: Pin<&mut Tree>, p: f64);
+        fn setClampingThresMax(self: Pin<&mut Tree>, p: f64);
+        fn setOccupancyThres(self: Pin<&mut Tree>, p: f64);
+        fn getProbHit(self: &Tree) -> f64;
+        fn getProbMiss(self: &Tree) -> f64;
+        fn getClampingThresMin(self: &Tree) -> f64;
+        fn getClampingThresMax(self: &Tree) -> f64;
+        fn getOccupancyThres(self: &Tree) -> f64;
+
+        fn insert_point_cloud(
+            self: Pin<&mut Tree>,
+            xyz: &[f32],
+            ox: f32,
+            oy: f32,
+            oz: f32,
+            max_range: f64,
+            lazy_eval: bool,
+            discretize: bool,
+        ) -> Result<()>;
+        fn integrate_frame(
+            self: Pin<&mut Tree>,
+            hits: &[f32],
+            free_ends: &[f32],
+            ox: f32,
+            oy: f32,
+            oz: f32,
+            max_range: f64,
+            lazy_eval: bool,
+        ) -> Result<FrameStats>;
+
+        fn search_key(self: &Tree, x: u16, y: u16, z: u16, depth: u32) -> Result<NodeInfo>;
+        fn search_coord(self: &Tree, x: f64, y: f64, z: f64) -> Result<NodeInfo>;
+        fn coord_to_key_checked(self: &Tree, x: f64, y: f64, z: f64) -> Result<Key>;
+        fn key_to_coord_xyz(self: &Tree, x: u16, y: u16, z: u16, cx: &mut f64, cy: &mut f64, cz: &mut f64);
+        #[allow(clippy::too_many_arguments)]
+        fn cast_ray_to(
+            self: &Tree,
+            ox: f64,
+            oy: f64,
+            oz: f64,
+            dx: f64,
+            dy: f64,
+            dz: f64,
+            ignore_unknown: bool,
+            max_range: f64,
+        ) -> Result<RayHit>;
+        #[allow(clippy::too_many_arguments)]
+        fn compute_ray_keys_into(
+            self: &Tree,
+            ox: f64,
+            oy: f64,
+            oz: f64,
+            ex: f64,
+            ey: f64,
+            ez: f64,
+            out: &mut Vec<Key>,
+        ) -> bool;
+        #[allow(clippy::too_many_arguments)]
+        fn leaves_in_bbx(
+            self: &Tree,
+            minx: f64,
+            miny: f64,
+            minz: f64,
+            maxx: f64,
+            maxy: f64,
+            maxz: f64,
+            out: &mut Vec<Leaf>,
+        );
+        fn set_bbx(self: Pin<&mut Tree>, minx: f64, miny: f64, minz: f64, maxx: f64, maxy: f64, maxz: f64);
+        fn useBBXLimit(self: Pin<&mut Tree>, enable: bool);
+        fn bbxSet(self: &Tree) -> bool;
+        fn enableChangeDetection(self: Pin<&mut Tree>, enable: bool);
+        fn isChangeDetectionEnabled(self: &Tree) -> bool;
+        fn resetChangeDetection(self: Pin<&mut Tree>);
+        fn numChangesDetected(self: &Tree) -> usize;
+        fn changed_keys_into(self: &Tree, out: &mut Vec<ChangedKey>);
+        fn update_inner(self: Pin<&mut Tree>);
+        fn prune(self: Pin<&mut Tree>);
+        fn memoryUsage(self: &Tree) -> usize;
+        fn size(self: &Tree) -> usize;
+        fn num_leaves(self: &Tree) -> usize;
+    }
+}
+
+pub use ffi::{ChangedKey, FrameStats, Key, Leaf, NodeInfo, RayHit};
+
+/// Finest depth of an OctoMap tree.
+pub const TREE_DEPTH: u32 = 16;
+
+/// What went wrong in a call into OctoMap.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("OctoMap: {0}")]
+    Octomap(String),
+    #[error("{what}: {msg}")]
+    InvalidInput { what: &'static str, msg: String },
+    #[error("path {0} is not valid UTF-8")]
+    Path(String),
+}
+
+impl From<cxx::Exception> for Error {
+    fn from(e: cxx::Exception) -> Self {
+        Error::Octomap(e.what().to_string())
+    }
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Sensor model of the tree: hit and miss probabilities, clamping bounds and
+/// the occupancy threshold. Defaults are OctoMap's own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorModel {
+    pub prob_hit: f64,
+    pub prob_miss: f64,
+    pub clamping_min: f64,
+    pub clamping_max: f64,
+    pub occupancy_threshold: f64,
+}
+
+impl Default for SensorModel {
+    fn default() -> Self {
+        Self { prob_hit: 0.7, prob_miss: 0.4, clamping_min: 0.1192, clamping_max: 0.971, occupancy_threshold: 0.5 }
+    }
+}
+
+impl SensorModel {
+    fn validate(&self) -> Result<()> {
+        let in_unit = |v: f64| v.is_finite() && v > 0.0 && v < 1.0;
+        let bad = |what: &'static str, v: f64, expected: &str| {
+            Err(Error::InvalidInput { what, msg: format!("{v} is invalid, expected {expected}") })
+        };
+        if !in_unit(self.prob_hit) || self.prob_hit <= 0.5 {
+            return bad("prob_hit", self.prob_hit, "a probability in (0.5, 1)");
+        }
+        if !in_unit(self.prob_miss) || self.prob_miss >= 0.5 {
+            return bad("prob_miss", self.prob_miss, "a probability in (0, 0.5)");
+        }
+        if !in_unit(self.clamping_min) || !in_unit(self.clamping_max) || self.clamping_min >= self.clamping_max {
+            return bad("clamping_min", self.clamping_min, "0 < clamping_min < clamping_max < 1");
+        }
+        if !in_unit(self.occupancy_threshold) {
+            return bad("occupancy_threshold", self.occupancy_threshold, "a probability in (0, 1)");
+        }
+        Ok(())
+    }
+}
+
+/// An OctoMap occupancy tree (`octomap::OcTree`) owned from Rust.
+pub struct OcTree {
+    inner: cxx::UniquePtr<ffi::Tree>,
+}
+
+fn finite3(what: &'static str, p: [f64; 3]) -> Result<()> {
+    if p.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::InvalidInput { what, msg: format!("{p:?} is not finite") })
+    }
+}
+
+fn path_str(path: &Path) -> Result<&str> {
+    path.to_str().ok_or_else(|| Error::Path(path.display().to_string()))
+}
+
+impl OcTree {
+    /// An empty tree of voxel edge `resolution` metres (> 0).
+    pub fn new(resolution: f64) -> Result<Self> {
+        let inner = ffi::new_tree(resolution)?;
+        Ok(Self { inner })
+    }
+
+    /// Reads an OctoMap binary file (`.bt`).
+    pub fn read_binary(path: &Path) -> Result<Self> {
+        let inner = ffi::read_binary_file(path_str(path)?)?;
+        Ok(Self { inner })
+    }
+
+    /// Writes the tree as an OctoMap binary file (`.bt`, opens in octovis).
+    pub fn write_binary(&mut self, path: &Path) -> Result<()> {
+        let p = path_str(path)?;
+        self.pin().write_binary_file(p)?;
+        Ok(())
+    }
+
+    fn pin(&mut self) -> Pin<&mut ffi::Tree> {
+        // The UniquePtr is never null: every constructor above checks it.
+        self.inner.pin_mut()
+    }
+
+    fn tree(&self) -> &ffi::Tree {
+        &self.inner
+    }
+
+    pub fn resolution(&self) -> f64 {
+        self.tree().getResolution()
+    }
+
+    pub fn set_sensor_model(&mut self, m: &SensorModel) -> Result<()> {
+        m.validate()?;
+        let mut t = self.pin();
+        t.as_mut().setProbHit(m.prob_hit);
+        t.as_mut().setProbMiss(m.prob_miss);
+        t.as_mut().setClampingThresMin(m.clamping_min);
+        t.as_mut().setClampingThresMax(m.clamping_max);
+        t.as_mut().setOccupancyThres(m.occupancy_threshold);
+        Ok(())
+    }
+
+    pub fn sensor_model(&self) -> SensorModel {
+        let t = self.tree();
+        SensorModel {
+            prob_hit: t.getProbHit(),
+            prob_miss: t.getProbMiss(),
+            clamping_min: t.getClampingThresMin(),
+            clamping_max: t.getClampingThresMax(),
+            occupancy_threshold: t.getOccupancyThres(),
+        }
+    }
+
+    /// OctoMap's `insertPointCloud`: `xyz` holds x, y, z triples in the world
+    /// frame; points beyond `max_range` (< 0: no limit) only clear space.
+    pub fn insert_point_cloud(
+        &mut self,
+        xyz: &[f32],
+        origin: [f32; 3],
+        max_range: f64,
+        lazy_eval: bool,
+        discretize: bool,
+    ) -> Result<()> {
+        finite3("sensor origin", origin.map(f64::from))?;
+        self.pin().insert_point_cloud(xyz, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize)?;
+        Ok(())
+    }
+
+    /// Integrates one sensor frame with exactly the updates that
+    /// `insertPointCloud(hits)` makes (each distinct key once, occupied wins over
+    /// free), plus rays to `free_ends` that only clear space (no-return pixels,
+    /// floor returns). Several times faster than `insertPointCloud`: dense
+    /// de-duplication instead of hash sets, and updates in octree order.
+    pub fn integrate_frame(
+        &mut self,
+        hits: &[f32],
+        free_ends: &[f32],
+        origin: [f32; 3],
+        max_range: f64,
+        lazy_eval: bool,
+    ) -> Result<FrameStats> {
+        finite3("sensor origin", origin.map(f64::from))?;
+        Ok(self.pin().integrate_frame(hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval)?)
+    }
+
+    /// The node at `key` searched down to `depth` (0 = finest).
+    pub fn search_key(&self, key: Key, depth: u32) -> Result<NodeInfo> {
+        Ok(self.tree().search_key(key.x, key.y, key.z, depth)?)
+    }
+
+    /// The node containing a point; unknown (not `known`) outside the tree's range.
+    pub fn search(&self, p: [f64; 3]) -> Result<NodeInfo> {
+        Ok(self.tree().search_coord(p[0], p[1], p[2])?)
+    }
+
+    pub fn coord_to_key(&self, p: [f64; 3]) -> Result<Key> {
+        Ok(self.tree().coord_to_key_checked(p[0], p[1], p[2])?)
+    }
+
+    /// Centre of the voxel of `key`.
+    pub fn key_to_coord(&self, key: Key) -> [f64; 3] {
+        let (mut x, mut y, mut z) = (0.0, 0.0, 0.0);
+        self.tree().key_to_coord_xyz(key.x, key.y, key.z, &mut x, &mut y, &mut z);
+        [x, y, z]
+    }
+
+    /// OctoMap's `castRay`: `hit` only on an occupied voxel (end = its centre).
+    pub fn cast_ray(&self, origin: [f64; 3], dir: [f64; 3], ignore_unknown: bool, max_range: f64) -> Result<RayHit> {
+        Ok(self.tree().cast_ray_to(
+            origin[0],
+            origin[1],
+            origin[2],
+            dir[0],
+            dir[1],
+            dir[2],
+            ignore_unknown,
+            max_range,
+        )?)
+    }
+
+    /// OctoMap's `computeRayKeys`: the keys from `origin` to `end`, end voxel
+    /// excluded. False when either point is outside the tree's range.
+    pub fn compute_ray_keys(&self, origin: [f64; 3], end: [f64; 3], out: &mut Vec<Key>) -> Result<bool> {
+        finite3("ray origin", origin)?;
+        finite3("ray end", end)?;
+        Ok(self.tree().compute_ray_keys_into(origin[0], origin[1], origin[2], end[0], end[1], end[2], out))
+    }
+
+    /// Every leaf that `begin_leafs_bbx` yields for the box (coarse leaves may
+    /// straddle its edge: clip them by key and size).
+    pub fn leaves_in_box(&self, min: [f64; 3], max: [f64; 3], out: &mut Vec<Leaf>) -> Result<()> {
+        finite3("box min", min)?;
+        finite3("box max", max)?;
+        self.tree().leaves_in_bbx(min[0], min[1], min[2], max[0], max[1], max[2], out);
+        Ok(())
+    }
+
+    /// Bounding box for OctoMap's `useBBXLimit` (which drops points outside it).
+    pub fn set_bbx_limit(&mut self, limit: Option<([f64; 3], [f64; 3])>) -> Result<()> {
+        match limit {
+            Some((lo, hi)) => {
+                finite3("bbx min", lo)?;
+                finite3("bbx max", hi)?;
+                self.pin().set_bbx(lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+                self.pin().useBBXLimit(true);
+            }
+            None => self.pin().useBBXLimit(false),
+        }
+        Ok(())
+    }
+
+    pub fn bbx_limited(&self) -> bool {
+        self.tree().bbxSet()
+    }
+
+    /// Turns on OctoMap's change detection (new nodes and occupancy flips).
+    pub fn enable_change_detection(&mut self, enable: bool) {
+        self.pin().enableChangeDetection(enable);
+    }
+
+    pub fn change_detection_enabled(&self) -> bool {
+        self.tree().isChangeDetectionEnabled()
+    }
+
+    pub fn reset_change_detection(&mut self) {
+        self.pin().resetChangeDetection();
+    }
+
+    pub fn changed_keys(&self, out: &mut Vec<ChangedKey>) {
+        self.tree().changed_keys_into(out);
+    }
+
+    pub fn num_changes(&self) -> usize {
+        self.tree().numChangesDetected()
+    }
+
+    /// Recomputes inner nodes after lazy updates.
+    pub fn update_inner_occupancy(&mut self) {
+        self.pin().update_inner();
+    }
+
+    pub fn prune(&mut self) {
+        self.pin().prune();
+    }
+
+    /// Bytes as OctoMap reports them (about half the real heap).
+    pub fn memory_usage(&self) -> usize {
+        self.tree().memoryUsage()
+    }
+
+    pub fn num_nodes(&self) -> usize {
+        self.tree().size()
+    }
+
+    pub fn num_leaves(&self) -> usize {
+        self.tree().num_leaves()
+    }
+}
+
+impl std::fmt::Debug for OcTree {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OcTree")
+            .field("resolution", &self.resolution())
+            .field("nodes", &self.num_nodes())
+            .finish()
+    }
+}
+
+/// Log-odds of a probability.
+pub fn logodds(p: f64) -> f64 {
+    (p / (1.0 - p)).ln()
+}
+
+/// Probability of a log-odds value.
+pub fn probability(l: f64) -> f64 {
+    1.0 - 1.0 / (1.0 + l.exp())
+}
