@@ -24,7 +24,12 @@ fn time_ms(f: impl FnOnce() -> Result<()>) -> Result<f64> {
 /// Perception at one image size: the camera visits `frames` forward views
 /// around the default object, each frame integrated into one growing map (as
 /// in an episode). Keys get the given suffix.
-fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut BenchResults) -> Result<()> {
+fn perception_at(
+    camera: &CameraConfig,
+    frames: usize,
+    suffix: &str,
+    out: &mut BenchResults,
+) -> Result<()> {
     let object = objects::builtin("chair").expect("built-in object");
     let map_cfg = MapConfig::default();
     let views = view_space::generate(&ViewSpaceConfig::default());
@@ -37,7 +42,9 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
         // forward views, stepping round the circle
         let v = &views[(i * 5 * 3) % views.len() / 5 * 5];
         rig.place(&v.pose);
-        render.push(time_ms(|| rig.camera.render_into(&mut rig.scene, &mut img))?);
+        render.push(time_ms(|| {
+            rig.camera.render_into(&mut rig.scene, &mut img)
+        })?);
         convert.push(time_ms(|| {
             depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
             Ok(())
@@ -52,11 +59,31 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
     out.insert(format!("integrate{suffix}_ms"), median(&integrate));
     out.insert(format!("integrate{suffix}_voxels"), median(&voxels));
     if suffix.is_empty() {
+        // Episode-like: the camera moving along the view circle, 5 cm per
+        // frame (0.1 m/s at one frame per 0.5 s), on the map built above.
+        let mut moving = vec![];
+        let start = views[0].pose;
+        for i in 0..frames {
+            let a = 0.05 * i as f64 / 3.0;
+            let (s, c) = a.sin_cos();
+            let position = nalgebra::Point3::new(3.0 * c, 3.0 * s, start.position.z);
+            let rotation = crate::geometry::look_rotation(
+                &nalgebra::Vector3::new(-c, -s, 0.0),
+                &nalgebra::Vector3::z(),
+            );
+            rig.place(&crate::geometry::CameraPose { position, rotation });
+            rig.camera.render_into(&mut rig.scene, &mut img)?;
+            depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
+            moving.push(time_ms(|| map.integrate(&cloud).map(|_| ()))?);
+        }
+        out.insert("integrate_moving_ms".into(), median(&moving));
         let gt = GroundTruth::compute(&object, map_cfg.resolution_m, map_cfg.gt_z_min_m);
         let mut ent = vec![];
         let mut cov = vec![];
         for _ in 0..5 {
-            ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt).map(|_| ()))?);
+            ent.push(time_ms(|| {
+                metrics::compute(&map.tree, &map_cfg, &gt).map(|_| ())
+            })?);
             cov.push(time_ms(|| metrics::coverage(&map.tree, &gt).map(|_| ()))?);
         }
         out.insert("metrics_ms".into(), median(&ent));
@@ -70,7 +97,11 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
 pub fn perception(frames: usize) -> Result<BenchResults> {
     let mut out = BenchResults::new();
     perception_at(&CameraConfig::default(), frames, "", &mut out)?;
-    let big = CameraConfig { width: 640, height: 480, ..CameraConfig::default() };
+    let big = CameraConfig {
+        width: 640,
+        height: 480,
+        ..CameraConfig::default()
+    };
     perception_at(&big, frames.div_ceil(2), "_640", &mut out)?;
     Ok(out)
 }

@@ -11,7 +11,11 @@ use focusnbv::scan::{self, ScanOptions};
 use focusnbv::sim::objects;
 
 #[derive(Parser)]
-#[command(name = "focusnbv", version, about = "Reconstruction-aware whole-body control of mobile manipulators (MuJoCo + OctoMap)")]
+#[command(
+    name = "focusnbv",
+    version,
+    about = "Reconstruction-aware whole-body control of mobile manipulators (MuJoCo + OctoMap)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -74,17 +78,34 @@ enum BenchWhat {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Objects { what: ObjectsCommand::List } => {
+        Command::Objects {
+            what: ObjectsCommand::List,
+        } => {
             for name in objects::BUILTIN {
                 println!("{name}");
             }
         }
-        Command::Scan { object, views, resolution, mesh_size, width, height, out } => {
+        Command::Scan {
+            object,
+            views,
+            resolution,
+            mesh_size,
+            width,
+            height,
+            out,
+        } => {
             let opts = ScanOptions {
                 object,
                 views,
-                camera: CameraConfig { width, height, ..CameraConfig::default() },
-                map: MapConfig { resolution_m: resolution, ..MapConfig::default() },
+                camera: CameraConfig {
+                    width,
+                    height,
+                    ..CameraConfig::default()
+                },
+                map: MapConfig {
+                    resolution_m: resolution,
+                    ..MapConfig::default()
+                },
                 mesh_size_m: mesh_size,
                 ..ScanOptions::default()
             };
@@ -95,7 +116,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 );
             })?;
             println!("object            {}", report.object);
-            println!("views             {} of {}", report.steps.len(), report.views_total);
+            println!(
+                "views             {} of {}",
+                report.steps.len(),
+                report.views_total
+            );
             println!("coverage          {:.4}", report.coverage);
             println!("entropy (nats)    {:.1}", report.entropy);
             println!("known volume (m3) {:.3}", report.covered_volume_m3);
@@ -103,14 +128,23 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             println!("render (median)   {:.2} ms", report.render_ms_median);
             println!("integrate (med.)  {:.2} ms", report.integrate_ms_median);
             println!("wall              {:.1} s", report.wall_s);
-            println!("wrote {} and {}", out.join("map.bt").display(), out.join("scan.json").display());
+            println!(
+                "wrote {} and {}",
+                out.join("map.bt").display(),
+                out.join("scan.json").display()
+            );
         }
         Command::Bench { what, json, frames } => {
             let results = match what {
-                BenchWhat::Perception | BenchWhat::All => focusnbv::bench::perception(frames.max(1))?,
+                BenchWhat::Perception | BenchWhat::All => {
+                    focusnbv::bench::perception(frames.max(1))?
+                }
             };
             if json {
-                println!("{}", serde_json::to_string(&results).context("serialising results")?);
+                println!(
+                    "{}",
+                    serde_json::to_string(&results).context("serialising results")?
+                );
             } else {
                 for (k, v) in &results {
                     println!("{k:<24} {v:>10.3}");
@@ -127,7 +161,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            let input = e.downcast_ref::<focusnbv::Error>().is_some_and(|e| e.is_input());
+            let input = e
+                .downcast_ref::<focusnbv::Error>()
+                .is_some_and(|e| e.is_input());
             ExitCode::from(if input { 2 } else { 1 })
         }
     }

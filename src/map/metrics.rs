@@ -38,7 +38,9 @@ impl KeyBox {
     }
 
     pub fn cells(&self) -> u64 {
-        (0..3).map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64).product()
+        (0..3)
+            .map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64)
+            .product()
     }
 
     pub fn contains(&self, k: &Key) -> bool {
@@ -79,13 +81,17 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth) -> Result<Metri
     let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
     let (mut occupied, mut free, mut entropy_known) = (0u64, 0u64, 0.0f64);
     for leaf in &leaves {
-        let half = if leaf.depth >= octomap_sys::TREE_DEPTH { 0 } else { 1i64 << (octomap_sys::TREE_DEPTH - leaf.depth - 1) };
+        let half = if leaf.depth >= octomap_sys::TREE_DEPTH {
+            0
+        } else {
+            1i64 << (octomap_sys::TREE_DEPTH - leaf.depth - 1)
+        };
         let size = if half == 0 { 1 } else { 2 * half };
         let key = [leaf.key.x as i64, leaf.key.y as i64, leaf.key.z as i64];
         let mut n = 1u64;
-        for i in 0..3 {
-            let a = (key[i] - half).max(kb.min[i]);
-            let b = (key[i] - half + size - 1).min(kb.max[i]);
+        for (i, k) in key.iter().enumerate() {
+            let a = (k - half).max(kb.min[i]);
+            let b = (k - half + size - 1).min(kb.max[i]);
             n *= (b - a + 1).max(0) as u64;
         }
         if n == 0 {
@@ -127,4 +133,3 @@ pub fn coverage(tree: &OcTree, gt: &GroundTruth) -> Result<f64> {
     }
     Ok(hit as f64 / gt.len() as f64)
 }
-

@@ -36,6 +36,9 @@ pub struct Map {
     pub tree: OcTree,
     pub cfg: MapConfig,
     pub max_range_m: f64,
+    /// Integrate with OctoMap's `discretize` (one ray per end voxel): set for
+    /// images above `MapConfig::discretize_above_pixels`.
+    pub discretize: bool,
 }
 
 impl Map {
@@ -43,13 +46,26 @@ impl Map {
         cfg.validate()?;
         let mut tree = OcTree::new(cfg.resolution_m)?;
         tree.set_sensor_model(&cfg.sensor_model())?;
-        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m })
+        let discretize = camera.width as u64 * camera.height as u64 > cfg.discretize_above_pixels;
+        Ok(Self {
+            tree,
+            cfg: *cfg,
+            max_range_m: camera.max_range_m,
+            discretize,
+        })
     }
 
     /// Integrates one frame: returns are occupied endpoints with free space up
     /// to them; floor returns and no-returns only clear space (to max range).
     pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
-        Ok(self.tree.integrate_frame(&cloud.hits, &cloud.free_ends, cloud.origin, self.max_range_m, false)?)
+        Ok(self.tree.integrate_frame(
+            &cloud.hits,
+            &cloud.free_ends,
+            cloud.origin,
+            self.max_range_m,
+            false,
+            self.discretize,
+        )?)
     }
 
     pub fn resolution(&self) -> f64 {

@@ -35,8 +35,16 @@ impl RobotKind {
 /// A static obstacle (a box or a vertical cylinder standing on the floor).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Obstacle {
-    Box { center: [f64; 3], half: [f64; 3], yaw_rad: f64 },
-    Cylinder { center_xy: [f64; 2], radius: f64, height: f64 },
+    Box {
+        center: [f64; 3],
+        half: [f64; 3],
+        yaw_rad: f64,
+    },
+    Cylinder {
+        center_xy: [f64; 2],
+        radius: f64,
+        height: f64,
+    },
 }
 
 /// What goes into a scene.
@@ -67,10 +75,15 @@ fn robot_fragment(path: &Path) -> Result<String> {
         .find("<mujoco")
         .and_then(|i| text[i..].find('>').map(|j| i + j + 1))
         .ok_or_else(|| Error::input_file(path, "no <mujoco> element"))?;
-    let end = text.rfind("</mujoco>").ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
+    let end = text
+        .rfind("</mujoco>")
+        .ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
     let mut body = text[start..end].to_string();
     while let Some(i) = body.find("<compiler") {
-        let j = body[i..].find("/>").map(|j| i + j + 2).ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
+        let j = body[i..]
+            .find("/>")
+            .map(|j| i + j + 2)
+            .ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
         body.replace_range(i..j, "");
     }
     Ok(body)
@@ -86,7 +99,10 @@ fn set_camera_fovy(xml: &str, vfov_deg: f64) -> String {
         let tag = &rest[i..end];
         let tag = match tag.find("fovy=\"") {
             Some(a) => {
-                let b = tag[a + 6..].find('"').map(|b| a + 6 + b + 1).unwrap_or(tag.len());
+                let b = tag[a + 6..]
+                    .find('"')
+                    .map(|b| a + 6 + b + 1)
+                    .unwrap_or(tag.len());
                 format!("{}fovy=\"{vfov_deg}\"{}", &tag[..a], &tag[b..])
             }
             None => format!("{tag} fovy=\"{vfov_deg}\""),
@@ -133,7 +149,10 @@ fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
 pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     spec.camera.validate()?;
     let robot = match spec.robot {
-        Some(r) => set_camera_fovy(&robot_fragment(&models_dir().join(r.model_file()))?, spec.camera.vfov_deg),
+        Some(r) => set_camera_fovy(
+            &robot_fragment(&models_dir().join(r.model_file()))?,
+            spec.camera.vfov_deg,
+        ),
         None => String::new(),
     };
     let (w, h) = (spec.camera.width.max(640), spec.camera.height.max(480));
@@ -184,7 +203,8 @@ pub struct Scene {
 impl Scene {
     pub fn build(spec: &SceneSpec) -> Result<Self> {
         let xml = scene_xml(spec)?;
-        let model = MjModel::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
+        let model = MjModel::from_xml_string(&xml)
+            .map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
         let model = Rc::new(model);
         let mut data = MjData::new(model.clone());
         data.forward();

@@ -26,7 +26,7 @@ class Tree : public octomap::OcTree {
   // The same updates as insertPointCloud() (one per distinct key, occupied
   // wins), plus rays that only clear space; faster dedup and cache-friendly order.
   FrameStats integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends,
-                             float ox, float oy, float oz, double max_range, bool lazy_eval);
+                             float ox, float oy, float oz, double max_range, bool lazy_eval, bool discretize);
 
   NodeInfo search_key(uint16_t x, uint16_t y, uint16_t z, uint32_t depth) const;
   NodeInfo search_coord(double x, double y, double z) const;
@@ -45,8 +45,18 @@ class Tree : public octomap::OcTree {
   std::size_t num_leaves() const;
 
  private:
+  struct Update {
+    octomap::OcTreeKey key;
+    float log_odds;
+  };
+  void apply_updates(bool lazy_eval);
+  bool update_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const Update *b,
+                      const Update *e, bool lazy_eval);
+
   mutable octomap::KeyRay keyray_;  // 100k keys: allocate once, reuse
-  std::vector<uint64_t> free_bits_, occ_bits_;
+  std::vector<uint64_t> free_bits_, occ_bits_, hit_end_bits_, free_end_bits_;
+  std::vector<uint32_t> block_order_;
+  std::vector<Update> updates_;
 };
 
 std::unique_ptr<Tree> new_tree(double resolution);

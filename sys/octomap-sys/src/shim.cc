@@ -1,6 +1,9 @@
 #include "octomap-sys/include/shim.h"
 #include "octomap-sys/src/lib.rs.h"
 
+#include <algorithm>
+#include <chrono>
+#include <limits>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -58,33 +61,123 @@ const MortonTables &morton_tables() {
   return t;
 }
 
-// Dense bit grid over the keys that one frame can touch: the cube of half-width
-// max_range around the sensor, stored as 16^3 blocks, Morton order inside a block.
+// Dense bit grid over the keys that one frame touches (the key box of the
+// sensor origin and all ray ends), stored as 16^3 blocks with Morton order
+// inside a block. The box corner is aligned to 16 so blocks are octree nodes.
 struct FrameGrid {
   int32_t k0[3];
-  uint32_t nb;  // blocks per axis
+  uint32_t nb[3];  // blocks per axis
   const MortonTables &t = morton_tables();
 
-  size_t words() const { return size_t(nb) * nb * nb * 4096 / 64; }
+  void fit(const int32_t lo[3], const int32_t hi[3]) {
+    for (int i = 0; i < 3; ++i) {
+      k0[i] = lo[i] & ~15;
+      nb[i] = uint32_t((hi[i] - k0[i]) >> 4) + 1;
+    }
+  }
+
+  size_t blocks() const { return size_t(nb[0]) * nb[1] * nb[2]; }
+  size_t words() const { return blocks() * 4096 / 64; }
+
+  // Raster block indices sorted by the Morton code of their absolute block
+  // coordinates: iterating blocks in this order and bits in local Morton
+  // order visits keys in octree depth-first order.
+  void block_order(std::vector<uint32_t> &order) const {
+    std::vector<std::pair<uint64_t, uint32_t>> m;
+    m.reserve(blocks());
+    for (uint32_t bz = 0; bz < nb[2]; ++bz)
+      for (uint32_t by = 0; by < nb[1]; ++by)
+        for (uint32_t bx = 0; bx < nb[0]; ++bx) {
+          uint32_t ax = uint32_t(k0[0] / 16) + bx, ay = uint32_t(k0[1] / 16) + by, az = uint32_t(k0[2] / 16) + bz;
+          uint64_t code = 0;
+          for (int b = 0; b < 12; ++b)
+            code |= uint64_t((ax >> b) & 1u) << (3 * b) | uint64_t((ay >> b) & 1u) << (3 * b + 1) |
+                    uint64_t((az >> b) & 1u) << (3 * b + 2);
+          m.emplace_back(code, (bz * nb[1] + by) * nb[0] + bx);
+        }
+    std::sort(m.begin(), m.end());
+    order.clear();
+    for (auto &e : m) order.push_back(e.second);
+  }
 
   // Bit index of a key, or SIZE_MAX when outside the grid.
   inline size_t index(const octomap::OcTreeKey &k) const {
-    int32_t dx = int32_t(k[0]) - k0[0], dy = int32_t(k[1]) - k0[1], dz = int32_t(k[2]) - k0[2];
-    int32_t n = int32_t(nb * 16);
-    if (dx < 0 || dy < 0 || dz < 0 || dx >= n || dy >= n || dz >= n) return SIZE_MAX;
-    size_t block = (size_t(dz >> 4) * nb + size_t(dy >> 4)) * nb + size_t(dx >> 4);
+    uint32_t dx = uint32_t(int32_t(k[0]) - k0[0]), dy = uint32_t(int32_t(k[1]) - k0[1]),
+             dz = uint32_t(int32_t(k[2]) - k0[2]);
+    if ((dx >> 4) >= nb[0] || (dy >> 4) >= nb[1] || (dz >> 4) >= nb[2]) return SIZE_MAX;
+    size_t block = (size_t(dz >> 4) * nb[1] + size_t(dy >> 4)) * nb[0] + size_t(dx >> 4);
     return block * 4096 + t.fwd[dx & 15][dy & 15][dz & 15];
   }
 
-  inline octomap::OcTreeKey key(size_t idx) const {
-    size_t block = idx >> 12;
-    uint32_t m = uint32_t(idx & 4095);
-    uint32_t bx = uint32_t(block % nb), by = uint32_t((block / nb) % nb), bz = uint32_t(block / (size_t(nb) * nb));
-    return octomap::OcTreeKey(uint16_t(k0[0] + int32_t(bx * 16 + t.inv[m][0])),
-                              uint16_t(k0[1] + int32_t(by * 16 + t.inv[m][1])),
-                              uint16_t(k0[2] + int32_t(bz * 16 + t.inv[m][2])));
+  // Key of the first cell of a block.
+  inline void block_base(uint32_t block, int32_t base[3]) const {
+    base[0] = k0[0] + int32_t(block % nb[0]) * 16;
+    base[1] = k0[1] + int32_t((block / nb[0]) % nb[1]) * 16;
+    base[2] = k0[2] + int32_t(block / (nb[0] * nb[1])) * 16;
   }
 };
+
+// OctoMap's computeRayKeys (OcTreeBaseImpl.hxx, Amanatides & Woo DDA) with the
+// same arithmetic, calling `visit` for each key instead of filling a KeyRay:
+// exactly the keys computeRayKeys returns, in the same order.
+template <class Visit>
+bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
+                    Visit &&visit) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+  octomap::point3d direction = (end - origin);
+  float length = (float)direction.norm();
+  direction /= length;
+  const double resolution = t.getResolution();
+  int step[3];
+  double tMax[3];
+  double tDelta[3];
+  octomap::OcTreeKey current_key = key_origin;
+  for (unsigned int i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0)
+      step[i] = 1;
+    else if (direction(i) < 0.0)
+      step[i] = -1;
+    else
+      step[i] = 0;
+    if (step[i] != 0) {
+      double voxelBorder = t.keyToCoord(current_key[i]);
+      voxelBorder += (float)(step[i] * resolution * 0.5);
+      tMax[i] = (voxelBorder - origin(i)) / direction(i);
+      tDelta[i] = resolution / fabs(direction(i));
+    } else {
+      tMax[i] = std::numeric_limits<double>::max();
+      tDelta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  // Branch-free choice of the axis, with the same outcome as OctoMap's nested
+  // ifs, and the state in registers: the axis is data dependent (a branch on it
+  // mispredicts half the time) and indexed stack arrays serialise the loop.
+  double tx = tMax[0], ty = tMax[1], tz = tMax[2];
+  const double dx = tDelta[0], dy = tDelta[1], dz = tDelta[2];
+  int32_t kx = current_key[0], ky = current_key[1], kz = current_key[2];
+  const int32_t sx = step[0], sy = step[1], sz = step[2];
+  const int32_t ex = key_end[0], ey = key_end[1], ez = key_end[2];
+  const double len = length;
+  while (true) {
+    const bool c01 = tx < ty, c02 = tx < tz, c12 = ty < tz;
+    const bool mx = c01 && c02;   // nested ifs: axis 0
+    const bool my = !c01 && c12;  // axis 1
+    const bool mz = !(mx || my);  // axis 2
+    kx += mx ? sx : 0;
+    ky += my ? sy : 0;
+    kz += mz ? sz : 0;
+    tx += mx ? dx : 0.0;
+    ty += my ? dy : 0.0;
+    tz += mz ? dz : 0.0;
+    if (kx == ex && ky == ey && kz == ez) break;
+    if (std::min(std::min(tx, ty), tz) > len) break;
+    visit(octomap::OcTreeKey{uint16_t(kx), uint16_t(ky), uint16_t(kz)});
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -138,7 +231,7 @@ void Tree::insert_point_cloud(rust::Slice<const float> xyz, float ox, float oy, 
 }
 
 FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends,
-                                 float ox, float oy, float oz, double max_range, bool lazy_eval) {
+                                 float ox, float oy, float oz, double max_range, bool lazy_eval, bool discretize) {
   if (hits.size() % 3 != 0 || free_ends.size() % 3 != 0)
     throw std::invalid_argument("point buffer length is not a multiple of 3");
   if (!(max_range > 0.0) || !std::isfinite(max_range))
@@ -149,77 +242,248 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
   const octomap::point3d origin(ox, oy, oz);
   const octomap::OcTreeKey ko = checked_key(*this, origin);
 
-  const int32_t half = int32_t(std::ceil(max_range / resolution)) + 2;
-  FrameGrid grid;
-  grid.k0[0] = int32_t(ko[0]) - half;
-  grid.k0[1] = int32_t(ko[1]) - half;
-  grid.k0[2] = int32_t(ko[2]) - half;
-  grid.nb = (uint32_t(2 * half + 1) + 15) / 16;
-
-  const size_t nwords = grid.words();
-  if (free_bits_.size() != nwords) {
-    free_bits_.assign(nwords, 0);
-    occ_bits_.assign(nwords, 0);
-  }
-
-  FrameStats st{};
-  auto mark_ray = [&](const octomap::point3d &end) {
-    if (!computeRayKeys(origin, end, keyray_)) return;
-    for (auto it = keyray_.begin(); it != keyray_.end(); ++it) {
-      size_t idx = grid.index(*it);
-      if (idx == SIZE_MAX) continue;  // cannot happen within max range; be safe
-      free_bits_[idx >> 6] |= uint64_t(1) << (idx & 63);
-    }
-    st.ray_voxels += keyray_.size();
+  // Ray ends as computeUpdate makes them: beyond max range, clipped to it.
+  auto ray_end = [&](const octomap::point3d &p, bool &in_range) {
+    in_range = (p - origin).norm() <= max_range;
+    return in_range ? p : origin + (p - origin).normalized() * max_range;
   };
-  auto process = [&](rust::Slice<const float> pts, bool occupied_end) {
+  auto check_points = [](rust::Slice<const float> pts) {
     for (size_t i = 0; i < pts.size(); i += 3) {
       if (!std::isfinite(pts[i]) || !std::isfinite(pts[i + 1]) || !std::isfinite(pts[i + 2])) {
         std::ostringstream msg;
         msg << "point " << i / 3 << " is not finite";
         throw std::invalid_argument(msg.str());
       }
-      const octomap::point3d p(pts[i], pts[i + 1], pts[i + 2]);
-      // Same test and clipping as OccupancyOcTreeBase::computeUpdate.
-      if ((p - origin).norm() <= max_range) {
-        mark_ray(p);
-        if (occupied_end) {
-          octomap::OcTreeKey k;
-          if (coordToKeyChecked(p, k)) {
-            size_t idx = grid.index(k);
-            if (idx != SIZE_MAX) occ_bits_[idx >> 6] |= uint64_t(1) << (idx & 63);
-          }
-        }
-      } else {
-        mark_ray(origin + (p - origin).normalized() * max_range);
-      }
     }
   };
-  process(hits, true);
-  process(free_ends, false);
+  check_points(hits);
+  check_points(free_ends);
+  int32_t lo[3] = {ko[0], ko[1], ko[2]}, hi[3] = {ko[0], ko[1], ko[2]};
+  for (auto pts : {hits, free_ends}) {
+    for (size_t i = 0; i < pts.size(); i += 3) {
+      bool in_range;
+      octomap::OcTreeKey k;
+      if (!coordToKeyChecked(ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), k)) continue;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], int32_t(k[a]));
+        hi[a] = std::max(hi[a], int32_t(k[a]));
+      }
+    }
+  }
+  for (int a = 0; a < 3; ++a) {  // voxel centres of clipped ends may step one key out
+    lo[a] = std::max(0, lo[a] - 1);
+    hi[a] = std::min(65535, hi[a] + 1);
+  }
+  FrameGrid grid;
+  grid.fit(lo, hi);
 
-  // Free updates first, then occupied ones, as insertPointCloud does; occupied wins.
-  for (size_t w = 0; w < nwords; ++w) {
-    uint64_t f = free_bits_[w] & ~occ_bits_[w];
-    free_bits_[w] = 0;
-    while (f) {
-      int b = __builtin_ctzll(f);
-      f &= f - 1;
-      updateNode(grid.key((w << 6) | size_t(b)), false, lazy_eval);
-      st.free_updates++;
+  const size_t nwords = grid.words();
+  // cleared as they are read below, so only grown here
+  if (free_bits_.size() < nwords) {
+    free_bits_.assign(nwords, 0);
+    occ_bits_.assign(nwords, 0);
+  }
+
+  FrameStats st{};
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  // Free space. (Tracing on two threads was measured slower here: the work is
+  // bound by memory and branches, not arithmetic.)
+  // Consecutive voxels of a ray mostly share a 64-bit word (a 4^3 Morton
+  // cube): collect its bits in a register and write the word once.
+  uint64_t *bits = free_bits_.data();
+  size_t cur_word = SIZE_MAX, ray_voxels = 0;
+  uint64_t pending = 0;
+  auto visit = [&](const octomap::OcTreeKey &k) {
+    const size_t idx = grid.index(k);  // always inside: the grid holds all ray ends
+    ++ray_voxels;
+    if (idx == SIZE_MAX) return;
+    const size_t w = idx >> 6;
+    if (w != cur_word) {
+      if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
+      cur_word = w;
+      pending = 0;
+    }
+    pending |= uint64_t(1) << (idx & 63);
+  };
+  auto set_bit = [&](std::vector<uint64_t> &v, const octomap::OcTreeKey &k) {
+    const size_t idx = grid.index(k);
+    if (idx != SIZE_MAX) v[idx >> 6] |= uint64_t(1) << (idx & 63);
+  };
+  if (!discretize) {
+    for (auto pts : {hits, free_ends}) {
+      for (size_t i = 0; i < pts.size(); i += 3) {
+        bool in_range;
+        trace_ray_keys(*this, origin, ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), visit);
+      }
+    }
+    if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
+    // Occupied endpoints: returns within max range (computeUpdate's test).
+    for (size_t i = 0; i < hits.size(); i += 3) {
+      const octomap::point3d p(hits[i], hits[i + 1], hits[i + 2]);
+      octomap::OcTreeKey k;
+      if ((p - origin).norm() <= max_range && coordToKeyChecked(p, k)) set_bit(occ_bits_, k);
+    }
+  } else {
+    // computeDiscreteUpdate: one ray per distinct end voxel, to its centre.
+    // Returns beyond range and free-only ends are clipped first, then
+    // discretized (their rays stop at max range).
+    if (hit_end_bits_.size() < nwords) {
+      hit_end_bits_.assign(nwords, 0);
+      free_end_bits_.assign(nwords, 0);
+    }
+    for (auto pts : {hits, free_ends}) {
+      const bool are_hits = pts.data() == hits.data() && pts.size() == hits.size();
+      for (size_t i = 0; i < pts.size(); i += 3) {
+        bool in_range;
+        const octomap::point3d e = ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range);
+        octomap::OcTreeKey k;
+        if (!coordToKeyChecked(e, k)) continue;
+        set_bit(are_hits && in_range ? hit_end_bits_ : free_end_bits_, k);
+      }
+    }
+    auto each_key = [&](std::vector<uint64_t> &v, auto &&f) {
+      for (uint32_t blk = 0; blk < grid.blocks(); ++blk) {
+        int32_t base[3];
+        grid.block_base(blk, base);
+        for (size_t w = size_t(blk) * 64; w < size_t(blk) * 64 + 64; ++w) {
+          uint64_t word = v[w];
+          v[w] = 0;
+          while (word) {
+            const int b = __builtin_ctzll(word);
+            word &= word - 1;
+            const uint16_t *c = morton_tables().inv[((w & 63) << 6) | uint32_t(b)];
+            f(octomap::OcTreeKey(uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2])));
+          }
+        }
+      }
+    };
+    each_key(hit_end_bits_, [&](const octomap::OcTreeKey &k) {
+      bool in_range;
+      const octomap::point3d c = keyToCoord(k);
+      trace_ray_keys(*this, origin, ray_end(c, in_range), visit);
+      octomap::OcTreeKey kc;
+      if (in_range && coordToKeyChecked(c, kc)) set_bit(occ_bits_, kc);
+    });
+    each_key(free_end_bits_, [&](const octomap::OcTreeKey &k) {
+      bool in_range;
+      trace_ray_keys(*this, origin, ray_end(keyToCoord(k), in_range), visit);
+    });
+    if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
+  }
+  st.ray_voxels = ray_voxels;
+
+  // One update per distinct key, occupied wins over free (as insertPointCloud),
+  // gathered in octree depth-first order and applied in one tree walk.
+  const auto t1 = clock::now();
+  grid.block_order(block_order_);
+  updates_.clear();
+  const float hit = prob_hit_log, miss = prob_miss_log;
+  const MortonTables &mt = morton_tables();
+  for (uint32_t blk : block_order_) {
+    const size_t w0 = size_t(blk) * 64;
+    int32_t base[3];
+    grid.block_base(blk, base);
+    for (size_t w = w0; w < w0 + 64; ++w) {
+      uint64_t any = free_bits_[w] | occ_bits_[w];
+      if (!any) continue;
+      const uint64_t occ = occ_bits_[w];
+      free_bits_[w] = 0;
+      occ_bits_[w] = 0;
+      const uint32_t m0 = uint32_t(w - w0) << 6;
+      while (any) {
+        int b = __builtin_ctzll(any);
+        any &= any - 1;
+        const uint16_t *c = mt.inv[m0 | uint32_t(b)];
+        const octomap::OcTreeKey key(uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2]));
+        const bool o = (occ >> b) & 1u;
+        updates_.push_back(Update{key, o ? hit : miss});
+        if (o)
+          st.occupied_updates++;
+        else
+          st.free_updates++;
+      }
     }
   }
-  for (size_t w = 0; w < nwords; ++w) {
-    uint64_t o = occ_bits_[w];
-    occ_bits_[w] = 0;
-    while (o) {
-      int b = __builtin_ctzll(o);
-      o &= o - 1;
-      updateNode(grid.key((w << 6) | size_t(b)), true, lazy_eval);
-      st.occupied_updates++;
-    }
-  }
+  const auto t2 = clock::now();
+  apply_updates(lazy_eval);
+  const auto t3 = clock::now();
+  st.trace_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  st.update_us = std::chrono::duration<double, std::micro>(t3 - t1).count();
+  (void)t2;
   return st;
+}
+
+void Tree::apply_updates(bool lazy_eval) {
+  if (updates_.empty()) return;
+  bool created_root = false;
+  if (root == NULL) {
+    root = new octomap::OcTreeNode();
+    tree_size++;
+    created_root = true;
+  }
+  update_subtree(root, created_root, 0, updates_.data(), updates_.data() + updates_.size(), lazy_eval);
+}
+
+// The updates of updateNode(key, log_odds, lazy_eval) for every key of a
+// sorted range below `node`, in one descent: the same early abort on clamped
+// leaves, the same expansion of pruned leaves, child creation, change
+// detection, and (lazy_eval false) pruning / inner occupancy of every touched
+// node once its children are done. Returns true when anything changed.
+bool Tree::update_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const Update *b,
+                          const Update *e, bool lazy_eval) {
+  auto clamped = [this](const octomap::OcTreeNode *n, float lo) {
+    return (lo >= 0 && n->getLogOdds() >= clamping_thres_max) || (lo <= 0 && n->getLogOdds() <= clamping_thres_min);
+  };
+  if (depth == tree_depth) {
+    // keys are distinct: exactly one update reaches a leaf
+    const Update &u = *b;
+    if (!just_created && clamped(node, u.log_odds)) return false;
+    if (use_change_detection) {
+      bool occ_before = isNodeOccupied(node);
+      updateNodeLogOdds(node, u.log_odds);
+      if (just_created) {
+        changed_keys.insert(std::pair<octomap::OcTreeKey, bool>(u.key, true));
+      } else if (occ_before != isNodeOccupied(node)) {
+        auto it = changed_keys.find(u.key);
+        if (it == changed_keys.end())
+          changed_keys.insert(std::pair<octomap::OcTreeKey, bool>(u.key, false));
+        else if (it->second == false)
+          changed_keys.erase(it);
+      }
+    } else {
+      updateNodeLogOdds(node, u.log_odds);
+    }
+    return true;
+  }
+  if (!just_created && !nodeHasChildren(node)) {
+    // an existing coarse leaf: updateNode's search() stops here
+    bool any = false;
+    for (const Update *p = b; p < e && !any; ++p) any = !clamped(node, p->log_odds);
+    if (!any) return false;
+  }
+  const unsigned level = tree_depth - 1 - depth;
+  bool touched = false;
+  for (const Update *p = b; p < e;) {
+    const unsigned pos = octomap::computeChildIdx(p->key, level);
+    const Update *q = p + 1;
+    while (q < e && octomap::computeChildIdx(q->key, level) == pos) ++q;
+    bool created = false;
+    if (!nodeChildExists(node, pos)) {
+      if (!nodeHasChildren(node) && !just_created) {
+        expandNode(node);
+      } else {
+        createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    touched |= update_subtree(getNodeChild(node, pos), created, depth + 1, p, q, lazy_eval);
+    p = q;
+  }
+  if (touched && !lazy_eval) {
+    if (!pruneNode(node)) node->updateOccupancyChildren();
+  }
+  return touched;
 }
 
 NodeInfo Tree::search_key(uint16_t x, uint16_t y, uint16_t z, uint32_t depth) const {

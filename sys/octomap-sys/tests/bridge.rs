@@ -1,0 +1,316 @@
+//! The bridge against real OctoMap.
+
+use octomap_sys::{Key, Leaf, OcTree, SensorModel};
+
+/// Small deterministic generator (no dependency needed for test data).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+fn all_leaves(t: &OcTree) -> Vec<(Key, u32, f32)> {
+    let mut v: Vec<Leaf> = Vec::new();
+    t.leaves_in_box([-50.0; 3], [50.0; 3], &mut v).unwrap();
+    let mut out: Vec<(Key, u32, f32)> = v.iter().map(|l| (l.key, l.depth, l.log_odds)).collect();
+    out.sort_by_key(|a| (a.0, a.1));
+    out
+}
+
+#[test]
+fn a_known_cloud_gives_hit_free_and_unknown_voxels() {
+    let mut t = OcTree::new(0.1).unwrap();
+    // one point 1 m in front of the sensor along +x
+    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
+        .unwrap();
+    let hit = t.search([1.05, 0.05, 0.05]).unwrap();
+    assert!(
+        hit.known && hit.log_odds > 0.0,
+        "hit voxel occupied: {hit:?}"
+    );
+    for x in [0.15, 0.45, 0.85, 0.95] {
+        let n = t.search([x, 0.05, 0.05]).unwrap();
+        assert!(n.known && n.log_odds < 0.0, "voxel at x={x} free: {n:?}");
+    }
+    for p in [[1.25, 0.05, 0.05], [0.45, 0.35, 0.05], [-0.35, 0.05, 0.05]] {
+        assert!(!t.search(p).unwrap().known, "{p:?} unknown");
+    }
+    let sm = SensorModel::default();
+    let hit = t.search([1.05, 0.05, 0.05]).unwrap();
+    assert!((hit.log_odds as f64 - octomap_sys::logodds(sm.prob_hit)).abs() < 1e-5);
+}
+
+#[test]
+fn binary_files_round_trip() {
+    let mut t = OcTree::new(0.05).unwrap();
+    let mut rng = Lcg(7);
+    let pts: Vec<f32> = (0..300).map(|_| rng.range(-1.0, 1.0) as f32).collect();
+    t.insert_point_cloud(&pts, [0.0, 0.0, 2.0], 5.0, false, false)
+        .unwrap();
+    let dir = std::env::temp_dir().join(format!("octomap-sys-rt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("t.bt");
+    t.write_binary(&path).unwrap();
+    let r = OcTree::read_binary(&path).unwrap();
+    assert_eq!(r.resolution(), 0.05);
+    assert_eq!(r.num_nodes(), t.num_nodes());
+    // .bt stores maximum-likelihood values (clamped to the thresholds): compare occupancy.
+    let a: Vec<_> = all_leaves(&t)
+        .iter()
+        .map(|l| (l.0, l.1, l.2 >= 0.0))
+        .collect();
+    let b: Vec<_> = all_leaves(&r)
+        .iter()
+        .map(|l| (l.0, l.1, l.2 >= 0.0))
+        .collect();
+    assert_eq!(a, b);
+    assert!(OcTree::read_binary(&dir.join("missing.bt")).is_err());
+    std::fs::write(dir.join("junk.bt"), b"not an octree").unwrap();
+    assert!(OcTree::read_binary(&dir.join("junk.bt")).is_err());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    assert!(OcTree::new(0.0).is_err());
+    assert!(OcTree::new(-0.1).is_err());
+    assert!(OcTree::new(f64::NAN).is_err());
+    let mut t = OcTree::new(0.1).unwrap();
+    assert!(t
+        .insert_point_cloud(&[1.0, f32::NAN, 0.0], [0.0; 3], 5.0, false, false)
+        .is_err());
+    assert!(t
+        .insert_point_cloud(&[1.0, 0.0], [0.0; 3], 5.0, false, false)
+        .is_err());
+    assert!(t
+        .integrate_frame(&[1.0, f32::INFINITY, 0.0], &[], [0.0; 3], 5.0, false, false)
+        .is_err());
+    assert!(t
+        .insert_point_cloud(&[1.0, 0.0, 0.0], [f32::NAN, 0.0, 0.0], 5.0, false, false)
+        .is_err());
+    assert!(t.cast_ray([0.0; 3], [0.0; 3], false, 1.0).is_err());
+    assert!(t.search([f64::NAN, 0.0, 0.0]).is_err());
+    assert!(t
+        .set_sensor_model(&SensorModel {
+            prob_hit: 0.3,
+            ..SensorModel::default()
+        })
+        .is_err());
+}
+
+#[test]
+fn keys_rays_and_cast_ray() {
+    let mut t = OcTree::new(0.1).unwrap();
+    let k = t.coord_to_key([0.05, -0.05, 0.25]).unwrap();
+    assert_eq!(
+        k,
+        Key {
+            x: 32768,
+            y: 32767,
+            z: 32770
+        }
+    );
+    let c = t.key_to_coord(k);
+    assert!((c[0] - 0.05).abs() < 1e-9 && (c[1] + 0.05).abs() < 1e-9 && (c[2] - 0.25).abs() < 1e-9);
+    let mut keys = Vec::new();
+    assert!(t
+        .compute_ray_keys([0.05, 0.05, 0.05], [0.95, 0.05, 0.05], &mut keys)
+        .unwrap());
+    // end voxel excluded
+    assert_eq!(keys.len(), 9);
+    assert_eq!(keys[0], t.coord_to_key([0.05, 0.05, 0.05]).unwrap());
+    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
+        .unwrap();
+    let hit = t
+        .cast_ray([0.05, 0.05, 0.05], [1.0, 0.0, 0.0], false, 3.0)
+        .unwrap();
+    assert!(hit.hit);
+    assert!((hit.x - 1.05).abs() < 1e-5);
+    let miss = t
+        .cast_ray([0.05, 0.05, 0.05], [-1.0, 0.0, 0.0], true, 1.0)
+        .unwrap();
+    assert!(!miss.hit);
+}
+
+#[test]
+fn change_detection_reports_new_and_flipped_keys() {
+    let mut t = OcTree::new(0.1).unwrap();
+    t.enable_change_detection(true);
+    assert!(t.change_detection_enabled());
+    t.insert_point_cloud(&[0.55, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
+        .unwrap();
+    let mut ch = Vec::new();
+    t.changed_keys(&mut ch);
+    assert_eq!(ch.len(), 6, "5 free + 1 occupied new keys: {ch:?}");
+    assert!(ch.iter().all(|c| c.created));
+    t.reset_change_detection();
+    assert_eq!(t.num_changes(), 0);
+}
+
+#[test]
+fn leaves_in_a_box_and_counts() {
+    let mut t = OcTree::new(0.1).unwrap();
+    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
+        .unwrap();
+    let mut v = Vec::new();
+    t.leaves_in_box([0.0, 0.0, 0.0], [0.49, 0.09, 0.09], &mut v)
+        .unwrap();
+    assert_eq!(v.len(), 5);
+    assert!(v.iter().all(|l| l.depth == 16 && l.log_odds < 0.0));
+    assert_eq!(t.num_leaves(), 11);
+    assert!(t.memory_usage() > 0);
+}
+
+/// Random frames into two trees: `integrate_frame` must leave exactly the tree
+/// (structure, values, change set) that OctoMap's `insertPointCloud` leaves.
+#[test]
+fn integrate_frame_equals_insert_point_cloud() {
+    for (seed, lazy) in [(1u64, false), (2, false), (3, true)] {
+        let mut rng = Lcg(seed);
+        let mut a = OcTree::new(0.05).unwrap();
+        let mut b = OcTree::new(0.05).unwrap();
+        a.enable_change_detection(true);
+        b.enable_change_detection(true);
+        for frame in 0..12 {
+            let origin = [
+                rng.range(-0.3, 0.3) as f32,
+                rng.range(-0.3, 0.3) as f32,
+                rng.range(0.2, 0.6) as f32,
+            ];
+            let mut hits = Vec::new();
+            for _ in 0..1500 {
+                // a lumpy "object" near the origin plus some far returns (beyond range)
+                let far = rng.next() < 0.15;
+                let r = if far {
+                    rng.range(2.1, 3.0)
+                } else {
+                    rng.range(0.4, 1.4)
+                };
+                let th = rng.range(0.0, std::f64::consts::TAU);
+                let z = rng.range(-0.8, 0.8);
+                let s = (1.0 - z * z).sqrt();
+                // quantised directions: many rays share voxels, like a depth image
+                let q = |v: f64| (v * 40.0).round() / 40.0;
+                hits.extend_from_slice(&[
+                    origin[0] + (r * s * th.cos()) as f32,
+                    origin[1] + (r * s * th.sin()) as f32,
+                    origin[2] + q(r * z) as f32,
+                ]);
+            }
+            let max_range = 2.0;
+            a.insert_point_cloud(&hits, origin, max_range, lazy, false)
+                .unwrap();
+            let st = b
+                .integrate_frame(&hits, &[], origin, max_range, lazy, false)
+                .unwrap();
+            assert!(st.free_updates > 0 && st.occupied_updates > 0);
+            if lazy && frame % 4 == 3 {
+                a.update_inner_occupancy();
+                b.update_inner_occupancy();
+            }
+            assert_eq!(
+                a.num_nodes(),
+                b.num_nodes(),
+                "seed {seed} frame {frame}: node count"
+            );
+            assert_eq!(
+                all_leaves(&a),
+                all_leaves(&b),
+                "seed {seed} frame {frame}: leaves"
+            );
+            let (mut ca, mut cb) = (Vec::new(), Vec::new());
+            a.changed_keys(&mut ca);
+            b.changed_keys(&mut cb);
+            ca.sort_by_key(|c| (c.key, c.created));
+            cb.sort_by_key(|c| (c.key, c.created));
+            assert_eq!(ca, cb, "seed {seed} frame {frame}: changed keys");
+            if frame % 5 == 4 {
+                a.reset_change_detection();
+                b.reset_change_detection();
+            }
+        }
+        // the inner nodes agree too: same occupancy at coarse depths
+        for d in [4u32, 8, 12] {
+            for k in all_leaves(&a).iter().step_by(97) {
+                assert_eq!(a.search_key(k.0, d).unwrap(), b.search_key(k.0, d).unwrap());
+            }
+        }
+    }
+}
+
+/// Rays that only clear space: the same as insertPointCloud of points beyond
+/// max range (which OctoMap clips to free rays).
+#[test]
+fn free_only_rays_clear_without_occupying() {
+    let mut a = OcTree::new(0.1).unwrap();
+    let mut b = OcTree::new(0.1).unwrap();
+    let ends: Vec<f32> = vec![3.0, 0.1, 0.2, 0.1, 3.0, -0.4, -2.0, -2.0, 0.5];
+    // scale the same directions past max range for insertPointCloud
+    let origin = [0.05f32, 0.05, 0.05];
+    let far: Vec<f32> = ends
+        .chunks(3)
+        .flat_map(|p| {
+            let d = [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
+            let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            let s = 10.0 / n;
+            [
+                origin[0] + d[0] * s,
+                origin[1] + d[1] * s,
+                origin[2] + d[2] * s,
+            ]
+        })
+        .collect();
+    a.insert_point_cloud(&far, origin, 2.5, false, false)
+        .unwrap();
+    b.integrate_frame(&[], &far, origin, 2.5, false, false)
+        .unwrap();
+    assert_eq!(all_leaves(&a), all_leaves(&b));
+    assert!(all_leaves(&b).iter().all(|l| l.2 < 0.0));
+    // a free end within range clears up to (not including) its voxel
+    let mut c = OcTree::new(0.1).unwrap();
+    c.integrate_frame(&[], &[1.05, 0.05, 0.05], origin, 2.5, false, false)
+        .unwrap();
+    assert!(c.search([0.95, 0.05, 0.05]).unwrap().known);
+    assert!(!c.search([1.05, 0.05, 0.05]).unwrap().known);
+}
+
+/// Discretized integration equals insertPointCloud(discretize = true) for
+/// returns within range.
+#[test]
+fn discretized_integration_equals_octomap_discretize() {
+    let mut rng = Lcg(11);
+    let mut a = OcTree::new(0.05).unwrap();
+    let mut b = OcTree::new(0.05).unwrap();
+    for frame in 0..6 {
+        let origin = [
+            rng.range(-0.2, 0.2) as f32,
+            rng.range(-0.2, 0.2) as f32,
+            0.5,
+        ];
+        let mut hits = Vec::new();
+        for _ in 0..4000 {
+            let r = rng.range(0.5, 1.9);
+            let th = rng.range(0.0, std::f64::consts::TAU);
+            let z = rng.range(-0.7, 0.7);
+            let s = (1.0 - z * z).sqrt();
+            hits.extend_from_slice(&[
+                origin[0] + (r * s * th.cos()) as f32,
+                origin[1] + (r * s * th.sin()) as f32,
+                origin[2] + (r * z) as f32,
+            ]);
+        }
+        a.insert_point_cloud(&hits, origin, 2.0, false, true)
+            .unwrap();
+        b.integrate_frame(&hits, &[], origin, 2.0, false, true)
+            .unwrap();
+        assert_eq!(all_leaves(&a), all_leaves(&b), "frame {frame}");
+    }
+}

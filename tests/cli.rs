@@ -1,0 +1,106 @@
+//! The command line: exit codes and messages for bad input, and a small scan.
+
+use std::process::Command;
+
+fn focusnbv(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn objects_list_prints_the_built_ins() {
+    let (code, out, _) = focusnbv(&["objects", "list"]);
+    assert_eq!(code, 0);
+    let names: Vec<&str> = out.lines().collect();
+    assert_eq!(names, focusnbv::sim::objects::BUILTIN);
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_names_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let (code, _, err) = focusnbv(&["scan", "--object", "sofa", "--out", out]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("sofa") && err.contains("chair"), "{err}");
+
+    let (code, _, err) = focusnbv(&["scan", "--object", "/nonexistent/bunny.obj", "--out", out]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("/nonexistent/bunny.obj"), "{err}");
+
+    let bad = dir.path().join("broken.obj");
+    std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    let (code, _, err) = focusnbv(&["scan", "--object", bad.to_str().unwrap(), "--out", out]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("broken.obj") && err.contains("line 3"),
+        "{err}"
+    );
+
+    for views in ["0", "201"] {
+        let (code, _, err) =
+            focusnbv(&["scan", "--object", "chair", "--views", views, "--out", out]);
+        assert_eq!(code, 2, "--views {views}: {err}");
+        assert!(err.contains("--views") && err.contains("200"), "{err}");
+    }
+    let (code, _, err) = focusnbv(&["scan", "--object", "chair", "--views", "many", "--out", out]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("many"), "{err}");
+
+    let (code, _, err) = focusnbv(&[
+        "scan",
+        "--object",
+        "chair",
+        "--resolution",
+        "0",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("resolution"), "{err}");
+}
+
+#[test]
+fn scan_writes_a_readable_map_and_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("scan");
+    let (code, stdout, err) = focusnbv(&[
+        "scan",
+        "--object",
+        "table",
+        "--views",
+        "3",
+        "--resolution",
+        "0.06",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("coverage"), "{stdout}");
+    let tree = octomap_sys::OcTree::read_binary(&out.join("map.bt")).unwrap();
+    assert!((tree.resolution() - 0.06).abs() < 1e-12);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("scan.json")).unwrap()).unwrap();
+    assert_eq!(report["complete"], true);
+    let steps = report["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 3);
+    for s in steps {
+        for k in [
+            "coverage",
+            "entropy",
+            "covered_volume_m3",
+            "integrate_ms",
+            "render_ms",
+        ] {
+            assert!(s[k].as_f64().unwrap().is_finite(), "{k}");
+        }
+    }
+    let c = report["coverage"].as_f64().unwrap();
+    assert!(c > 0.0 && c <= 1.0);
+}

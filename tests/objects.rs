@@ -1,0 +1,107 @@
+//! Mesh import (OBJ, STL) and its errors.
+
+use focusnbv::sim::objects::{import_mesh, resolve};
+use focusnbv::sim::scene::{Scene, SceneSpec};
+
+const CUBE_OBJ: &str = "# a unit cube, 2 x 1 x 0.5 after scaling by the test\n\
+v 0 0 0\nv 4 0 0\nv 4 2 0\nv 0 2 0\nv 0 0 1\nv 4 0 1\nv 4 2 1\nv 0 2 1\n\
+f 1 2 3 4\nf 5/1 6/2 7/3 8/4\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf -4 -8 -5 -1\n";
+
+#[test]
+fn obj_meshes_are_scaled_centred_and_on_the_floor() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("box.obj");
+    std::fs::write(&p, CUBE_OBJ).unwrap();
+    let o = import_mesh(&p, 3.0).unwrap();
+    let (lo, hi) = o.bounds();
+    assert!(
+        (hi.x - lo.x - 3.0).abs() < 1e-9,
+        "longest side scaled to 3 m"
+    );
+    assert!((hi.y - lo.y - 1.5).abs() < 1e-9 && (hi.z - 0.75).abs() < 1e-9 && lo.z.abs() < 1e-9);
+    assert!(
+        (hi.x + lo.x).abs() < 1e-9 && (hi.y + lo.y).abs() < 1e-9,
+        "centred on the axis"
+    );
+    assert_eq!(o.name, "box");
+    // it loads into MuJoCo as a mesh geom
+    let spec = SceneSpec {
+        object: &o,
+        robot: None,
+        obstacles: vec![],
+        camera: Default::default(),
+        scan_rig: true,
+    };
+    Scene::build(&spec).unwrap();
+}
+
+fn stl_binary(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
+    let mut b = vec![0u8; 80];
+    b.extend_from_slice(&(tris.len() as u32).to_le_bytes());
+    for t in tris {
+        b.extend_from_slice(&[0u8; 12]);
+        for v in t {
+            for c in v {
+                b.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        b.extend_from_slice(&[0u8; 2]);
+    }
+    b
+}
+
+#[test]
+fn stl_meshes_binary_and_ascii() {
+    let dir = tempfile::tempdir().unwrap();
+    // a tetrahedron
+    let v = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 2.0],
+    ];
+    let tris = [
+        [v[0], v[2], v[1]],
+        [v[0], v[1], v[3]],
+        [v[1], v[2], v[3]],
+        [v[2], v[0], v[3]],
+    ];
+    let p = dir.path().join("tet.stl");
+    std::fs::write(&p, stl_binary(&tris)).unwrap();
+    let o = import_mesh(&p, 2.5).unwrap();
+    let (lo, hi) = o.bounds();
+    assert!((hi.z - lo.z - 2.5).abs() < 1e-6);
+    let mut ascii = String::from("solid tet\n");
+    for t in &tris {
+        ascii.push_str(" facet normal 0 0 0\n  outer loop\n");
+        for v in t {
+            ascii.push_str(&format!("   vertex {} {} {}\n", v[0], v[1], v[2]));
+        }
+        ascii.push_str("  endloop\n endfacet\n");
+    }
+    ascii.push_str("endsolid tet\n");
+    let q = dir.path().join("tet_ascii.STL");
+    std::fs::write(&q, ascii).unwrap();
+    let oa = import_mesh(&q, 2.5).unwrap();
+    assert_eq!(oa.bounds(), o.bounds());
+}
+
+#[test]
+fn missing_or_malformed_meshes_are_errors_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nothing.stl");
+    let e = resolve(missing.to_str().unwrap(), 3.0).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("nothing.stl"), "{e}");
+    for (name, content) in [
+        ("empty.obj", "# nothing\n"),
+        ("bad_vertex.obj", "v 1 two 3\n"),
+        ("no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
+        ("flat.obj", "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n"),
+        ("junk.stl", "this is not an stl file at all, not even close"),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, content).unwrap();
+        let e = import_mesh(&p, 3.0).unwrap_err();
+        assert!(e.is_input() && e.to_string().contains(name), "{name}: {e}");
+    }
+}
