@@ -46,7 +46,7 @@ demo: setup
 	$(CARGO) run --release -- scan --object chair --views 40 --out out/demo-scan
 
 test: setup
-	$(CARGO) test --release -- --test-threads=2
+	$(CARGO) test --release --workspace -- --test-threads=2
 
 bench: setup
 	$(CARGO) run --release -- bench all
