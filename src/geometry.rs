@@ -47,9 +47,282 @@ impl CameraPose {
     }
 }
 
+/// Smooth minimum `-h ln(mean(exp(-d_i / h)))` (>= the true minimum) and its
+/// weights `w_i = d smin / d d_i` (non-negative, summing to one).
+pub fn smin(d: &[f64], h: f64) -> (f64, Vec<f64>) {
+    let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
+    let e: Vec<f64> = d.iter().map(|v| (-(v - m) / h).exp()).collect();
+    let sum: f64 = e.iter().sum();
+    let value = m - h * (sum / d.len() as f64).ln();
+    (value, e.iter().map(|v| v / sum).collect())
+}
+
+/// Smooth maximum `-smin(-d)` (<= the true maximum) and its weights.
+pub fn smax(d: &[f64], h: f64) -> (f64, Vec<f64>) {
+    let neg: Vec<f64> = d.iter().map(|v| -v).collect();
+    let (v, w) = smin(&neg, h);
+    (-v, w)
+}
+
+/// A distance and its gradient with respect to a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Distance {
+    pub value: f64,
+    pub gradient: Vector3<f64>,
+}
+
+/// Signed distance from `p` to the plane through `point` with unit `normal`
+/// (positive on the normal's side).
+pub fn plane_distance(p: &Point3<f64>, point: &Point3<f64>, normal: &Vector3<f64>) -> Distance {
+    Distance {
+        value: normal.dot(&(p - point)),
+        gradient: *normal,
+    }
+}
+
+/// Distance from `p` to the infinite line through `point` along unit `dir`.
+pub fn line_distance(p: &Point3<f64>, point: &Point3<f64>, dir: &Vector3<f64>) -> Distance {
+    let v = p - point;
+    let perp = v - dir * dir.dot(&v);
+    let n = perp.norm();
+    let gradient = if n > 1e-12 {
+        perp / n
+    } else {
+        Vector3::zeros()
+    };
+    Distance { value: n, gradient }
+}
+
+/// A static obstacle: a box (centre, half extents, yaw about z) or a finite
+/// vertical cylinder (axis through `center`, from `z_min` to `z_max`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Solid {
+    Box {
+        center: Point3<f64>,
+        half: Vector3<f64>,
+        yaw: f64,
+    },
+    Cylinder {
+        center: Point3<f64>,
+        radius: f64,
+        z_min: f64,
+        z_max: f64,
+    },
+}
+
+/// The lower bound of the distance between a sphere (centre `p`, radius `r`)
+/// and a solid of the paper: the smooth maximum of the distances to the
+/// half-spaces that make the solid (six planes of a box; two planes and the
+/// axis line of a cylinder), each less `r`, plus `delta` (smax <= max).
+pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64) -> Distance {
+    let parts: Vec<Distance> = match solid {
+        Solid::Box { center, half, yaw } => {
+            let (s, c) = yaw.sin_cos();
+            let ax = [
+                Vector3::new(c, s, 0.0),
+                Vector3::new(-s, c, 0.0),
+                Vector3::z(),
+            ];
+            let mut v = Vec::with_capacity(6);
+            for (i, a) in ax.iter().enumerate() {
+                for sign in [1.0, -1.0] {
+                    let n = a * sign;
+                    v.push(plane_distance(p, &(center + n * half[i]), &n));
+                }
+            }
+            v
+        }
+        Solid::Cylinder {
+            center,
+            radius,
+            z_min,
+            z_max,
+        } => {
+            let up = Vector3::z();
+            let mut axis = line_distance(p, center, &up);
+            axis.value -= radius;
+            vec![
+                plane_distance(p, &Point3::new(center.x, center.y, *z_max), &up),
+                plane_distance(p, &Point3::new(center.x, center.y, *z_min), &(-up)),
+                axis,
+            ]
+        }
+    };
+    let values: Vec<f64> = parts.iter().map(|d| d.value - r).collect();
+    let (value, w) = smax(&values, h);
+    let gradient = parts
+        .iter()
+        .zip(&w)
+        .fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
+    Distance {
+        value: value + delta,
+        gradient,
+    }
+}
+
+/// Smooth-min distance of a sphere to a set of solids, less `delta`
+/// (smin >= min): the `D~` of the paper's VFIs, with its gradient.
+pub fn obstacles_distance(
+    solids: &[Solid],
+    p: &Point3<f64>,
+    r: f64,
+    h: f64,
+    delta: f64,
+) -> Option<Distance> {
+    if solids.is_empty() {
+        return None;
+    }
+    let ds: Vec<Distance> = solids
+        .iter()
+        .map(|s| solid_distance(s, p, r, h, delta))
+        .collect();
+    let values: Vec<f64> = ds.iter().map(|d| d.value).collect();
+    let (value, w) = smin(&values, h);
+    let gradient = ds
+        .iter()
+        .zip(&w)
+        .fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
+    Some(Distance {
+        value: value - delta,
+        gradient,
+    })
+}
+
+/// Skew-symmetric matrix of `v`: `skew(v) * u = v x u`.
+pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Inward unit normals, in the camera frame, of the four side planes of a
+/// frustum with horizontal / vertical FoV `hfov`, `vfov` (radians): left,
+/// right, top, bottom. A point `x` (camera frame) is inside the frustum when
+/// `n . x >= 0` for all four.
+pub fn frustum_normals(hfov: f64, vfov: f64) -> [Vector3<f64>; 4] {
+    let (sh, ch) = (hfov / 2.0).sin_cos();
+    let (sv, cv) = (vfov / 2.0).sin_cos();
+    [
+        Vector3::new(ch, 0.0, -sh),  // left plane
+        Vector3::new(-ch, 0.0, -sh), // right plane
+        Vector3::new(0.0, -cv, -sv), // top plane
+        Vector3::new(0.0, cv, -sv),  // bottom plane
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn fd_gradient(f: impl Fn(&Point3<f64>) -> f64, p: &Point3<f64>) -> Vector3<f64> {
+        let e = 1e-6;
+        Vector3::from_fn(|i, _| {
+            let (mut a, mut b) = (*p, *p);
+            a[i] += e;
+            b[i] -= e;
+            (f(&a) - f(&b)) / (2.0 * e)
+        })
+    }
+
+    #[test]
+    fn smooth_min_and_max_bound_the_true_ones() {
+        let d = [0.3, 0.5, 1.2, 0.31];
+        let (lo, w) = smin(&d, 0.03);
+        assert!(lo >= 0.3 && lo < 0.3 + 0.03 * (4.0f64).ln() + 1e-12);
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12 && w.iter().all(|v| *v >= 0.0));
+        let (hi, _) = smax(&d, 0.03);
+        assert!(hi <= 1.2 && hi > 1.2 - 0.03 * (4.0f64).ln() - 1e-12);
+        // the weights are the gradient
+        for i in 0..4 {
+            let mut a = d;
+            a[i] += 1e-6;
+            let mut b = d;
+            b[i] -= 1e-6;
+            let fd = (smin(&a, 0.03).0 - smin(&b, 0.03).0) / 2e-6;
+            assert!((fd - w[i]).abs() < 1e-6, "{fd} vs {}", w[i]);
+        }
+    }
+
+    #[test]
+    fn distance_gradients_match_finite_differences() {
+        let solids = [
+            Solid::Box {
+                center: Point3::new(1.0, -0.5, 0.4),
+                half: Vector3::new(0.3, 0.6, 0.4),
+                yaw: 0.7,
+            },
+            Solid::Cylinder {
+                center: Point3::new(-0.8, 0.9, 0.0),
+                radius: 0.25,
+                z_min: 0.0,
+                z_max: 1.1,
+            },
+        ];
+        let mut seed = 0.37_f64;
+        for _ in 0..200 {
+            let mut r = || {
+                seed = (seed * 9301.0 + 49297.0) % 233280.0;
+                seed / 233280.0
+            };
+            let p = Point3::new(r() * 4.0 - 2.0, r() * 4.0 - 2.0, r() * 2.0);
+            for s in &solids {
+                let d = solid_distance(s, &p, 0.1, 0.03, 0.05);
+                let fd = fd_gradient(|x| solid_distance(s, x, 0.1, 0.03, 0.05).value, &p);
+                assert!(
+                    (fd - d.gradient).norm() < 1e-5,
+                    "{s:?} at {p:?}: {fd:?} vs {:?}",
+                    d.gradient
+                );
+            }
+            let d = obstacles_distance(&solids, &p, 0.1, 0.03, 0.05).unwrap();
+            let fd = fd_gradient(
+                |x| {
+                    obstacles_distance(&solids, x, 0.1, 0.03, 0.05)
+                        .unwrap()
+                        .value
+                },
+                &p,
+            );
+            assert!((fd - d.gradient).norm() < 1e-5);
+            let l = line_distance(&p, &Point3::origin(), &Vector3::z());
+            let fd = fd_gradient(
+                |x| line_distance(x, &Point3::origin(), &Vector3::z()).value,
+                &p,
+            );
+            assert!((fd - l.gradient).norm() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn solid_distance_is_a_lower_bound_outside() {
+        let b = Solid::Box {
+            center: Point3::new(0.0, 0.0, 0.5),
+            half: Vector3::new(0.5, 0.5, 0.5),
+            yaw: 0.0,
+        };
+        // 1 m in front of a face: true distance 1.0 less the radius
+        let d = solid_distance(&b, &Point3::new(1.5, 0.0, 0.5), 0.1, 0.03, 0.0);
+        assert!(d.value <= 0.9 + 1e-9 && d.value >= 0.9 - 0.03 * 6f64.ln() - 1e-9);
+        assert!((d.gradient - Vector3::x()).norm() < 1e-3);
+        let c = Solid::Cylinder {
+            center: Point3::origin(),
+            radius: 0.5,
+            z_min: 0.0,
+            z_max: 1.0,
+        };
+        let d = solid_distance(&c, &Point3::new(0.0, 2.0, 0.5), 0.0, 0.03, 0.0);
+        assert!(d.value <= 1.5 + 1e-9 && d.value >= 1.5 - 0.03 * 3f64.ln() - 1e-9);
+    }
+
+    #[test]
+    fn frustum_normals_point_inwards() {
+        let ns = frustum_normals(74f64.to_radians(), 60f64.to_radians());
+        for n in &ns {
+            assert!((n.norm() - 1.0).abs() < 1e-12);
+            assert!(n.dot(&-Vector3::z()) > 0.0, "the optical axis is inside");
+        }
+        // a point on the right edge of the FoV is on the right plane
+        let edge = Vector3::new(37f64.to_radians().tan(), 0.0, -1.0);
+        assert!(ns[1].dot(&edge).abs() < 1e-12 && ns[0].dot(&edge) > 0.0);
+    }
 
     #[test]
     fn look_rotation_points_the_optical_axis() {

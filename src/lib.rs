@@ -7,10 +7,14 @@
 
 pub mod bench;
 pub mod config;
+pub mod control;
 pub mod error;
 pub mod geometry;
+pub mod goto;
 pub mod map;
+pub mod motion;
 pub mod planning;
+pub mod robot;
 pub mod scan;
 pub mod sim;
 

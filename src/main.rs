@@ -7,8 +7,30 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use focusnbv::config::{CameraConfig, MapConfig};
+use focusnbv::goto::{self, GotoOptions};
 use focusnbv::scan::{self, ScanOptions};
 use focusnbv::sim::objects;
+use focusnbv::sim::scene::{load_obstacles, RobotKind};
+use nalgebra::{Point3, Vector3};
+
+/// Parses "X,Y,Z".
+fn parse_vec3(flag: &str, s: &str) -> Result<Vector3<f64>, focusnbv::Error> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| {
+            focusnbv::Error::Input(format!(
+                "{flag} '{s}': expected three comma-separated numbers X,Y,Z"
+            ))
+        })?;
+    if v.len() != 3 || v.iter().any(|x| !x.is_finite()) {
+        return Err(focusnbv::Error::Input(format!(
+            "{flag} '{s}': expected three finite numbers X,Y,Z"
+        )));
+    }
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
 
 #[derive(Parser)]
 #[command(
@@ -43,6 +65,32 @@ enum Command {
         width: u32,
         #[arg(long, default_value_t = 123)]
         height: u32,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Drive a robot's camera to a target position and direction; writes DIR/goto.json.
+    Goto {
+        #[arg(long, value_parser = ["wheeled", "legged"])]
+        robot: String,
+        /// Target camera position X,Y,Z (m).
+        #[arg(long, allow_hyphen_values = true)]
+        target: String,
+        /// Target optical axis DX,DY,DZ (normalised).
+        #[arg(long, allow_hyphen_values = true)]
+        direction: String,
+        /// Focus point X,Y,Z to keep in the camera's view.
+        #[arg(long, allow_hyphen_values = true)]
+        focus: Option<String>,
+        /// free, cluttered or a TOML scene file.
+        #[arg(long, default_value = "free")]
+        scene: String,
+        /// Switch off constraint groups: ee_obstacles, base_obstacles,
+        /// forbidden_region, circulation, velocity_limits, joint_limits, visibility.
+        #[arg(long, value_delimiter = ',')]
+        without: Vec<String>,
+        /// Simulated-time limit, seconds.
+        #[arg(long, default_value_t = 120.0)]
+        time_limit: f64,
         #[arg(long)]
         out: PathBuf,
     },
@@ -133,6 +181,64 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 out.join("map.bt").display(),
                 out.join("scan.json").display()
             );
+        }
+        Command::Goto {
+            robot,
+            target,
+            direction,
+            focus,
+            scene,
+            without,
+            time_limit,
+            out,
+        } => {
+            let kind = RobotKind::parse(&robot)?;
+            let mut opts = GotoOptions::new(
+                kind,
+                parse_vec3("--target", &target)?.into(),
+                parse_vec3("--direction", &direction)?,
+            );
+            opts.focus = focus
+                .map(|f| parse_vec3("--focus", &f).map(Point3::from))
+                .transpose()?;
+            opts.obstacles = load_obstacles(&scene)?;
+            opts.limits.time_limit_s = time_limit;
+            for w in &without {
+                let c = &mut opts.controller.constraints;
+                let flag = match w.as_str() {
+                    "ee_obstacles" => &mut c.ee_obstacles,
+                    "base_obstacles" => &mut c.base_obstacles,
+                    "forbidden_region" => &mut c.forbidden_region,
+                    "circulation" => &mut c.circulation,
+                    "velocity_limits" => &mut c.velocity_limits,
+                    "joint_limits" => &mut c.joint_limits,
+                    "visibility" => &mut c.visibility,
+                    other => {
+                        return Err(focusnbv::Error::Input(format!(
+                            "--without {other}: expected ee_obstacles, base_obstacles, forbidden_region, circulation, velocity_limits, joint_limits or visibility"
+                        ))
+                        .into())
+                    }
+                };
+                *flag = false;
+            }
+            let r = goto::run_to_dir(&opts, &out)?;
+            println!("robot              {}", r.robot);
+            println!(
+                "termination        {:?} after {:.2} s simulated ({:.1}x real time)",
+                r.stats.termination, r.stats.sim_time_s, r.real_time_factor
+            );
+            println!("position error     {:.4} m", r.stats.final_position_error_m);
+            println!("direction error    {:.4}", r.stats.final_direction_error);
+            println!(
+                "min obstacle dist  {:.3} m, contacts {}",
+                r.stats.min_obstacle_distance_m, r.stats.robot_obstacle_contacts
+            );
+            println!(
+                "QP                 median {:.3} ms, failures {}",
+                r.stats.qp_solve_ms_median, r.stats.qp_failures
+            );
+            println!("wrote {}", out.join("goto.json").display());
         }
         Command::Bench { what, json, frames } => {
             let results = match what {

@@ -22,12 +22,31 @@ pub const SCAN_CAMERA: &str = "scan_camera";
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RobotKind {
     Wheeled,
+    Legged,
 }
 
 impl RobotKind {
     pub fn model_file(&self) -> &'static str {
         match self {
             RobotKind::Wheeled => "wheeled_manipulator.xml",
+            RobotKind::Legged => "legged_manipulator.xml",
+        }
+    }
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            RobotKind::Wheeled => "wheeled",
+            RobotKind::Legged => "legged",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "wheeled" => Ok(RobotKind::Wheeled),
+            "legged" => Ok(RobotKind::Legged),
+            _ => Err(Error::Input(format!(
+                "unknown robot '{s}': expected wheeled or legged"
+            ))),
         }
     }
 }
@@ -68,8 +87,9 @@ pub fn models_dir() -> PathBuf {
 }
 
 /// The inner content of a robot MJCF file (its `<mujoco>` wrapper and
-/// `<compiler>` removed), ready to merge into a scene.
-fn robot_fragment(path: &Path) -> Result<String> {
+/// `<compiler>` removed), ready to merge into a scene, and its `<compiler>`
+/// element (the scene uses it: angle units must stay the robot file's).
+fn robot_fragment(path: &Path) -> Result<(String, Option<String>)> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let start = text
         .find("<mujoco")
@@ -79,14 +99,16 @@ fn robot_fragment(path: &Path) -> Result<String> {
         .rfind("</mujoco>")
         .ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
     let mut body = text[start..end].to_string();
+    let mut compiler = None;
     while let Some(i) = body.find("<compiler") {
         let j = body[i..]
             .find("/>")
             .map(|j| i + j + 2)
             .ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
+        compiler = Some(body[i..j].to_string());
         body.replace_range(i..j, "");
     }
-    Ok(body)
+    Ok((body, compiler))
 }
 
 /// Sets the `fovy` of every `<camera>` in an MJCF fragment (the configured
@@ -121,20 +143,21 @@ fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
         let _ = match o {
             Obstacle::Box { center: c, half: h, yaw_rad } => writeln!(
                 s,
-                "<geom name=\"obstacle_{i}\" type=\"box\" size=\"{} {} {}\" pos=\"{} {} {}\" euler=\"0 0 {}\" \
-                 contype=\"1\" conaffinity=\"2\" rgba=\"0.45 0.5 0.6 1\"/>",
+                "<geom name=\"obstacle_{i}\" type=\"box\" size=\"{} {} {}\" pos=\"{} {} {}\" quat=\"{} 0 0 {}\" \
+                 contype=\"1\" conaffinity=\"2\" group=\"0\" rgba=\"0.45 0.5 0.6 1\"/>",
                 h[0],
                 h[1],
                 h[2],
                 c[0],
                 c[1],
                 c[2],
-                yaw_rad.to_degrees()
+                (yaw_rad / 2.0).cos(),
+                (yaw_rad / 2.0).sin()
             ),
             Obstacle::Cylinder { center_xy: c, radius, height } => writeln!(
                 s,
                 "<geom name=\"obstacle_{i}\" type=\"cylinder\" size=\"{radius} {}\" pos=\"{} {} {}\" \
-                 contype=\"1\" conaffinity=\"2\" rgba=\"0.45 0.5 0.6 1\"/>",
+                 contype=\"1\" conaffinity=\"2\" group=\"0\" rgba=\"0.45 0.5 0.6 1\"/>",
                 height / 2.0,
                 c[0],
                 c[1],
@@ -148,13 +171,17 @@ fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
 /// The scene as MJCF text.
 pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     spec.camera.validate()?;
-    let robot = match spec.robot {
-        Some(r) => set_camera_fovy(
-            &robot_fragment(&models_dir().join(r.model_file()))?,
-            spec.camera.vfov_deg,
-        ),
-        None => String::new(),
+    let (robot, compiler) = match spec.robot {
+        Some(r) => {
+            let (body, compiler) = robot_fragment(&models_dir().join(r.model_file()))?;
+            (set_camera_fovy(&body, spec.camera.vfov_deg), compiler)
+        }
+        None => (String::new(), None),
     };
+    // Everything the scene itself writes is unit-free (quaternions), so the
+    // robot file's angle convention holds for the whole model.
+    let compiler =
+        compiler.unwrap_or_else(|| r#"<compiler angle="degree" autolimits="true"/>"#.to_string());
     let (w, h) = (spec.camera.width.max(640), spec.camera.height.max(480));
     let rig = if spec.scan_rig {
         format!(
@@ -169,7 +196,7 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     // extent 1 gives a 1 cm near plane and a 50 m far plane.
     Ok(format!(
         r#"<mujoco model="focusnbv_scene">
-  <compiler angle="degree" autolimits="true"/>
+  {compiler}
   <option timestep="0.005" integrator="implicitfast"/>
   <statistic extent="1" center="0 0 1"/>
   <visual>
@@ -222,4 +249,152 @@ impl Scene {
             .name_to_id(MjtObjBase::mjOBJ_BODY, name)
             .ok_or_else(|| Error::Mujoco(format!("no body named '{name}' in the scene")))
     }
+}
+
+impl Obstacle {
+    /// The obstacle as a solid for the controller's distance functions.
+    pub fn solid(&self) -> crate::geometry::Solid {
+        use nalgebra::{Point3, Vector3};
+        match *self {
+            Obstacle::Box {
+                center,
+                half,
+                yaw_rad,
+            } => crate::geometry::Solid::Box {
+                center: Point3::new(center[0], center[1], center[2]),
+                half: Vector3::new(half[0], half[1], half[2]),
+                yaw: yaw_rad,
+            },
+            Obstacle::Cylinder {
+                center_xy,
+                radius,
+                height,
+            } => crate::geometry::Solid::Cylinder {
+                center: Point3::new(center_xy[0], center_xy[1], 0.0),
+                radius,
+                z_min: 0.0,
+                z_max: height,
+            },
+        }
+    }
+}
+
+/// A scene file (TOML): boxes and cylinders standing on the floor.
+///
+/// ```toml
+/// [[box]]
+/// center = [3.4, 1.2]      # x, y (m); the box stands on the floor
+/// size = [0.6, 0.6, 1.0]   # full x, y, z size (m)
+/// yaw_deg = 30             # optional
+///
+/// [[cylinder]]
+/// center = [2.0, -2.9]
+/// radius = 0.25
+/// height = 1.2
+/// ```
+#[derive(Debug, Clone, Default, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    #[serde(default, rename = "box")]
+    boxes: Vec<BoxEntry>,
+    #[serde(default, rename = "cylinder")]
+    cylinders: Vec<CylinderEntry>,
+}
+
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BoxEntry {
+    center: [f64; 2],
+    size: [f64; 3],
+    #[serde(default)]
+    yaw_deg: f64,
+}
+
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CylinderEntry {
+    center: [f64; 2],
+    radius: f64,
+    height: f64,
+}
+
+/// The built-in cluttered scene: boxes and cylinders around the view ring,
+/// across the straight paths between neighbouring views (the paper's Fig. 8 kind).
+pub fn cluttered() -> Vec<Obstacle> {
+    let at = |deg: f64, r: f64| {
+        let a = deg.to_radians();
+        [r * a.cos(), r * a.sin()]
+    };
+    let bx = |deg: f64, r: f64, size: [f64; 3], yaw_deg: f64| {
+        let c = at(deg, r);
+        Obstacle::Box {
+            center: [c[0], c[1], size[2] / 2.0],
+            half: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
+            yaw_rad: yaw_deg.to_radians(),
+        }
+    };
+    let cyl = |deg: f64, r: f64, radius: f64, height: f64| Obstacle::Cylinder {
+        center_xy: at(deg, r),
+        radius,
+        height,
+    };
+    vec![
+        bx(22.0, 3.55, [0.5, 0.8, 1.0], 22.0),
+        cyl(67.0, 3.45, 0.22, 1.2),
+        bx(112.0, 3.6, [0.6, 0.6, 0.9], 10.0),
+        cyl(157.0, 3.5, 0.25, 1.0),
+        bx(202.0, 3.55, [0.5, 0.9, 1.1], 202.0),
+        cyl(247.0, 3.45, 0.2, 1.3),
+        bx(292.0, 3.6, [0.7, 0.5, 0.8], 292.0),
+        cyl(337.0, 3.5, 0.24, 1.1),
+    ]
+}
+
+/// Obstacles of `free`, `cluttered` or a TOML scene file.
+pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
+    match spec {
+        "free" => return Ok(vec![]),
+        "cluttered" => return Ok(cluttered()),
+        _ => {}
+    }
+    let path = Path::new(spec);
+    if !path.exists() {
+        return Err(Error::Input(format!(
+            "scene '{spec}': expected free, cluttered or a path to a TOML scene file"
+        )));
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input_file(path, format!("cannot read: {e}")))?;
+    let file: SceneFile = toml::from_str(&text)
+        .map_err(|e| Error::input_file(path, format!("invalid scene: {e}")))?;
+    let mut out = vec![];
+    for (i, b) in file.boxes.iter().enumerate() {
+        if b.size.iter().any(|v| !(v.is_finite() && *v > 0.0))
+            || b.center.iter().any(|v| !v.is_finite())
+        {
+            return Err(Error::input_file(
+                path,
+                format!("box {i}: size must be positive and center finite"),
+            ));
+        }
+        out.push(Obstacle::Box {
+            center: [b.center[0], b.center[1], b.size[2] / 2.0],
+            half: [b.size[0] / 2.0, b.size[1] / 2.0, b.size[2] / 2.0],
+            yaw_rad: b.yaw_deg.to_radians(),
+        });
+    }
+    for (i, c) in file.cylinders.iter().enumerate() {
+        if !(c.radius > 0.0 && c.height > 0.0) || c.center.iter().any(|v| !v.is_finite()) {
+            return Err(Error::input_file(
+                path,
+                format!("cylinder {i}: radius and height must be positive"),
+            ));
+        }
+        out.push(Obstacle::Cylinder {
+            center_xy: c.center,
+            radius: c.radius,
+            height: c.height,
+        });
+    }
+    Ok(out)
 }

@@ -1,0 +1,140 @@
+//! A small dense QP `min 1/2 z^T P z + q^T z  s.t.  A z <= b`, solved with
+//! clarabel. Only finite rows are ever added: clarabel misbehaves with
+//! infinite bounds (its issues 216-218), so inactive constraints are left out.
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+};
+use nalgebra::{DMatrix, DVector};
+
+/// Solver outcome, as clarabel reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum QpStatus {
+    Solved,
+    AlmostSolved,
+    Infeasible,
+    MaxIterations,
+    NumericalError,
+    Other,
+    SetupFailed,
+}
+
+impl QpStatus {
+    /// Solved and AlmostSolved are accepted; everything else gets a safe command.
+    pub fn accepted(&self) -> bool {
+        matches!(self, QpStatus::Solved | QpStatus::AlmostSolved)
+    }
+
+    fn from_clarabel(s: SolverStatus) -> Self {
+        match s {
+            SolverStatus::Solved => QpStatus::Solved,
+            SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
+            SolverStatus::PrimalInfeasible
+            | SolverStatus::DualInfeasible
+            | SolverStatus::AlmostPrimalInfeasible
+            | SolverStatus::AlmostDualInfeasible => QpStatus::Infeasible,
+            SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
+            SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {
+                QpStatus::NumericalError
+            }
+            _ => QpStatus::Other,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Qp {
+    pub p: DMatrix<f64>,
+    pub q: DVector<f64>,
+    pub a: Vec<Vec<f64>>,
+    pub b: Vec<f64>,
+    /// Constraint group of each row (for checks and logs).
+    pub groups: Vec<&'static str>,
+}
+
+impl Qp {
+    pub fn new(n: usize) -> Self {
+        Self {
+            p: DMatrix::zeros(n, n),
+            q: DVector::zeros(n),
+            a: vec![],
+            b: vec![],
+            groups: vec![],
+        }
+    }
+
+    pub fn n(&self) -> usize {
+        self.q.len()
+    }
+
+    /// Adds `row . z <= bound`; a row with a non-finite entry is left out.
+    pub fn push(&mut self, row: Vec<f64>, bound: f64, group: &'static str) {
+        debug_assert_eq!(row.len(), self.n());
+        if bound.is_finite() && row.iter().all(|v| v.is_finite()) {
+            self.a.push(row);
+            self.b.push(bound);
+            self.groups.push(group);
+        }
+    }
+
+    /// Largest violation `row . z - bound` over the rows (<= 0 when all hold).
+    pub fn max_violation(&self, z: &[f64]) -> f64 {
+        self.a
+            .iter()
+            .zip(&self.b)
+            .map(|(r, b)| r.iter().zip(z).map(|(a, x)| a * x).sum::<f64>() - b)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    pub fn solve(&self) -> Result<(Vec<f64>, QpStatus), String> {
+        let n = self.n();
+        // upper triangle of P, column by column
+        let mut colptr = vec![0usize];
+        let mut rowval = vec![];
+        let mut nzval = vec![];
+        for j in 0..n {
+            for i in 0..=j {
+                let v = 0.5 * (self.p[(i, j)] + self.p[(j, i)]);
+                if v != 0.0 {
+                    rowval.push(i);
+                    nzval.push(v);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let p = CscMatrix::new(n, n, colptr, rowval, nzval);
+        let m = self.a.len();
+        let mut colptr = vec![0usize];
+        let mut rowval = vec![];
+        let mut nzval = vec![];
+        for j in 0..n {
+            for (i, r) in self.a.iter().enumerate() {
+                if r[j] != 0.0 {
+                    rowval.push(i);
+                    nzval.push(r[j]);
+                }
+            }
+            colptr.push(rowval.len());
+        }
+        let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+        let settings = DefaultSettingsBuilder::default()
+            .verbose(false)
+            .max_iter(100)
+            .build()
+            .map_err(|e| format!("{e:?}"))?;
+        let cones = if m > 0 {
+            vec![NonnegativeConeT(m)]
+        } else {
+            vec![]
+        };
+        let q: Vec<f64> = self.q.iter().cloned().collect();
+        let mut solver = DefaultSolver::new(&p, &q, &a, &self.b, &cones, settings)
+            .map_err(|e| format!("{e:?}"))?;
+        solver.solve();
+        Ok((
+            solver.solution.x.clone(),
+            QpStatus::from_clarabel(solver.solution.status),
+        ))
+    }
+}

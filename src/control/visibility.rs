@@ -1,0 +1,36 @@
+//! The visibility constraint's distances (Dursun et al. 2023): signed
+//! distances from the focus point to the four side planes of the real camera's
+//! frustum, less the threshold `d_th`, and their Jacobian.
+
+use nalgebra::{DMatrix, Point3};
+
+use crate::geometry::frustum_normals;
+use crate::robot::KinematicState;
+
+/// `d~_v` (4: left, right, top, bottom) and `J_v = d d~_v / dq` (4 x n).
+/// A focus point is inside the FoV with margin `d_th` when all are >= 0.
+pub fn visibility_distances(
+    st: &KinematicState,
+    focus: &Point3<f64>,
+    hfov: f64,
+    vfov: f64,
+    d_th: f64,
+) -> ([f64; 4], DMatrix<f64>) {
+    let r = st.camera.rotation.to_rotation_matrix();
+    let rel = focus - st.camera.position;
+    let mut d = [0.0; 4];
+    let mut jv = DMatrix::zeros(4, st.q.len());
+    for (k, nc) in frustum_normals(hfov, vfov).iter().enumerate() {
+        let n = r * nc;
+        d[k] = n.dot(&rel) - d_th;
+        // d/dt (n . (f - p)) = (w x n) . (f - p) - n . p_dot = w . (n x rel) - n . p_dot
+        let a = n.cross(&rel);
+        for j in 0..st.q.len() {
+            let w = st.jr.column(j);
+            let v = st.jp.column(j);
+            jv[(k, j)] =
+                a.x * w[0] + a.y * w[1] + a.z * w[2] - (n.x * v[0] + n.y * v[1] + n.z * v[2]);
+        }
+    }
+    (d, jv)
+}

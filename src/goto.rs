@@ -1,0 +1,153 @@
+//! `focusnbv goto`: drive the camera of a robot to a target position and
+//! direction, optionally keeping a focus point in view; writes `goto.json`.
+
+use std::path::Path;
+
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+
+use crate::config::CameraConfig;
+use crate::control::{Controller, ControllerConfig, Task};
+use crate::error::{Error, Result};
+use crate::motion::{self, MotionLimits, MotionStats, Watch};
+use crate::robot::Robot;
+use crate::sim::objects::Object;
+use crate::sim::scene::{Obstacle, RobotKind, Scene, SceneSpec};
+
+#[derive(Debug, Clone)]
+pub struct GotoOptions {
+    pub robot: RobotKind,
+    pub target: Point3<f64>,
+    pub direction: Vector3<f64>,
+    pub focus: Option<Point3<f64>>,
+    pub obstacles: Vec<Obstacle>,
+    pub controller: ControllerConfig,
+    pub limits: MotionLimits,
+    pub camera: CameraConfig,
+    /// Start configuration (base x, y, yaw, arm...); the robot's home when None.
+    pub start: Option<Vec<f64>>,
+}
+
+impl GotoOptions {
+    pub fn new(robot: RobotKind, target: Point3<f64>, direction: Vector3<f64>) -> Self {
+        Self {
+            robot,
+            target,
+            direction,
+            focus: None,
+            obstacles: vec![],
+            controller: ControllerConfig::default(),
+            limits: MotionLimits::default(),
+            camera: CameraConfig::default(),
+            start: None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct GotoReport {
+    pub robot: &'static str,
+    pub target: [f64; 3],
+    pub direction: [f64; 3],
+    pub focus: Option<[f64; 3]>,
+    pub obstacles: usize,
+    #[serde(flatten)]
+    pub stats: MotionStats,
+    pub final_position: [f64; 3],
+    pub final_direction: [f64; 3],
+    pub wall_s: f64,
+    pub real_time_factor: f64,
+}
+
+/// The object-free scene of a goto: the robot and the obstacles.
+pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
+    let empty = Object {
+        name: "none".into(),
+        parts: vec![],
+    };
+    let spec = SceneSpec {
+        object: &empty,
+        robot: Some(opts.robot),
+        obstacles: opts.obstacles.clone(),
+        camera: opts.camera,
+        scan_rig: false,
+    };
+    let mut scene = Scene::build(&spec)?;
+    let robot = Robot::resolve(&scene, opts.robot)?;
+    match &opts.start {
+        Some(q) if q.len() == robot.n => robot.set_q(&mut scene, q),
+        Some(q) => {
+            return Err(Error::Input(format!(
+                "start configuration has {} values, expected {}",
+                q.len(),
+                robot.n
+            )))
+        }
+        None => robot.set_home(&mut scene),
+    }
+    Ok((scene, robot))
+}
+
+/// Runs a goto; returns the report (and the final scene for inspection).
+pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
+    let n = opts.direction.norm();
+    if !(n > 1e-9 && n.is_finite()) {
+        return Err(Error::Input(format!(
+            "--direction {:?}: expected a non-zero vector",
+            opts.direction
+        )));
+    }
+    if !opts.target.coords.iter().all(|v| v.is_finite()) {
+        return Err(Error::Input("--target must be finite".into()));
+    }
+    let (mut scene, robot) = goto_scene(opts)?;
+    let solids = opts.obstacles.iter().map(|o| o.solid()).collect();
+    let controller = Controller::new(
+        opts.controller,
+        solids,
+        opts.camera.hfov_deg().to_radians(),
+        opts.camera.vfov_deg.to_radians(),
+        robot.arm_limits.clone(),
+    )?;
+    let mut task = Task {
+        position: opts.target,
+        direction: opts.direction / n,
+        focus: opts.focus,
+    };
+    let watch = Watch::new(&scene, opts.obstacles.len());
+    let t = std::time::Instant::now();
+    let stats = motion::drive(
+        &mut scene,
+        &robot,
+        &controller,
+        &mut task,
+        &opts.limits,
+        &watch,
+        |_, _, _| Ok(()),
+    )?;
+    let wall_s = t.elapsed().as_secs_f64();
+    let cam = robot.camera_pose(&scene);
+    let l = cam.optical_axis();
+    let report = GotoReport {
+        robot: opts.robot.name(),
+        target: [opts.target.x, opts.target.y, opts.target.z],
+        direction: [task.direction.x, task.direction.y, task.direction.z],
+        focus: opts.focus.map(|f| [f.x, f.y, f.z]),
+        obstacles: opts.obstacles.len(),
+        real_time_factor: stats.sim_time_s / wall_s.max(1e-9),
+        stats,
+        final_position: [cam.position.x, cam.position.y, cam.position.z],
+        final_direction: [l.x, l.y, l.z],
+        wall_s,
+    };
+    Ok((report, scene, robot))
+}
+
+/// Runs a goto and writes `out/goto.json`.
+pub fn run_to_dir(opts: &GotoOptions, out: &Path) -> Result<GotoReport> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let (report, _, _) = run(opts)?;
+    let json = serde_json::to_vec_pretty(&report).map_err(|e| Error::Runtime(e.to_string()))?;
+    crate::scan::write_atomic(&out.join("goto.json"), &json)?;
+    Ok(report)
+}

@@ -1,0 +1,285 @@
+//! Executes a motion on MuJoCo: the controller at the control period, velocity
+//! commands held over finer physics steps, the legged robot's gait, and the
+//! measurements of a run (contacts, obstacle distances, visibility, QP
+//! outcomes), until the task converges, stalls or runs out of time.
+
+use mujoco_rs::prelude::*;
+use nalgebra::Point3;
+use serde::Serialize;
+
+use crate::control::{task_error, ControlOutput, Controller, Task};
+use crate::error::{Error, Result};
+use crate::robot::Robot;
+use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
+
+/// Convergence and time limits (DESIGN.md defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotionLimits {
+    pub control_period_s: f64,
+    /// Converged when the norm of the 6-vector task error is below this.
+    pub tolerance: f64,
+    /// Stalled when the error norm changed less than `stall_delta` over
+    /// `stall_steps` control steps.
+    pub stall_delta: f64,
+    pub stall_steps: usize,
+    /// Simulated seconds.
+    pub time_limit_s: f64,
+}
+
+impl Default for MotionLimits {
+    fn default() -> Self {
+        Self {
+            control_period_s: 0.05,
+            tolerance: 0.01,
+            stall_delta: 0.001,
+            stall_steps: 250,
+            time_limit_s: 120.0,
+        }
+    }
+}
+
+impl MotionLimits {
+    pub fn validate(&self) -> Result<()> {
+        if !(self.control_period_s > 0.0
+            && self.tolerance > 0.0
+            && self.time_limit_s > 0.0
+            && self.stall_steps > 0)
+        {
+            return Err(Error::Input(
+                "motion limits: control_period_s, tolerance, time_limit_s and stall_steps must be > 0".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    Converged,
+    Stalled,
+    TimeLimit,
+}
+
+/// What a run measured.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MotionStats {
+    pub converged: bool,
+    pub termination: Termination,
+    pub sim_time_s: f64,
+    pub control_steps: usize,
+    pub final_error: f64,
+    pub final_position_error_m: f64,
+    pub final_direction_error: f64,
+    /// Smallest distance between a robot geom and an obstacle geom (MuJoCo's
+    /// geom distance, capped at 2 m; 2 m without obstacles).
+    pub min_obstacle_distance_m: f64,
+    /// MuJoCo contacts between robot geoms and obstacle or object geoms,
+    /// summed over all physics steps.
+    pub robot_obstacle_contacts: usize,
+    /// Largest amount by which the focus point came closer than `d_th` to a
+    /// FoV plane (0 when it never did), and the smallest plane distance
+    /// itself (negative: the point was outside the real FoV).
+    pub max_visibility_violation_m: f64,
+    pub min_visibility_distance_m: Option<f64>,
+    pub qp_failures: usize,
+    pub qp_solve_ms_median: f64,
+    /// Largest excursion past an arm joint limit (rad; 0 when none).
+    pub max_joint_limit_violation_rad: f64,
+    /// Camera path length.
+    pub camera_travel_m: f64,
+    pub base_travel_m: f64,
+}
+
+/// Per-control-step record passed to the hook.
+#[derive(Debug, Clone)]
+pub struct StepRecord<'a> {
+    pub time_s: f64,
+    pub output: &'a ControlOutput,
+    pub camera: Point3<f64>,
+}
+
+/// Geoms the run watches: the robot's and the obstacles' (and the object's).
+#[derive(Debug, Clone)]
+pub struct Watch {
+    robot: Vec<usize>,
+    obstacles: Vec<usize>,
+    solids: Vec<bool>,
+}
+
+impl Watch {
+    pub fn new(scene: &Scene, n_obstacles: usize) -> Self {
+        let m = &*scene.model;
+        let ngeom = m.ffi().ngeom as usize;
+        let groups = m.geom_group();
+        let contype = m.geom_contype();
+        let robot: Vec<usize> = (0..ngeom)
+            .filter(|&g| groups[g] as usize == ROBOT_GEOM_GROUP && contype[g] != 0)
+            .collect();
+        let obstacles: Vec<usize> = (0..n_obstacles)
+            .filter_map(|i| m.name_to_id(MjtObjBase::mjOBJ_GEOM, &format!("obstacle_{i}")))
+            .collect();
+        let mut solids = vec![false; ngeom];
+        for &g in &obstacles {
+            solids[g] = true;
+        }
+        let mut i = 0;
+        while let Some(g) = m.name_to_id(MjtObjBase::mjOBJ_GEOM, &format!("object_{i}")) {
+            solids[g] = true;
+            i += 1;
+        }
+        Self {
+            robot,
+            obstacles,
+            solids,
+        }
+    }
+
+    fn contacts(&self, scene: &Scene) -> usize {
+        let is_robot = |g: i32| g >= 0 && self.robot.binary_search(&(g as usize)).is_ok();
+        let is_solid = |g: i32| g >= 0 && self.solids[g as usize];
+        scene
+            .data
+            .contact()
+            .iter()
+            .filter(|c| {
+                (is_robot(c.geom[0]) && is_solid(c.geom[1]))
+                    || (is_robot(c.geom[1]) && is_solid(c.geom[0]))
+            })
+            .count()
+    }
+
+    fn min_distance(&self, scene: &mut Scene) -> f64 {
+        let mut best: f64 = 2.0;
+        for &r in &self.robot {
+            for &o in &self.obstacles {
+                let d = scene.data.geom_distance(r, o, 2.0, None);
+                best = best.min(d);
+            }
+        }
+        best
+    }
+}
+
+/// Drives the robot until the task converges, stalls or times out. `hook` runs
+/// after every control step (sensing, focus-point updates: it may change the
+/// task's focus point).
+pub fn drive(
+    scene: &mut Scene,
+    robot: &Robot,
+    controller: &Controller,
+    task: &mut Task,
+    limits: &MotionLimits,
+    watch: &Watch,
+    mut hook: impl FnMut(&mut Scene, &mut Task, &StepRecord) -> Result<()>,
+) -> Result<MotionStats> {
+    limits.validate()?;
+    let dt = scene.model.opt().timestep;
+    let substeps = ((limits.control_period_s / dt).round() as usize).max(1);
+    let t0 = scene.data.time();
+    let mut errors: Vec<f64> = vec![];
+    let mut solve_ms = vec![];
+    let mut stats = MotionStats {
+        converged: false,
+        termination: Termination::TimeLimit,
+        sim_time_s: 0.0,
+        control_steps: 0,
+        final_error: f64::NAN,
+        final_position_error_m: f64::NAN,
+        final_direction_error: f64::NAN,
+        min_obstacle_distance_m: 2.0,
+        robot_obstacle_contacts: 0,
+        max_visibility_violation_m: 0.0,
+        min_visibility_distance_m: None,
+        qp_failures: 0,
+        qp_solve_ms_median: f64::NAN,
+        max_joint_limit_violation_rad: 0.0,
+        camera_travel_m: 0.0,
+        base_travel_m: 0.0,
+    };
+    let mut moving = 0.0;
+    scene.data.forward();
+    let mut last_cam = robot.camera_pose(scene).position;
+    let mut last_base = robot.q(scene);
+    loop {
+        let st = robot.state(scene);
+        let out = controller.compute(&st, task);
+        let e = out.error.norm();
+        errors.push(e);
+        solve_ms.push(out.solve_s * 1e3);
+        if !out.status.accepted() {
+            stats.qp_failures += 1;
+        }
+        if let Some(d) = out.visibility {
+            let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
+            stats.max_visibility_violation_m = stats.max_visibility_violation_m.max(-m);
+            let raw = m + controller.cfg.d_th_m;
+            stats.min_visibility_distance_m = Some(
+                stats
+                    .min_visibility_distance_m
+                    .map_or(raw, |v: f64| v.min(raw)),
+            );
+        }
+        for (k, &(lo, hi)) in robot.arm_limits.iter().enumerate() {
+            let q = st.q[3 + k];
+            stats.max_joint_limit_violation_rad =
+                stats.max_joint_limit_violation_rad.max(lo - q).max(q - hi);
+        }
+        if !watch.obstacles.is_empty() {
+            stats.min_obstacle_distance_m =
+                stats.min_obstacle_distance_m.min(watch.min_distance(scene));
+        }
+        let elapsed = scene.data.time() - t0;
+        let stalled = errors.len() > limits.stall_steps
+            && (errors[errors.len() - 1 - limits.stall_steps] - e).abs() < limits.stall_delta;
+        let termination = if e < limits.tolerance {
+            Some(Termination::Converged)
+        } else if stalled {
+            Some(Termination::Stalled)
+        } else if elapsed >= limits.time_limit_s - 1e-9 {
+            Some(Termination::TimeLimit)
+        } else {
+            None
+        };
+        hook(
+            scene,
+            task,
+            &StepRecord {
+                time_s: elapsed,
+                output: &out,
+                camera: st.camera.position,
+            },
+        )?;
+        if let Some(t) = termination {
+            robot.command(scene, &vec![0.0; robot.n]);
+            stats.termination = t;
+            stats.converged = t == Termination::Converged;
+            let err = task_error(&st, task);
+            stats.final_error = err.norm();
+            stats.final_position_error_m = err.rows(0, 3).norm();
+            stats.final_direction_error = err.rows(3, 3).norm();
+            break;
+        }
+        let qdot: Vec<f64> = out.qdot.iter().cloned().collect();
+        robot.command(scene, &qdot);
+        let speed = (qdot[0].hypot(qdot[1]) / 0.02 + qdot[2].abs() / 0.05).min(1.0);
+        moving += (speed - moving) * 0.2;
+        for _ in 0..substeps {
+            robot.drive_gait(scene, scene.data.time(), moving);
+            scene.data.step();
+            stats.robot_obstacle_contacts += watch.contacts(scene);
+        }
+        scene.data.forward();
+        stats.control_steps += 1;
+        let cam = robot.camera_pose(scene).position;
+        stats.camera_travel_m += (cam - last_cam).norm();
+        last_cam = cam;
+        let q = robot.q(scene);
+        stats.base_travel_m += (q[0] - last_base[0]).hypot(q[1] - last_base[1]);
+        last_base = q;
+    }
+    stats.sim_time_s = scene.data.time() - t0;
+    stats.qp_solve_ms_median = crate::scan::median(&solve_ms);
+    Ok(stats)
+}
