@@ -231,8 +231,12 @@ pub fn drive(
                 stats.min_obstacle_distance_m.min(watch.min_distance(scene));
         }
         let elapsed = scene.data.time() - t0;
-        let stalled = errors.len() > limits.stall_steps
-            && (errors[errors.len() - 1 - limits.stall_steps] - e).abs() < limits.stall_delta;
+        // stalled: the error stayed within stall_delta over the whole window
+        let stalled = errors.len() > limits.stall_steps && {
+            let w = &errors[errors.len() - 1 - limits.stall_steps..];
+            let (lo, hi) = w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+            hi - lo < limits.stall_delta
+        };
         let termination = if e < limits.tolerance {
             Some(Termination::Converged)
         } else if stalled {

@@ -64,11 +64,11 @@ pub const WHEELED: RobotSpec = RobotSpec {
     camera_body: "end_effector",
     ee_sphere: SphereSpec {
         site: "camera_site",
-        radius: 0.1,
+        radius: 0.12,
     },
     base_spheres: &[SphereSpec {
         site: "base_center",
-        radius: 0.35,
+        radius: 0.4, // encloses the 0.58 x 0.38 m base and wheels (half diagonal 0.35) with a margin
     }],
     view_height_m: 0.45,
     // camera at about (3.0, 0, 0.45) looking at the axis
@@ -104,20 +104,20 @@ pub const LEGGED: RobotSpec = RobotSpec {
     camera_body: "end_effector",
     ee_sphere: SphereSpec {
         site: "camera_site",
-        radius: 0.1,
+        radius: 0.12,
     },
     base_spheres: &[
         SphereSpec {
             site: "sphere_front",
-            radius: 0.28,
+            radius: 0.3,
         },
         SphereSpec {
             site: "sphere_middle",
-            radius: 0.28,
+            radius: 0.3,
         },
         SphereSpec {
             site: "sphere_rear",
-            radius: 0.28,
+            radius: 0.3,
         },
     ],
     view_height_m: 0.8,

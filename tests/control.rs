@@ -150,3 +150,33 @@ fn debug_first_steps() {
         scene.data.forward();
     }
 }
+
+#[test]
+#[ignore]
+fn debug_cluttered() {
+    use focusnbv::control::{Controller, ControllerConfig, Task};
+    use mujoco_rs::prelude::*;
+    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(2.6, -1.5, 0.45), Vector3::new(-0.866, 0.5, 0.0));
+    opts.obstacles = focusnbv::sim::scene::cluttered();
+    let (mut scene, robot) = goto_scene(&opts).unwrap();
+    let solids: Vec<_> = opts.obstacles.iter().map(|o| o.solid()).collect();
+    let c = Controller::new(ControllerConfig::default(), solids, 1.29, 1.047, robot.arm_limits.clone()).unwrap();
+    let task = Task { position: opts.target, direction: opts.direction, focus: None };
+    for i in 0..500 {
+        let st = robot.state(&scene);
+        let out = c.compute(&st, &task);
+        if i % 25 == 0 {
+            println!("{i} err {:.3} q {:.2?} ee_d {:?} base_d {:?} base {:?}", out.error.norm(), st.q.as_slice(), out.ee_distance, out.base_distance, st.base_spheres[0].center);
+        }
+        robot.command(&mut scene, out.qdot.as_slice());
+        for _ in 0..10 {
+            scene.data.step();
+            for con in scene.data.contact().iter() {
+                let n1 = scene.model.id_to_name(MjtObjBase::mjOBJ_GEOM, con.geom[0] as usize);
+                let n2 = scene.model.id_to_name(MjtObjBase::mjOBJ_GEOM, con.geom[1] as usize);
+                if i % 25 == 0 { println!("   contact {:?} {:?} dist {:.3}", n1, n2, con.dist); }
+            }
+        }
+        scene.data.forward();
+    }
+}

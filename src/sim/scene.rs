@@ -338,15 +338,18 @@ pub fn cluttered() -> Vec<Obstacle> {
         radius,
         height,
     };
+    // Just outside the ring the bases travel on (camera at 3 m, base about 0.5 m
+    // behind it): each one reaches into the straight base paths between
+    // neighbouring views, so the base has to swerve round it.
     vec![
-        bx(22.0, 3.55, [0.5, 0.8, 1.0], 22.0),
-        cyl(67.0, 3.45, 0.22, 1.2),
-        bx(112.0, 3.6, [0.6, 0.6, 0.9], 10.0),
-        cyl(157.0, 3.5, 0.25, 1.0),
-        bx(202.0, 3.55, [0.5, 0.9, 1.1], 202.0),
-        cyl(247.0, 3.45, 0.2, 1.3),
-        bx(292.0, 3.6, [0.7, 0.5, 0.8], 292.0),
-        cyl(337.0, 3.5, 0.24, 1.1),
+        bx(15.0, 4.05, [0.5, 0.5, 1.0], 15.0),
+        cyl(52.0, 4.0, 0.25, 1.2),
+        bx(95.0, 4.1, [0.6, 0.4, 0.9], 95.0),
+        cyl(140.0, 4.0, 0.3, 1.0),
+        bx(195.0, 4.05, [0.5, 0.7, 1.1], 195.0),
+        cyl(235.0, 3.95, 0.25, 1.3),
+        bx(280.0, 4.1, [0.6, 0.5, 0.8], 280.0),
+        cyl(320.0, 4.0, 0.25, 1.1),
     ]
 }
 
