@@ -110,6 +110,7 @@
               <body name="z1_link03" pos="-0.35 0 0" gravcomp="1">
                 <joint name="z1_joint3" axis="0 1 0" range="-2.880 0"/>
                 <geom name="z1_link03_geom" type="capsule" fromto="0 0 0 0.218 0 0.057" size="0.025"/>
+                <site name="forearm_center" pos="0.109 0 0.0285" size="0.01" group="5"/>
                 <body name="z1_link04" pos="0.218 0 0.057" gravcomp="1">
                   <joint name="z1_joint4" axis="0 1 0" range="-1.518 1.518"/>
                   <geom name="z1_link04_geom" type="capsule" fromto="0 0 0 0.07 0 0" size="0.025"/>

@@ -24,12 +24,7 @@ fn time_ms(f: impl FnOnce() -> Result<()>) -> Result<f64> {
 /// Perception at one image size: the camera visits `frames` forward views
 /// around the default object, each frame integrated into one growing map (as
 /// in an episode). Keys get the given suffix.
-fn perception_at(
-    camera: &CameraConfig,
-    frames: usize,
-    suffix: &str,
-    out: &mut BenchResults,
-) -> Result<()> {
+fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut BenchResults) -> Result<()> {
     let object = objects::builtin("chair").expect("built-in object");
     let map_cfg = MapConfig::default();
     let views = view_space::generate(&ViewSpaceConfig::default());
@@ -42,9 +37,7 @@ fn perception_at(
         // forward views, stepping round the circle
         let v = &views[(i * 5 * 3) % views.len() / 5 * 5];
         rig.place(&v.pose);
-        render.push(time_ms(|| {
-            rig.camera.render_into(&mut rig.scene, &mut img)
-        })?);
+        render.push(time_ms(|| rig.camera.render_into(&mut rig.scene, &mut img))?);
         convert.push(time_ms(|| {
             depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
             Ok(())
@@ -67,10 +60,8 @@ fn perception_at(
             let a = 0.05 * i as f64 / 3.0;
             let (s, c) = a.sin_cos();
             let position = nalgebra::Point3::new(3.0 * c, 3.0 * s, start.position.z);
-            let rotation = crate::geometry::look_rotation(
-                &nalgebra::Vector3::new(-c, -s, 0.0),
-                &nalgebra::Vector3::z(),
-            );
+            let rotation =
+                crate::geometry::look_rotation(&nalgebra::Vector3::new(-c, -s, 0.0), &nalgebra::Vector3::z());
             rig.place(&crate::geometry::CameraPose { position, rotation });
             rig.camera.render_into(&mut rig.scene, &mut img)?;
             depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
@@ -81,9 +72,7 @@ fn perception_at(
         let mut ent = vec![];
         let mut cov = vec![];
         for _ in 0..5 {
-            ent.push(time_ms(|| {
-                metrics::compute(&map.tree, &map_cfg, &gt).map(|_| ())
-            })?);
+            ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt).map(|_| ()))?);
             cov.push(time_ms(|| metrics::coverage(&map.tree, &gt).map(|_| ()))?);
         }
         out.insert("metrics_ms".into(), median(&ent));
@@ -97,11 +86,7 @@ fn perception_at(
 pub fn perception(frames: usize) -> Result<BenchResults> {
     let mut out = BenchResults::new();
     perception_at(&CameraConfig::default(), frames, "", &mut out)?;
-    let big = CameraConfig {
-        width: 640,
-        height: 480,
-        ..CameraConfig::default()
-    };
+    let big = CameraConfig { width: 640, height: 480, ..CameraConfig::default() };
     perception_at(&big, frames.div_ceil(2), "_640", &mut out)?;
     Ok(out)
 }

@@ -23,14 +23,7 @@ pub struct CameraConfig {
 
 impl Default for CameraConfig {
     fn default() -> Self {
-        Self {
-            width: 160,
-            height: 123,
-            vfov_deg: 60.0,
-            max_range_m: 4.5,
-            floor_z_m: 0.02,
-            integration_period_s: 0.5,
-        }
+        Self { width: 160, height: 123, vfov_deg: 60.0, max_range_m: 4.5, floor_z_m: 0.02, integration_period_s: 0.5 }
     }
 }
 
@@ -38,9 +31,7 @@ impl CameraConfig {
     /// Horizontal field of view in degrees, as MuJoCo renders it.
     pub fn hfov_deg(&self) -> f64 {
         let aspect = self.width as f64 / self.height as f64;
-        2.0 * (aspect * (self.vfov_deg.to_radians() / 2.0).tan())
-            .atan()
-            .to_degrees()
+        2.0 * (aspect * (self.vfov_deg.to_radians() / 2.0).tan()).atan().to_degrees()
     }
 
     pub fn validate(&self) -> Result<()> {
@@ -51,16 +42,10 @@ impl CameraConfig {
             )));
         }
         if !(self.vfov_deg > 1.0 && self.vfov_deg < 170.0) {
-            return Err(Error::Input(format!(
-                "camera.vfov_deg = {}: expected 1..170 degrees",
-                self.vfov_deg
-            )));
+            return Err(Error::Input(format!("camera.vfov_deg = {}: expected 1..170 degrees", self.vfov_deg)));
         }
         if !(self.max_range_m > 0.0 && self.max_range_m <= 50.0) {
-            return Err(Error::Input(format!(
-                "camera.max_range_m = {}: expected 0 < range <= 50 m",
-                self.max_range_m
-            )));
+            return Err(Error::Input(format!("camera.max_range_m = {}: expected 0 < range <= 50 m", self.max_range_m)));
         }
         if !self.floor_z_m.is_finite() {
             return Err(Error::Input("camera.floor_z_m must be finite".into()));
@@ -115,15 +100,10 @@ impl Default for MapConfig {
 impl MapConfig {
     pub fn validate(&self) -> Result<()> {
         if !(self.resolution_m >= 0.005 && self.resolution_m <= 1.0) {
-            return Err(Error::Input(format!(
-                "map.resolution_m = {}: expected 0.005..1.0 m",
-                self.resolution_m
-            )));
+            return Err(Error::Input(format!("map.resolution_m = {}: expected 0.005..1.0 m", self.resolution_m)));
         }
         if !(self.box_size_xy_m > 0.0 && self.box_height_m > 0.0) {
-            return Err(Error::Input(
-                "map.box_size_xy_m and map.box_height_m must be > 0".into(),
-            ));
+            return Err(Error::Input("map.box_size_xy_m and map.box_height_m must be > 0".into()));
         }
         validate_sensor_model(&self.sensor_model())
     }
@@ -142,16 +122,10 @@ impl MapConfig {
 fn validate_sensor_model(m: &octomap_sys::SensorModel) -> Result<()> {
     let ok = |v: f64| v.is_finite() && v > 0.0 && v < 1.0;
     if !(ok(m.prob_hit) && m.prob_hit > 0.5) {
-        return Err(Error::Input(format!(
-            "map.prob_hit = {}: expected 0.5 < p < 1",
-            m.prob_hit
-        )));
+        return Err(Error::Input(format!("map.prob_hit = {}: expected 0.5 < p < 1", m.prob_hit)));
     }
     if !(ok(m.prob_miss) && m.prob_miss < 0.5) {
-        return Err(Error::Input(format!(
-            "map.prob_miss = {}: expected 0 < p < 0.5",
-            m.prob_miss
-        )));
+        return Err(Error::Input(format!("map.prob_miss = {}: expected 0 < p < 0.5", m.prob_miss)));
     }
     if !(ok(m.clamping_min) && ok(m.clamping_max) && m.clamping_min < m.clamping_max) {
         return Err(Error::Input(format!(
@@ -176,27 +150,17 @@ pub struct ViewSpaceConfig {
 
 impl Default for ViewSpaceConfig {
     fn default() -> Self {
-        Self {
-            positions: 40,
-            radius_m: 3.0,
-            height_m: 0.45,
-            offset_deg: 30.0,
-        }
+        Self { positions: 40, radius_m: 3.0, height_m: 0.45, offset_deg: 30.0 }
     }
 }
 
 impl ViewSpaceConfig {
     pub fn validate(&self) -> Result<()> {
         if self.positions == 0 || self.positions > 10_000 {
-            return Err(Error::Input(format!(
-                "views.positions = {}: expected 1..10000",
-                self.positions
-            )));
+            return Err(Error::Input(format!("views.positions = {}: expected 1..10000", self.positions)));
         }
         if !(self.radius_m > 0.0 && self.radius_m.is_finite() && self.height_m.is_finite()) {
-            return Err(Error::Input(
-                "views.radius_m must be > 0 and views.height_m finite".into(),
-            ));
+            return Err(Error::Input("views.radius_m must be > 0 and views.height_m finite".into()));
         }
         Ok(())
     }

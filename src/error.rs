@@ -18,10 +18,7 @@ pub enum Error {
     #[error(transparent)]
     Octomap(#[from] octomap_sys::Error),
     #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("{0}")]
     Runtime(String),
 }
@@ -33,17 +30,11 @@ impl Error {
     }
 
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io {
-            path: path.into(),
-            source,
-        }
+        Error::Io { path: path.into(), source }
     }
 
     pub fn input_file(path: impl Into<PathBuf>, msg: impl Into<String>) -> Self {
-        Error::InputFile {
-            path: path.into(),
-            msg: msg.into(),
-        }
+        Error::InputFile { path: path.into(), msg: msg.into() }
     }
 }
 

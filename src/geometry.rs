@@ -74,10 +74,7 @@ pub struct Distance {
 /// Signed distance from `p` to the plane through `point` with unit `normal`
 /// (positive on the normal's side).
 pub fn plane_distance(p: &Point3<f64>, point: &Point3<f64>, normal: &Vector3<f64>) -> Distance {
-    Distance {
-        value: normal.dot(&(p - point)),
-        gradient: *normal,
-    }
+    Distance { value: normal.dot(&(p - point)), gradient: *normal }
 }
 
 /// Distance from `p` to the infinite line through `point` along unit `dir`.
@@ -85,11 +82,7 @@ pub fn line_distance(p: &Point3<f64>, point: &Point3<f64>, dir: &Vector3<f64>) -
     let v = p - point;
     let perp = v - dir * dir.dot(&v);
     let n = perp.norm();
-    let gradient = if n > 1e-12 {
-        perp / n
-    } else {
-        Vector3::zeros()
-    };
+    let gradient = if n > 1e-12 { perp / n } else { Vector3::zeros() };
     Distance { value: n, gradient }
 }
 
@@ -97,17 +90,8 @@ pub fn line_distance(p: &Point3<f64>, point: &Point3<f64>, dir: &Vector3<f64>) -
 /// vertical cylinder (axis through `center`, from `z_min` to `z_max`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Solid {
-    Box {
-        center: Point3<f64>,
-        half: Vector3<f64>,
-        yaw: f64,
-    },
-    Cylinder {
-        center: Point3<f64>,
-        radius: f64,
-        z_min: f64,
-        z_max: f64,
-    },
+    Box { center: Point3<f64>, half: Vector3<f64>, yaw: f64 },
+    Cylinder { center: Point3<f64>, radius: f64, z_min: f64, z_max: f64 },
 }
 
 /// The lower bound of the distance between a sphere (centre `p`, radius `r`)
@@ -118,11 +102,7 @@ pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64
     let parts: Vec<Distance> = match solid {
         Solid::Box { center, half, yaw } => {
             let (s, c) = yaw.sin_cos();
-            let ax = [
-                Vector3::new(c, s, 0.0),
-                Vector3::new(-s, c, 0.0),
-                Vector3::z(),
-            ];
+            let ax = [Vector3::new(c, s, 0.0), Vector3::new(-s, c, 0.0), Vector3::z()];
             let mut v = Vec::with_capacity(6);
             for (i, a) in ax.iter().enumerate() {
                 for sign in [1.0, -1.0] {
@@ -132,12 +112,7 @@ pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64
             }
             v
         }
-        Solid::Cylinder {
-            center,
-            radius,
-            z_min,
-            z_max,
-        } => {
+        Solid::Cylinder { center, radius, z_min, z_max } => {
             let up = Vector3::z();
             let mut axis = line_distance(p, center, &up);
             axis.value -= radius;
@@ -150,42 +125,34 @@ pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64
     };
     let values: Vec<f64> = parts.iter().map(|d| d.value - r).collect();
     let (value, w) = smax(&values, h);
-    let gradient = parts
-        .iter()
-        .zip(&w)
-        .fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
-    Distance {
-        value: value + delta,
-        gradient,
-    }
+    let gradient = parts.iter().zip(&w).fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
+    Distance { value: value + delta, gradient }
 }
 
-/// Smooth-min distance of a sphere to a set of solids, less `delta`
-/// (smin >= min): the `D~` of the paper's VFIs, with its gradient.
+/// Smooth-min distance of a sphere to the solids within `influence` of it,
+/// less `delta` (smin >= min): the `D~` of the paper's VFIs, with its gradient.
+/// None when no solid is that close (the constraint is inactive).
+///
+/// Only nearby solids enter the smooth minimum: its mean over N terms makes it
+/// exceed the true minimum by up to `h ln N`, which `delta` covers for a few
+/// obstacles, not for a whole cluttered scene.
 pub fn obstacles_distance(
     solids: &[Solid],
     p: &Point3<f64>,
     r: f64,
     h: f64,
     delta: f64,
+    influence: f64,
 ) -> Option<Distance> {
-    if solids.is_empty() {
+    let ds: Vec<Distance> =
+        solids.iter().map(|s| solid_distance(s, p, r, h, delta)).filter(|d| d.value < influence).collect();
+    if ds.is_empty() {
         return None;
     }
-    let ds: Vec<Distance> = solids
-        .iter()
-        .map(|s| solid_distance(s, p, r, h, delta))
-        .collect();
     let values: Vec<f64> = ds.iter().map(|d| d.value).collect();
     let (value, w) = smin(&values, h);
-    let gradient = ds
-        .iter()
-        .zip(&w)
-        .fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
-    Some(Distance {
-        value: value - delta,
-        gradient,
-    })
+    let gradient = ds.iter().zip(&w).fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
+    Some(Distance { value: value - delta, gradient })
 }
 
 /// Skew-symmetric matrix of `v`: `skew(v) * u = v x u`.
@@ -244,17 +211,8 @@ mod tests {
     #[test]
     fn distance_gradients_match_finite_differences() {
         let solids = [
-            Solid::Box {
-                center: Point3::new(1.0, -0.5, 0.4),
-                half: Vector3::new(0.3, 0.6, 0.4),
-                yaw: 0.7,
-            },
-            Solid::Cylinder {
-                center: Point3::new(-0.8, 0.9, 0.0),
-                radius: 0.25,
-                z_min: 0.0,
-                z_max: 1.1,
-            },
+            Solid::Box { center: Point3::new(1.0, -0.5, 0.4), half: Vector3::new(0.3, 0.6, 0.4), yaw: 0.7 },
+            Solid::Cylinder { center: Point3::new(-0.8, 0.9, 0.0), radius: 0.25, z_min: 0.0, z_max: 1.1 },
         ];
         let mut seed = 0.37_f64;
         for _ in 0..200 {
@@ -266,48 +224,25 @@ mod tests {
             for s in &solids {
                 let d = solid_distance(s, &p, 0.1, 0.03, 0.05);
                 let fd = fd_gradient(|x| solid_distance(s, x, 0.1, 0.03, 0.05).value, &p);
-                assert!(
-                    (fd - d.gradient).norm() < 1e-5,
-                    "{s:?} at {p:?}: {fd:?} vs {:?}",
-                    d.gradient
-                );
+                assert!((fd - d.gradient).norm() < 1e-5, "{s:?} at {p:?}: {fd:?} vs {:?}", d.gradient);
             }
-            let d = obstacles_distance(&solids, &p, 0.1, 0.03, 0.05).unwrap();
-            let fd = fd_gradient(
-                |x| {
-                    obstacles_distance(&solids, x, 0.1, 0.03, 0.05)
-                        .unwrap()
-                        .value
-                },
-                &p,
-            );
+            let d = obstacles_distance(&solids, &p, 0.1, 0.03, 0.05, 100.0).unwrap();
+            let fd = fd_gradient(|x| obstacles_distance(&solids, x, 0.1, 0.03, 0.05).unwrap().value, &p);
             assert!((fd - d.gradient).norm() < 1e-5);
             let l = line_distance(&p, &Point3::origin(), &Vector3::z());
-            let fd = fd_gradient(
-                |x| line_distance(x, &Point3::origin(), &Vector3::z()).value,
-                &p,
-            );
+            let fd = fd_gradient(|x| line_distance(x, &Point3::origin(), &Vector3::z()).value, &p);
             assert!((fd - l.gradient).norm() < 1e-6);
         }
     }
 
     #[test]
     fn solid_distance_is_a_lower_bound_outside() {
-        let b = Solid::Box {
-            center: Point3::new(0.0, 0.0, 0.5),
-            half: Vector3::new(0.5, 0.5, 0.5),
-            yaw: 0.0,
-        };
+        let b = Solid::Box { center: Point3::new(0.0, 0.0, 0.5), half: Vector3::new(0.5, 0.5, 0.5), yaw: 0.0 };
         // 1 m in front of a face: true distance 1.0 less the radius
         let d = solid_distance(&b, &Point3::new(1.5, 0.0, 0.5), 0.1, 0.03, 0.0);
         assert!(d.value <= 0.9 + 1e-9 && d.value >= 0.9 - 0.03 * 6f64.ln() - 1e-9);
         assert!((d.gradient - Vector3::x()).norm() < 1e-3);
-        let c = Solid::Cylinder {
-            center: Point3::origin(),
-            radius: 0.5,
-            z_min: 0.0,
-            z_max: 1.0,
-        };
+        let c = Solid::Cylinder { center: Point3::origin(), radius: 0.5, z_min: 0.0, z_max: 1.0 };
         let d = solid_distance(&c, &Point3::new(0.0, 2.0, 0.5), 0.0, 0.03, 0.0);
         assert!(d.value <= 1.5 + 1e-9 && d.value >= 1.5 - 0.03 * 3f64.ln() - 1e-9);
     }

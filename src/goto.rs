@@ -29,14 +29,17 @@ pub struct GotoOptions {
 }
 
 impl GotoOptions {
+    /// Defaults, with the robot's own default for the circulation constraint.
     pub fn new(robot: RobotKind, target: Point3<f64>, direction: Vector3<f64>) -> Self {
+        let mut controller = ControllerConfig::default();
+        controller.constraints.circulation = robot.spec().circulation;
         Self {
             robot,
             target,
             direction,
             focus: None,
             obstacles: vec![],
-            controller: ControllerConfig::default(),
+            controller,
             limits: MotionLimits::default(),
             camera: CameraConfig::default(),
             start: None,
@@ -55,16 +58,15 @@ pub struct GotoReport {
     pub stats: MotionStats,
     pub final_position: [f64; 3],
     pub final_direction: [f64; 3],
+    /// Final base x, y (m) and yaw (rad).
+    pub final_base: [f64; 3],
     pub wall_s: f64,
     pub real_time_factor: f64,
 }
 
 /// The object-free scene of a goto: the robot and the obstacles.
 pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
-    let empty = Object {
-        name: "none".into(),
-        parts: vec![],
-    };
+    let empty = Object { name: "none".into(), parts: vec![] };
     let spec = SceneSpec {
         object: &empty,
         robot: Some(opts.robot),
@@ -77,11 +79,7 @@ pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
     match &opts.start {
         Some(q) if q.len() == robot.n => robot.set_q(&mut scene, q),
         Some(q) => {
-            return Err(Error::Input(format!(
-                "start configuration has {} values, expected {}",
-                q.len(),
-                robot.n
-            )))
+            return Err(Error::Input(format!("start configuration has {} values, expected {}", q.len(), robot.n)))
         }
         None => robot.set_home(&mut scene),
     }
@@ -92,10 +90,7 @@ pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
 pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
     let n = opts.direction.norm();
     if !(n > 1e-9 && n.is_finite()) {
-        return Err(Error::Input(format!(
-            "--direction {:?}: expected a non-zero vector",
-            opts.direction
-        )));
+        return Err(Error::Input(format!("--direction {:?}: expected a non-zero vector", opts.direction)));
     }
     if !opts.target.coords.iter().all(|v| v.is_finite()) {
         return Err(Error::Input("--target must be finite".into()));
@@ -109,25 +104,14 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
         opts.camera.vfov_deg.to_radians(),
         robot.arm_limits.clone(),
     )?;
-    let mut task = Task {
-        position: opts.target,
-        direction: opts.direction / n,
-        focus: opts.focus,
-    };
+    let mut task = Task { position: opts.target, direction: opts.direction / n, focus: opts.focus };
     let watch = Watch::new(&scene, opts.obstacles.len());
     let t = std::time::Instant::now();
-    let stats = motion::drive(
-        &mut scene,
-        &robot,
-        &controller,
-        &mut task,
-        &opts.limits,
-        &watch,
-        |_, _, _| Ok(()),
-    )?;
+    let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &opts.limits, &watch, |_, _, _| Ok(()))?;
     let wall_s = t.elapsed().as_secs_f64();
     let cam = robot.camera_pose(&scene);
     let l = cam.optical_axis();
+    let q = robot.q(&scene);
     let report = GotoReport {
         robot: opts.robot.name(),
         target: [opts.target.x, opts.target.y, opts.target.z],
@@ -138,6 +122,7 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
         stats,
         final_position: [cam.position.x, cam.position.y, cam.position.z],
         final_direction: [l.x, l.y, l.z],
+        final_base: [q[0], q[1], q[2]],
         wall_s,
     };
     Ok((report, scene, robot))

@@ -15,19 +15,12 @@ use nalgebra::{Point3, Vector3};
 
 /// Parses "X,Y,Z".
 fn parse_vec3(flag: &str, s: &str) -> Result<Vector3<f64>, focusnbv::Error> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|t| t.trim().parse::<f64>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| {
-            focusnbv::Error::Input(format!(
-                "{flag} '{s}': expected three comma-separated numbers X,Y,Z"
-            ))
+    let v: Vec<f64> =
+        s.split(',').map(|t| t.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| {
+            focusnbv::Error::Input(format!("{flag} '{s}': expected three comma-separated numbers X,Y,Z"))
         })?;
     if v.len() != 3 || v.iter().any(|x| !x.is_finite()) {
-        return Err(focusnbv::Error::Input(format!(
-            "{flag} '{s}': expected three finite numbers X,Y,Z"
-        )));
+        return Err(focusnbv::Error::Input(format!("{flag} '{s}': expected three finite numbers X,Y,Z")));
     }
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
@@ -126,34 +119,17 @@ enum BenchWhat {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Objects {
-            what: ObjectsCommand::List,
-        } => {
+        Command::Objects { what: ObjectsCommand::List } => {
             for name in objects::BUILTIN {
                 println!("{name}");
             }
         }
-        Command::Scan {
-            object,
-            views,
-            resolution,
-            mesh_size,
-            width,
-            height,
-            out,
-        } => {
+        Command::Scan { object, views, resolution, mesh_size, width, height, out } => {
             let opts = ScanOptions {
                 object,
                 views,
-                camera: CameraConfig {
-                    width,
-                    height,
-                    ..CameraConfig::default()
-                },
-                map: MapConfig {
-                    resolution_m: resolution,
-                    ..MapConfig::default()
-                },
+                camera: CameraConfig { width, height, ..CameraConfig::default() },
+                map: MapConfig { resolution_m: resolution, ..MapConfig::default() },
                 mesh_size_m: mesh_size,
                 ..ScanOptions::default()
             };
@@ -164,11 +140,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 );
             })?;
             println!("object            {}", report.object);
-            println!(
-                "views             {} of {}",
-                report.steps.len(),
-                report.views_total
-            );
+            println!("views             {} of {}", report.steps.len(), report.views_total);
             println!("coverage          {:.4}", report.coverage);
             println!("entropy (nats)    {:.1}", report.entropy);
             println!("known volume (m3) {:.3}", report.covered_volume_m3);
@@ -176,31 +148,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             println!("render (median)   {:.2} ms", report.render_ms_median);
             println!("integrate (med.)  {:.2} ms", report.integrate_ms_median);
             println!("wall              {:.1} s", report.wall_s);
-            println!(
-                "wrote {} and {}",
-                out.join("map.bt").display(),
-                out.join("scan.json").display()
-            );
+            println!("wrote {} and {}", out.join("map.bt").display(), out.join("scan.json").display());
         }
-        Command::Goto {
-            robot,
-            target,
-            direction,
-            focus,
-            scene,
-            without,
-            time_limit,
-            out,
-        } => {
+        Command::Goto { robot, target, direction, focus, scene, without, time_limit, out } => {
             let kind = RobotKind::parse(&robot)?;
-            let mut opts = GotoOptions::new(
-                kind,
-                parse_vec3("--target", &target)?.into(),
-                parse_vec3("--direction", &direction)?,
-            );
-            opts.focus = focus
-                .map(|f| parse_vec3("--focus", &f).map(Point3::from))
-                .transpose()?;
+            let mut opts =
+                GotoOptions::new(kind, parse_vec3("--target", &target)?.into(), parse_vec3("--direction", &direction)?);
+            opts.focus = focus.map(|f| parse_vec3("--focus", &f).map(Point3::from)).transpose()?;
             opts.obstacles = load_obstacles(&scene)?;
             opts.limits.time_limit_s = time_limit;
             for w in &without {
@@ -242,15 +196,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Bench { what, json, frames } => {
             let results = match what {
-                BenchWhat::Perception | BenchWhat::All => {
-                    focusnbv::bench::perception(frames.max(1))?
-                }
+                BenchWhat::Perception | BenchWhat::All => focusnbv::bench::perception(frames.max(1))?,
             };
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string(&results).context("serialising results")?
-                );
+                println!("{}", serde_json::to_string(&results).context("serialising results")?);
             } else {
                 for (k, v) in &results {
                     println!("{k:<24} {v:>10.3}");
@@ -267,9 +216,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            let input = e
-                .downcast_ref::<focusnbv::Error>()
-                .is_some_and(|e| e.is_input());
+            let input = e.downcast_ref::<focusnbv::Error>().is_some_and(|e| e.is_input());
             ExitCode::from(if input { 2 } else { 1 })
         }
     }

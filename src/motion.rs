@@ -29,23 +29,13 @@ pub struct MotionLimits {
 
 impl Default for MotionLimits {
     fn default() -> Self {
-        Self {
-            control_period_s: 0.05,
-            tolerance: 0.01,
-            stall_delta: 0.001,
-            stall_steps: 250,
-            time_limit_s: 120.0,
-        }
+        Self { control_period_s: 0.05, tolerance: 0.01, stall_delta: 0.001, stall_steps: 250, time_limit_s: 120.0 }
     }
 }
 
 impl MotionLimits {
     pub fn validate(&self) -> Result<()> {
-        if !(self.control_period_s > 0.0
-            && self.tolerance > 0.0
-            && self.time_limit_s > 0.0
-            && self.stall_steps > 0)
-        {
+        if !(self.control_period_s > 0.0 && self.tolerance > 0.0 && self.time_limit_s > 0.0 && self.stall_steps > 0) {
             return Err(Error::Input(
                 "motion limits: control_period_s, tolerance, time_limit_s and stall_steps must be > 0".into(),
             ));
@@ -78,6 +68,8 @@ pub struct MotionStats {
     /// MuJoCo contacts between robot geoms and obstacle or object geoms,
     /// summed over all physics steps.
     pub robot_obstacle_contacts: usize,
+    /// Names of the robot and obstacle geoms that touched ("robot/obstacle").
+    pub contact_pairs: Vec<String>,
     /// Largest amount by which the focus point came closer than `d_th` to a
     /// FoV plane (0 when it never did), and the smallest plane distance
     /// itself (negative: the point was outside the real FoV).
@@ -114,12 +106,10 @@ impl Watch {
         let ngeom = m.ffi().ngeom as usize;
         let groups = m.geom_group();
         let contype = m.geom_contype();
-        let robot: Vec<usize> = (0..ngeom)
-            .filter(|&g| groups[g] as usize == ROBOT_GEOM_GROUP && contype[g] != 0)
-            .collect();
-        let obstacles: Vec<usize> = (0..n_obstacles)
-            .filter_map(|i| m.name_to_id(MjtObjBase::mjOBJ_GEOM, &format!("obstacle_{i}")))
-            .collect();
+        let robot: Vec<usize> =
+            (0..ngeom).filter(|&g| groups[g] as usize == ROBOT_GEOM_GROUP && contype[g] != 0).collect();
+        let obstacles: Vec<usize> =
+            (0..n_obstacles).filter_map(|i| m.name_to_id(MjtObjBase::mjOBJ_GEOM, &format!("obstacle_{i}"))).collect();
         let mut solids = vec![false; ngeom];
         for &g in &obstacles {
             solids[g] = true;
@@ -129,25 +119,31 @@ impl Watch {
             solids[g] = true;
             i += 1;
         }
-        Self {
-            robot,
-            obstacles,
-            solids,
-        }
+        Self { robot, obstacles, solids }
     }
 
-    fn contacts(&self, scene: &Scene) -> usize {
+    /// Robot-obstacle contacts now; new pairs are added to `pairs`.
+    fn contacts(&self, scene: &Scene, pairs: &mut Vec<String>) -> usize {
         let is_robot = |g: i32| g >= 0 && self.robot.binary_search(&(g as usize)).is_ok();
         let is_solid = |g: i32| g >= 0 && self.solids[g as usize];
-        scene
-            .data
-            .contact()
-            .iter()
-            .filter(|c| {
-                (is_robot(c.geom[0]) && is_solid(c.geom[1]))
-                    || (is_robot(c.geom[1]) && is_solid(c.geom[0]))
-            })
-            .count()
+        let mut n = 0;
+        for c in scene.data.contact().iter() {
+            let (a, b) = (c.geom[0], c.geom[1]);
+            let (r, o) = if is_robot(a) && is_solid(b) {
+                (a, b)
+            } else if is_robot(b) && is_solid(a) {
+                (b, a)
+            } else {
+                continue;
+            };
+            n += 1;
+            let name = |g: i32| scene.model.id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize).unwrap_or("?").to_string();
+            let pair = format!("{}/{}", name(r), name(o));
+            if !pairs.contains(&pair) {
+                pairs.push(pair);
+            }
+        }
+        n
     }
 
     fn min_distance(&self, scene: &mut Scene) -> f64 {
@@ -190,6 +186,7 @@ pub fn drive(
         final_direction_error: f64::NAN,
         min_obstacle_distance_m: 2.0,
         robot_obstacle_contacts: 0,
+        contact_pairs: vec![],
         max_visibility_violation_m: 0.0,
         min_visibility_distance_m: None,
         qp_failures: 0,
@@ -215,20 +212,14 @@ pub fn drive(
             let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
             stats.max_visibility_violation_m = stats.max_visibility_violation_m.max(-m);
             let raw = m + controller.cfg.d_th_m;
-            stats.min_visibility_distance_m = Some(
-                stats
-                    .min_visibility_distance_m
-                    .map_or(raw, |v: f64| v.min(raw)),
-            );
+            stats.min_visibility_distance_m = Some(stats.min_visibility_distance_m.map_or(raw, |v: f64| v.min(raw)));
         }
         for (k, &(lo, hi)) in robot.arm_limits.iter().enumerate() {
             let q = st.q[3 + k];
-            stats.max_joint_limit_violation_rad =
-                stats.max_joint_limit_violation_rad.max(lo - q).max(q - hi);
+            stats.max_joint_limit_violation_rad = stats.max_joint_limit_violation_rad.max(lo - q).max(q - hi);
         }
         if !watch.obstacles.is_empty() {
-            stats.min_obstacle_distance_m =
-                stats.min_obstacle_distance_m.min(watch.min_distance(scene));
+            stats.min_obstacle_distance_m = stats.min_obstacle_distance_m.min(watch.min_distance(scene));
         }
         let elapsed = scene.data.time() - t0;
         // stalled: the error stayed within stall_delta over the whole window
@@ -246,15 +237,7 @@ pub fn drive(
         } else {
             None
         };
-        hook(
-            scene,
-            task,
-            &StepRecord {
-                time_s: elapsed,
-                output: &out,
-                camera: st.camera.position,
-            },
-        )?;
+        hook(scene, task, &StepRecord { time_s: elapsed, output: &out, camera: st.camera.position })?;
         if let Some(t) = termination {
             robot.command(scene, &vec![0.0; robot.n]);
             stats.termination = t;
@@ -272,7 +255,7 @@ pub fn drive(
         for _ in 0..substeps {
             robot.drive_gait(scene, scene.data.time(), moving);
             scene.data.step();
-            stats.robot_obstacle_contacts += watch.contacts(scene);
+            stats.robot_obstacle_contacts += watch.contacts(scene, &mut stats.contact_pairs);
         }
         scene.data.forward();
         stats.control_steps += 1;

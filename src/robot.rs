@@ -41,6 +41,8 @@ pub struct RobotSpec {
     pub camera: &'static str,
     pub camera_body: &'static str,
     pub ee_sphere: SphereSpec,
+    /// More spheres on the arm, constrained like the end effector's.
+    pub arm_spheres: &'static [SphereSpec],
     pub base_spheres: &'static [SphereSpec],
     /// Default height of the candidate views for this robot's camera.
     pub view_height_m: f64,
@@ -48,24 +50,20 @@ pub struct RobotSpec {
     pub home_base: [f64; 3],
     pub home_arm: &'static [f64],
     pub gait: Option<GaitSpec>,
+    /// Whether the base's circulation constraint is on by default. The paper
+    /// circulates the wheeled base in clutter; its fixed sense (Omega) turns the
+    /// long legged trunk the wrong way round posts as often as not.
+    pub circulation: bool,
 }
 
 pub const WHEELED: RobotSpec = RobotSpec {
     kind: RobotKind::Wheeled,
     base_joints: ["base_x", "base_y", "base_yaw"],
-    arm_joints: &[
-        "arm_joint_1",
-        "arm_joint_2",
-        "arm_joint_3",
-        "arm_joint_4",
-        "arm_joint_5",
-    ],
+    arm_joints: &["arm_joint_1", "arm_joint_2", "arm_joint_3", "arm_joint_4", "arm_joint_5"],
     camera: "depth_camera",
     camera_body: "end_effector",
-    ee_sphere: SphereSpec {
-        site: "camera_site",
-        radius: 0.12,
-    },
+    ee_sphere: SphereSpec { site: "camera_site", radius: 0.12 },
+    arm_spheres: &[],
     base_spheres: &[SphereSpec {
         site: "base_center",
         radius: 0.4, // encloses the 0.58 x 0.38 m base and wheels (half diagonal 0.35) with a margin
@@ -75,6 +73,7 @@ pub const WHEELED: RobotSpec = RobotSpec {
     home_base: [3.5, 0.0, std::f64::consts::PI],
     home_arm: &[0.0, 0.5236, 0.4957, 0.5515, 0.0],
     gait: None,
+    circulation: true,
 };
 
 /// Trunk legs of the legged robot: (hip, thigh, calf) joints per leg, front
@@ -92,33 +91,17 @@ pub const STAND_CALF: f64 = -1.708;
 pub const LEGGED: RobotSpec = RobotSpec {
     kind: RobotKind::Legged,
     base_joints: ["base_x", "base_y", "base_yaw"],
-    arm_joints: &[
-        "z1_joint1",
-        "z1_joint2",
-        "z1_joint3",
-        "z1_joint4",
-        "z1_joint5",
-        "z1_joint6",
-    ],
+    arm_joints: &["z1_joint1", "z1_joint2", "z1_joint3", "z1_joint4", "z1_joint5", "z1_joint6"],
     camera: "depth_camera",
     camera_body: "end_effector",
-    ee_sphere: SphereSpec {
-        site: "camera_site",
-        radius: 0.12,
-    },
+    ee_sphere: SphereSpec { site: "camera_site", radius: 0.12 },
+    // the Z1's forearm is at obstacle height when the arm points forward
+    arm_spheres: &[SphereSpec { site: "forearm_center", radius: 0.15 }],
+    // the trunk, hips and swinging feet, with a margin
     base_spheres: &[
-        SphereSpec {
-            site: "sphere_front",
-            radius: 0.3,
-        },
-        SphereSpec {
-            site: "sphere_middle",
-            radius: 0.3,
-        },
-        SphereSpec {
-            site: "sphere_rear",
-            radius: 0.3,
-        },
+        SphereSpec { site: "sphere_front", radius: 0.33 },
+        SphereSpec { site: "sphere_middle", radius: 0.33 },
+        SphereSpec { site: "sphere_rear", radius: 0.33 },
     ],
     view_height_m: 0.8,
     // camera at about (3.0, 0, 0.8) looking at the axis
@@ -132,6 +115,7 @@ pub const LEGGED: RobotSpec = RobotSpec {
         thigh_swing_rad: 0.25,
         knee_lift_rad: 0.35,
     }),
+    circulation: false,
 };
 
 impl RobotKind {
@@ -164,6 +148,7 @@ pub struct KinematicState {
     pub jp: DMatrix<f64>,
     pub jr: DMatrix<f64>,
     pub ee_sphere: Sphere,
+    pub arm_spheres: Vec<Sphere>,
     pub base_spheres: Vec<Sphere>,
 }
 
@@ -188,6 +173,7 @@ pub struct Robot {
     pub camera_id: usize,
     pub camera_body_id: usize,
     ee_site: usize,
+    arm_sites: Vec<(usize, usize)>,
     base_sites: Vec<usize>,
     site_bodies: Vec<usize>,
     /// Arm joint limits (lower, upper), rad, from the model.
@@ -199,21 +185,14 @@ pub struct Robot {
 }
 
 fn id(model: &MjModel, kind: MjtObjBase, what: &str, name: &str) -> Result<usize> {
-    model
-        .name_to_id(kind, name)
-        .ok_or_else(|| Error::Mujoco(format!("the robot model has no {what} named '{name}'")))
+    model.name_to_id(kind, name).ok_or_else(|| Error::Mujoco(format!("the robot model has no {what} named '{name}'")))
 }
 
 impl Robot {
     pub fn resolve(scene: &Scene, kind: RobotKind) -> Result<Self> {
         let spec = kind.spec();
         let m = &*scene.model;
-        let names: Vec<&str> = spec
-            .base_joints
-            .iter()
-            .chain(spec.arm_joints.iter())
-            .cloned()
-            .collect();
+        let names: Vec<&str> = spec.base_joints.iter().chain(spec.arm_joints.iter()).cloned().collect();
         let mut qpos_adr = vec![];
         let mut dof_adr = vec![];
         let mut actuators = vec![];
@@ -221,12 +200,7 @@ impl Robot {
             let jid = id(m, MjtObjBase::mjOBJ_JOINT, "joint", j)?;
             qpos_adr.push(m.jnt_qposadr()[jid] as usize);
             dof_adr.push(m.jnt_dofadr()[jid] as usize);
-            actuators.push(id(
-                m,
-                MjtObjBase::mjOBJ_ACTUATOR,
-                "actuator",
-                &format!("{j}_vel"),
-            )?);
+            actuators.push(id(m, MjtObjBase::mjOBJ_ACTUATOR, "actuator", &format!("{j}_vel"))?);
         }
         let mut arm_limits = vec![];
         for j in spec.arm_joints {
@@ -239,31 +213,23 @@ impl Robot {
         }
         let site = |s: &str| id(m, MjtObjBase::mjOBJ_SITE, "site", s);
         let ee_site = site(spec.ee_sphere.site)?;
-        let base_sites = spec
-            .base_spheres
+        let arm_sites = spec
+            .arm_spheres
             .iter()
-            .map(|s| site(s.site))
+            .map(|s| site(s.site).map(|id| (id, m.site_bodyid()[id] as usize)))
             .collect::<Result<Vec<_>>>()?;
-        let site_bodies = std::iter::once(ee_site)
-            .chain(base_sites.iter().cloned())
-            .map(|s| m.site_bodyid()[s] as usize)
-            .collect();
+        let base_sites = spec.base_spheres.iter().map(|s| site(s.site)).collect::<Result<Vec<_>>>()?;
+        let site_bodies =
+            std::iter::once(ee_site).chain(base_sites.iter().cloned()).map(|s| m.site_bodyid()[s] as usize).collect();
         let mut gait_actuators = vec![];
         let mut gait_qpos = vec![];
         if spec.gait.is_some() {
-            let joints = ["trunk_z", "trunk_roll", "trunk_pitch"]
-                .into_iter()
-                .chain(LEGS.iter().flatten().cloned());
+            let joints = ["trunk_z", "trunk_roll", "trunk_pitch"].into_iter().chain(LEGS.iter().flatten().cloned());
             for j in joints {
                 let jid = id(m, MjtObjBase::mjOBJ_JOINT, "joint", j)?;
                 gait_qpos.push(m.jnt_qposadr()[jid] as usize);
                 let act = j.strip_suffix("_joint").unwrap_or(j);
-                gait_actuators.push(id(
-                    m,
-                    MjtObjBase::mjOBJ_ACTUATOR,
-                    "actuator",
-                    &format!("{act}_pos"),
-                )?);
+                gait_actuators.push(id(m, MjtObjBase::mjOBJ_ACTUATOR, "actuator", &format!("{act}_pos"))?);
             }
         }
         Ok(Self {
@@ -275,6 +241,7 @@ impl Robot {
             camera_id: id(m, MjtObjBase::mjOBJ_CAMERA, "camera", spec.camera)?,
             camera_body_id: id(m, MjtObjBase::mjOBJ_BODY, "body", spec.camera_body)?,
             ee_site,
+            arm_sites,
             base_sites,
             site_bodies,
             arm_limits,
@@ -325,10 +292,7 @@ impl Robot {
     pub fn camera_pose(&self, scene: &Scene) -> CameraPose {
         let p = scene.data.cam_xpos()[self.camera_id];
         let m = scene.data.cam_xmat()[self.camera_id];
-        CameraPose {
-            position: Point3::new(p[0], p[1], p[2]),
-            rotation: rotation_from_mujoco(&m),
-        }
+        CameraPose { position: Point3::new(p[0], p[1], p[2]), rotation: rotation_from_mujoco(&m) }
     }
 
     /// Jacobians (3 x n, controlled columns) of a world point on a body.
@@ -340,17 +304,9 @@ impl Robot {
         rot: bool,
     ) -> (DMatrix<f64>, DMatrix<f64>) {
         let nv = scene.model.ffi().nv as usize;
-        let (jp, jr) = scene
-            .data
-            .jac(true, rot, &[point.x, point.y, point.z], body);
+        let (jp, jr) = scene.data.jac(true, rot, &[point.x, point.y, point.z], body);
         let pick = |v: &[f64]| {
-            DMatrix::from_fn(3, self.n, |i, j| {
-                if v.is_empty() {
-                    0.0
-                } else {
-                    v[i * nv + self.dof_adr[j]]
-                }
-            })
+            DMatrix::from_fn(3, self.n, |i, j| if v.is_empty() { 0.0 } else { v[i * nv + self.dof_adr[j]] })
         };
         (pick(&jp), pick(&jr))
     }
@@ -368,30 +324,20 @@ impl Robot {
             if base_only {
                 j = j.columns(0, 3).into_owned();
             }
-            Sphere {
-                center,
-                radius,
-                jacobian: j,
-            }
+            Sphere { center, radius, jacobian: j }
         };
-        let ee_sphere = sphere(
-            self.ee_site,
-            self.site_bodies[0],
-            self.spec.ee_sphere.radius,
-            false,
-        );
+        let ee_sphere = sphere(self.ee_site, self.site_bodies[0], self.spec.ee_sphere.radius, false);
+        let arm_spheres = self
+            .arm_sites
+            .iter()
+            .enumerate()
+            .map(|(k, &(s, b))| sphere(s, b, self.spec.arm_spheres[k].radius, false))
+            .collect();
         let base_spheres = self
             .base_sites
             .iter()
             .enumerate()
-            .map(|(k, &s)| {
-                sphere(
-                    s,
-                    self.site_bodies[k + 1],
-                    self.spec.base_spheres[k].radius,
-                    true,
-                )
-            })
+            .map(|(k, &s)| sphere(s, self.site_bodies[k + 1], self.spec.base_spheres[k].radius, true))
             .collect();
         KinematicState {
             q: self.q(scene),
@@ -400,6 +346,7 @@ impl Robot {
             jp,
             jr,
             ee_sphere,
+            arm_spheres,
             base_spheres,
         }
     }
@@ -432,11 +379,7 @@ impl Robot {
                 let leg = (k - 3) / 3;
                 let joint = (k - 3) % 3;
                 // diagonal pairs FL+RR and FR+RL in anti-phase
-                let phase = if leg == 0 || leg == 3 {
-                    w
-                } else {
-                    w + std::f64::consts::PI
-                };
+                let phase = if leg == 0 || leg == 3 { w } else { w + std::f64::consts::PI };
                 let swing = phase.sin();
                 match joint {
                     0 => 0.0,
@@ -449,10 +392,7 @@ impl Robot {
 
     /// Rotation of the camera as a matrix.
     pub fn camera_rotation(&self, scene: &Scene) -> Matrix3<f64> {
-        self.camera_pose(scene)
-            .rotation
-            .to_rotation_matrix()
-            .into_inner()
+        self.camera_pose(scene).rotation.to_rotation_matrix().into_inner()
     }
 }
 

@@ -77,9 +77,7 @@ pub struct ScanReport {
 
 /// Indices of `n` views spread evenly over `total`.
 pub fn spread(n: usize, total: usize) -> Vec<usize> {
-    (0..n.min(total))
-        .map(|i| i * total / n.min(total))
-        .collect()
+    (0..n.min(total)).map(|i| i * total / n.min(total)).collect()
 }
 
 pub fn median(v: &[f64]) -> f64 {
@@ -100,9 +98,7 @@ pub fn median(v: &[f64]) -> f64 {
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let tmp = path.with_extension("tmp");
     let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-    f.write_all(bytes)
-        .and_then(|_| f.sync_all())
-        .map_err(|e| Error::io(&tmp, e))?;
+    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }
 
@@ -115,13 +111,7 @@ pub struct ScanRig {
 
 impl ScanRig {
     pub fn new(object: &Object, camera: &CameraConfig) -> Result<Self> {
-        let spec = SceneSpec {
-            object,
-            robot: None,
-            obstacles: vec![],
-            camera: *camera,
-            scan_rig: true,
-        };
+        let spec = SceneSpec { object, robot: None, obstacles: vec![], camera: *camera, scan_rig: true };
         let scene = Scene::build(&spec)?;
         let body = scene.body_id(SCAN_RIG_BODY)?;
         let rig_mocap = scene.model.body_mocapid()[body];
@@ -129,11 +119,7 @@ impl ScanRig {
             return Err(Error::Mujoco("scan rig is not a mocap body".into()));
         }
         let camera = DepthCamera::new(&scene, SCAN_CAMERA, camera)?;
-        Ok(Self {
-            scene,
-            camera,
-            rig_mocap: rig_mocap as usize,
-        })
+        Ok(Self { scene, camera, rig_mocap: rig_mocap as usize })
     }
 
     /// Puts the camera at a pose (the rig body is the camera frame).
@@ -148,11 +134,7 @@ impl ScanRig {
 
 /// Runs a scan and writes `out/map.bt` and `out/scan.json` (rewritten after
 /// every view, so an interrupted scan keeps its finished views).
-pub fn run(
-    opts: &ScanOptions,
-    out: &Path,
-    mut progress: impl FnMut(usize, usize, &ScanStep),
-) -> Result<ScanReport> {
+pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize, &ScanStep)) -> Result<ScanReport> {
     opts.camera.validate()?;
     opts.map.validate()?;
     opts.view_space.validate()?;
@@ -160,10 +142,7 @@ pub fn run(
     let all: Vec<View> = view_space::generate(&opts.view_space);
     let n = opts.views.unwrap_or(all.len());
     if n == 0 || n > all.len() {
-        return Err(Error::Input(format!(
-            "--views {n}: expected 1..={} (the size of the view space)",
-            all.len()
-        )));
+        return Err(Error::Input(format!("--views {n}: expected 1..={} (the size of the view space)", all.len())));
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let t0 = Instant::now();
@@ -197,12 +176,7 @@ pub fn run(
         rig.camera.render_into(&mut rig.scene, &mut img)?;
         let render_ms = t.elapsed().as_secs_f64() * 1e3;
         let t = Instant::now();
-        depth_to_cloud(
-            &img,
-            opts.camera.max_range_m,
-            opts.camera.floor_z_m,
-            &mut cloud,
-        );
+        depth_to_cloud(&img, opts.camera.max_range_m, opts.camera.floor_z_m, &mut cloud);
         let stats = map.integrate(&cloud)?;
         let integrate_ms = t.elapsed().as_secs_f64() * 1e3;
         let m = metrics::compute(&map.tree, &opts.map, &gt)?;
@@ -225,15 +199,8 @@ pub fn run(
         report.coverage = m.coverage;
         report.entropy = m.entropy;
         report.covered_volume_m3 = m.covered_volume_m3;
-        report.integrate_ms_median = median(
-            &report
-                .steps
-                .iter()
-                .map(|s| s.integrate_ms)
-                .collect::<Vec<_>>(),
-        );
-        report.render_ms_median =
-            median(&report.steps.iter().map(|s| s.render_ms).collect::<Vec<_>>());
+        report.integrate_ms_median = median(&report.steps.iter().map(|s| s.integrate_ms).collect::<Vec<_>>());
+        report.render_ms_median = median(&report.steps.iter().map(|s| s.render_ms).collect::<Vec<_>>());
         report.wall_s = t0.elapsed().as_secs_f64();
         let json = serde_json::to_vec_pretty(&report).map_err(|e| Error::Runtime(e.to_string()))?;
         write_atomic(&json_path, &json)?;

@@ -3,10 +3,7 @@
 use std::process::Command;
 
 fn focusnbv(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(args).output().unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -38,14 +35,10 @@ fn bad_input_exits_with_code_2_and_names_the_problem() {
     std::fs::write(&bad, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
     let (code, _, err) = focusnbv(&["scan", "--object", bad.to_str().unwrap(), "--out", out]);
     assert_eq!(code, 2, "{err}");
-    assert!(
-        err.contains("broken.obj") && err.contains("line 3"),
-        "{err}"
-    );
+    assert!(err.contains("broken.obj") && err.contains("line 3"), "{err}");
 
     for views in ["0", "201"] {
-        let (code, _, err) =
-            focusnbv(&["scan", "--object", "chair", "--views", views, "--out", out]);
+        let (code, _, err) = focusnbv(&["scan", "--object", "chair", "--views", views, "--out", out]);
         assert_eq!(code, 2, "--views {views}: {err}");
         assert!(err.contains("--views") && err.contains("200"), "{err}");
     }
@@ -53,15 +46,7 @@ fn bad_input_exits_with_code_2_and_names_the_problem() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("many"), "{err}");
 
-    let (code, _, err) = focusnbv(&[
-        "scan",
-        "--object",
-        "chair",
-        "--resolution",
-        "0",
-        "--out",
-        out,
-    ]);
+    let (code, _, err) = focusnbv(&["scan", "--object", "chair", "--resolution", "0", "--out", out]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("resolution"), "{err}");
 }
@@ -91,13 +76,7 @@ fn scan_writes_a_readable_map_and_report() {
     let steps = report["steps"].as_array().unwrap();
     assert_eq!(steps.len(), 3);
     for s in steps {
-        for k in [
-            "coverage",
-            "entropy",
-            "covered_volume_m3",
-            "integrate_ms",
-            "render_ms",
-        ] {
+        for k in ["coverage", "entropy", "covered_volume_m3", "integrate_ms", "render_ms"] {
             assert!(s[k].as_f64().unwrap().is_finite(), "{k}");
         }
     }

@@ -2,28 +2,23 @@
 //! differences, QP answers against their constraints, and motions.
 
 use focusnbv::control::visibility::visibility_distances;
-use focusnbv::goto::{goto_scene, GotoOptions};
+use focusnbv::control::{Controller, ControllerConfig, Task};
+use focusnbv::goto::{self, goto_scene, GotoOptions};
+use focusnbv::motion::{self, MotionLimits, Termination, Watch};
 use focusnbv::robot::Robot;
-use focusnbv::sim::scene::{RobotKind, Scene};
+use focusnbv::sim::scene::{cluttered, Obstacle, RobotKind, Scene};
 use nalgebra::{DMatrix, Point3, Vector3};
 
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
 fn random_q(robot: &Robot, rng: &mut Lcg) -> Vec<f64> {
-    let mut q = vec![
-        3.0 * rng.next() - 1.5,
-        3.0 * rng.next() - 1.5,
-        6.0 * rng.next() - 3.0,
-    ];
+    let mut q = vec![3.0 * rng.next() - 1.5, 3.0 * rng.next() - 1.5, 6.0 * rng.next() - 3.0];
     for &(lo, hi) in &robot.arm_limits {
         q.push(lo + (hi - lo) * (0.1 + 0.8 * rng.next()));
     }
@@ -74,109 +69,252 @@ fn jacobians_match_finite_differences() {
                     fd_v[(r, j)] = (va[r] - vb[r]) / (2.0 * h);
                 }
             }
-            assert!(
-                (&fd_p - &st.jp).abs().max() < 1e-6,
-                "{kind:?} J_p\n{fd_p}\n{}",
-                st.jp
-            );
-            assert!(
-                (&fd_l - &jl).abs().max() < 1e-6,
-                "{kind:?} J_l\n{fd_l}\n{jl}"
-            );
-            assert!(
-                (&fd_v - &jv).abs().max() < 1e-5,
-                "{kind:?} J_v\n{fd_v}\n{jv}"
-            );
-            assert!(
-                (&fd_ee - &st.ee_sphere.jacobian).abs().max() < 1e-6,
-                "{kind:?} EE sphere"
-            );
+            assert!((&fd_p - &st.jp).abs().max() < 1e-6, "{kind:?} J_p\n{fd_p}\n{}", st.jp);
+            assert!((&fd_l - &jl).abs().max() < 1e-6, "{kind:?} J_l\n{fd_l}\n{jl}");
+            assert!((&fd_v - &jv).abs().max() < 1e-5, "{kind:?} J_v\n{fd_v}\n{jv}");
+            assert!((&fd_ee - &st.ee_sphere.jacobian).abs().max() < 1e-6, "{kind:?} EE sphere");
             robot.set_q(&mut scene, &q);
         }
     }
 }
 
-#[test]
-#[ignore]
-fn debug_first_steps() {
-    use focusnbv::control::{Controller, ControllerConfig, Task};
-    let (mut scene, robot) = scene_for(RobotKind::Wheeled);
-    robot.set_home(&mut scene);
-    let st = robot.state(&scene);
-    println!(
-        "q {:?}\ncam {:?} l {:?}",
-        st.q.as_slice(),
-        st.camera.position,
-        st.l
-    );
-    let c = Controller::new(
-        ControllerConfig::default(),
-        vec![],
-        1.29,
-        1.047,
-        robot.arm_limits.clone(),
-    )
-    .unwrap();
-    let task = Task {
-        position: Point3::new(2.6, 1.5, 0.45),
-        direction: Vector3::new(-0.866, -0.5, 0.0),
-        focus: None,
-    };
-    for i in 0..1200 {
-        let st = robot.state(&scene);
-        let out = c.compute(&st, &task);
-        if i % 100 == 0 {
-            println!(
-                "{i} q {:?} cam {:?} l {:?}",
-                st.q.as_slice(),
-                st.camera.position,
-                st.l
-            );
-        }
-        if i < 2 || i % 100 == 0 {
-            println!(
-                "err {:.4} qdot {:?} status {:?} viol {}",
-                out.error.norm(),
-                out.qdot.as_slice(),
-                out.status,
-                out.qp.max_violation(out.qdot.as_slice())
-            );
-        }
+/// A view on the 3 m circle at `deg`, looking at the axis, at the robot's view height.
+fn view(kind: RobotKind, deg: f64) -> (Point3<f64>, Vector3<f64>) {
+    let a = deg.to_radians();
+    let z = kind.spec().view_height_m;
+    (Point3::new(3.0 * a.cos(), 3.0 * a.sin(), z), Vector3::new(-a.cos(), -a.sin(), 0.0))
+}
 
-        robot.command(&mut scene, out.qdot.as_slice());
-        for _ in 0..10 {
-            scene.data.step();
+#[test]
+fn qp_answers_satisfy_their_constraints() {
+    let hfov = 73.8f64.to_radians();
+    let vfov = 60f64.to_radians();
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        let (mut scene, robot) = scene_for(kind);
+        let solids: Vec<_> = cluttered().iter().map(|o| o.solid()).collect();
+        let c = Controller::new(ControllerConfig::default(), solids, hfov, vfov, robot.arm_limits.clone()).unwrap();
+        let mut rng = Lcg(17);
+        let mut checked = 0;
+        let mut feasible = 0;
+        for _ in 0..60 {
+            // states around the view ring, near obstacles and the forbidden region
+            let a = rng.next() * std::f64::consts::TAU;
+            let r = 3.45 + 0.3 * rng.next();
+            let mut q = random_q(&robot, &mut rng);
+            q[0] = r * a.cos();
+            q[1] = r * a.sin();
+            q[2] = a + std::f64::consts::PI + 0.4 * (rng.next() - 0.5);
+            robot.set_q(&mut scene, &q);
+            let st = robot.state(&scene);
+            let (p, l) = view(kind, rng.next() * 360.0);
+            let focus = Point3::new(rng.next() - 0.5, rng.next() - 0.5, 0.5 + rng.next());
+            let task = Task { position: p, direction: l, focus: Some(focus) };
+            let (qp, info) = c.build(&st, &task);
+            // states already inside an obstacle or the forbidden region can make
+            // the QP infeasible (the VFI asks for a retreat faster than the
+            // velocity limits): those are the controller's safe-command case
+            let forbidden = |s: &focusnbv::robot::Sphere| s.center.coords.xy().norm() - s.radius - 2.75;
+            let inside = info.ee_distance.is_some_and(|d| d < 0.0)
+                || info.base_distance.is_some_and(|d| d < 0.0)
+                || forbidden(&st.ee_sphere) < 0.0
+                || st.base_spheres.iter().any(|s| forbidden(s) < 0.0);
+            if inside {
+                continue;
+            }
+            feasible += 1;
+            let (z, status) = qp.solve().unwrap();
+            if !status.accepted() {
+                continue; // the controller sends zero velocities then (checked below)
+            }
+            checked += 1;
+            let viol = qp.max_violation(&z);
+            assert!(viol < 1e-6, "{kind:?}: constraint violated by {viol}");
+            for g in ["velocity_limits", "joint_limits", "visibility", "forbidden_region"] {
+                assert!(qp.groups.contains(&g), "{g} rows present");
+            }
+            let out = c.compute(&st, &task);
+            assert!(out.qdot.iter().all(|v| v.is_finite()));
+            assert!(out.qdot.iter().take(3).all(|v| v.abs() <= 0.1 + 1e-6), "base velocity limit");
         }
-        scene.data.forward();
+        assert!(feasible >= 20, "{kind:?}: only {feasible} states outside every region");
+        assert!(checked as f64 >= 0.9 * feasible as f64, "{kind:?}: only {checked} of {feasible} QPs solved");
+    }
+}
+
+fn reach(kind: RobotKind, deg: f64, obstacles: Vec<Obstacle>) -> goto::GotoReport {
+    let (p, l) = view(kind, deg);
+    let mut opts = GotoOptions::new(kind, p, l);
+    opts.obstacles = obstacles;
+    goto::run(&opts).unwrap().0
+}
+
+#[test]
+fn both_robots_reach_targets_in_free_space() {
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        for deg in [30.0, -25.0] {
+            let r = reach(kind, deg, vec![]);
+            let dist = (Point3::from(r.target) - view(kind, 0.0).0).norm();
+            assert!((1.0..=2.0).contains(&dist));
+            assert!(r.stats.converged, "{kind:?} to {deg} deg: {:?}", r.stats.termination);
+            assert!(r.stats.final_position_error_m < 0.01);
+            assert!(r.stats.final_direction_error < 0.01);
+            assert_eq!(r.stats.qp_failures, 0);
+            assert!(
+                r.stats.max_joint_limit_violation_rad < 1e-3,
+                "joint limits: {}",
+                r.stats.max_joint_limit_violation_rad
+            );
+        }
+    }
+}
+
+/// Shortest distance between the segment a-b and a point, in the plane.
+fn segment_point_distance(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let t = (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / (d[0] * d[0] + d[1] * d[1])).clamp(0.0, 1.0);
+    (a[0] + t * d[0] - p[0]).hypot(a[1] + t * d[1] - p[1])
+}
+
+#[test]
+fn both_robots_detour_around_obstacles_without_contact() {
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        let home = kind.spec().home_base;
+        // clockwise round the object
+        let (p, l) = view(kind, -30.0);
+        // where the base ends without obstacles
+        let free = goto::run(&GotoOptions::new(kind, p, l)).unwrap();
+        let end = free.2.q(&free.1);
+        // A post on the straight base path, half way. The wheeled base has no
+        // room between its path and the forbidden region: the post sits a
+        // little inwards and the way round is outwards, which is the fixed
+        // sense of the paper's circulation here. The legged base travels
+        // farther out: the post sits a little outwards and the way round is
+        // inwards (the legged robot does not circulate by default).
+        let mid = [(home[0] + end[0]) / 2.0, (home[1] + end[1]) / 2.0];
+        let r = mid[0].hypot(mid[1]);
+        let shift = if kind == RobotKind::Wheeled { -0.1 } else { 0.1 };
+        let c = [mid[0] * (r + shift) / r, mid[1] * (r + shift) / r];
+        let post = Obstacle::Cylinder { center_xy: c, radius: 0.15, height: 1.2 };
+        let sphere = kind.spec().base_spheres[0].radius;
+        let straight = segment_point_distance([home[0], home[1]], [end[0], end[1]], c);
+        assert!(straight < 0.15 + sphere, "{kind:?}: the straight path collides");
+        let mut opts = GotoOptions::new(kind, p, l);
+        opts.obstacles = vec![post];
+        let r = goto::run(&opts).unwrap().0;
+        assert!(r.stats.converged, "{kind:?}: {:?}, error {}", r.stats.termination, r.stats.final_error);
+        assert_eq!(r.stats.robot_obstacle_contacts, 0, "{kind:?}: contacts {:?}", r.stats.contact_pairs);
+        assert!(r.stats.min_obstacle_distance_m > 0.0, "{kind:?}: {}", r.stats.min_obstacle_distance_m);
+        assert!(
+            r.stats.base_travel_m > free.0.stats.base_travel_m + 0.05,
+            "{kind:?}: a detour ({} vs {} m)",
+            r.stats.base_travel_m,
+            free.0.stats.base_travel_m
+        );
+        // and views across the built-in cluttered scene, with the defaults
+        for deg in [60.0, -60.0] {
+            let r = reach(kind, deg, cluttered());
+            assert!(r.stats.converged, "{kind:?} to {deg}: {:?}", r.stats.termination);
+            assert_eq!(r.stats.robot_obstacle_contacts, 0, "{kind:?} to {deg}: {:?}", r.stats.contact_pairs);
+            assert!(r.stats.min_obstacle_distance_m > 0.0);
+        }
     }
 }
 
 #[test]
-#[ignore]
-fn debug_cluttered() {
-    use focusnbv::control::{Controller, ControllerConfig, Task};
-    use mujoco_rs::prelude::*;
-    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(2.6, -1.5, 0.45), Vector3::new(-0.866, 0.5, 0.0));
-    opts.obstacles = focusnbv::sim::scene::cluttered();
+fn circulation_gets_the_base_round_a_wide_obstacle() {
+    // a wall across the path, away from the object (no forbidden region)
+    let wall = Obstacle::Box { center: [3.4, 1.5, 0.5], half: [1.0, 0.1, 0.5], yaw_rad: 0.0 };
+    let run = |circulation: bool| {
+        let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(3.0, 3.0, 0.45), -Vector3::x());
+        opts.obstacles = vec![wall];
+        opts.controller.constraints.forbidden_region = false;
+        opts.controller.constraints.circulation = circulation;
+        opts.limits.time_limit_s = 200.0;
+        goto::run(&opts).unwrap().0
+    };
+    let without = run(false);
+    assert_eq!(without.stats.termination, Termination::Stalled, "{:?}", without.stats);
+    assert!(without.stats.final_position_error_m > 1.0);
+    let with = run(true);
+    assert!(with.stats.converged, "{:?}", with.stats.termination);
+    assert_eq!(with.stats.robot_obstacle_contacts + without.stats.robot_obstacle_contacts, 0);
+}
+
+/// Drives from the home view to the 60 deg view with a focus point that the
+/// camera turning to the target direction early would lose; returns per step
+/// (position error, smallest plane distance of the focus point).
+fn visibility_run(with_constraint: bool) -> Vec<(f64, f64)> {
+    // near the object axis: in view at the start and at the target
+    visibility_run_to(with_constraint, 60.0, Point3::new(0.5, -0.5, 0.45))
+}
+
+fn visibility_run_to(with_constraint: bool, deg: f64, focus: Point3<f64>) -> Vec<(f64, f64)> {
+    let kind = RobotKind::Wheeled;
+    let (p, l) = view(kind, deg);
+    let mut opts = GotoOptions::new(kind, p, l);
+    opts.controller.constraints.visibility = with_constraint;
     let (mut scene, robot) = goto_scene(&opts).unwrap();
-    let solids: Vec<_> = opts.obstacles.iter().map(|o| o.solid()).collect();
-    let c = Controller::new(ControllerConfig::default(), solids, 1.29, 1.047, robot.arm_limits.clone()).unwrap();
-    let task = Task { position: opts.target, direction: opts.direction, focus: None };
-    for i in 0..500 {
-        let st = robot.state(&scene);
-        let out = c.compute(&st, &task);
-        if i % 25 == 0 {
-            println!("{i} err {:.3} q {:.2?} ee_d {:?} base_d {:?} base {:?}", out.error.norm(), st.q.as_slice(), out.ee_distance, out.base_distance, st.base_spheres[0].center);
-        }
-        robot.command(&mut scene, out.qdot.as_slice());
-        for _ in 0..10 {
-            scene.data.step();
-            for con in scene.data.contact().iter() {
-                let n1 = scene.model.id_to_name(MjtObjBase::mjOBJ_GEOM, con.geom[0] as usize);
-                let n2 = scene.model.id_to_name(MjtObjBase::mjOBJ_GEOM, con.geom[1] as usize);
-                if i % 25 == 0 { println!("   contact {:?} {:?} dist {:.3}", n1, n2, con.dist); }
-            }
-        }
-        scene.data.forward();
+    let cam = focusnbv::config::CameraConfig::default();
+    let (hfov, vfov) = (cam.hfov_deg().to_radians(), cam.vfov_deg.to_radians());
+    let c = Controller::new(opts.controller, vec![], hfov, vfov, robot.arm_limits.clone()).unwrap();
+    let mut task = Task { position: p, direction: l, focus: Some(focus) };
+    let watch = Watch::new(&scene, 0);
+    let mut rec = vec![];
+    let stats = motion::drive(&mut scene, &robot, &c, &mut task, &MotionLimits::default(), &watch, |s, t, _| {
+        let st = robot.state(s);
+        let (d, _) = visibility_distances(&st, &focus, hfov, vfov, 0.0);
+        rec.push(((st.camera.position - t.position).norm(), d.iter().cloned().fold(f64::INFINITY, f64::min)));
+        Ok(())
+    })
+    .unwrap();
+    if with_constraint {
+        assert!(stats.converged, "{:?}", stats.termination);
     }
+    rec
+}
+
+#[test]
+fn the_soft_visibility_constraint_keeps_the_focus_point_in_view() {
+    let d_th = ControllerConfig::default().d_th_m;
+    let with = visibility_run(true);
+    let without = visibility_run(false);
+    // without the constraint the point leaves the field of view on the way
+    assert!(without.iter().any(|&(e, d)| e > 0.3 && d < 0.0), "the unconstrained run keeps it in view");
+    // with it, the point stays d_th inside every FoV plane (5 cm slack), except
+    // near the target where lambda_kappa relaxes the constraint
+    for &(e, d) in &with {
+        if e > 0.3 {
+            assert!(d >= d_th - 0.05, "position error {e:.3}: plane distance {d:.3}");
+        }
+    }
+}
+
+#[test]
+fn the_legged_trunk_oscillates_and_the_controller_converges() {
+    let kind = RobotKind::Legged;
+    let (p, l) = view(kind, 25.0);
+    let opts = GotoOptions::new(kind, p, l);
+    let (mut scene, robot) = goto_scene(&opts).unwrap();
+    let c = Controller::new(opts.controller, vec![], 1.29, 1.047, robot.arm_limits.clone()).unwrap();
+    let mut task = Task { position: p, direction: l, focus: None };
+    let trunk_z = robot.gait_qpos[0];
+    let roll = robot.gait_qpos[1];
+    let mut zs = vec![];
+    let mut rolls = vec![];
+    let watch = Watch::new(&scene, 0);
+    let stats = motion::drive(&mut scene, &robot, &c, &mut task, &MotionLimits::default(), &watch, |s, _, r| {
+        if r.time_s > 1.0 && r.time_s < 6.0 {
+            zs.push(s.data.qpos()[trunk_z]);
+            rolls.push(s.data.qpos()[roll]);
+        }
+        Ok(())
+    })
+    .unwrap();
+    let range = |v: &[f64]| {
+        v.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - v.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
+    assert!(range(&zs) > 0.01, "trunk height oscillation {}", range(&zs));
+    assert!(range(&rolls) > 0.02, "trunk roll oscillation {}", range(&rolls));
+    assert!(stats.converged, "{:?}", stats.termination);
+    assert!(stats.max_joint_limit_violation_rad < 1e-3);
 }

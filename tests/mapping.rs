@@ -22,25 +22,13 @@ fn the_ground_truth_uses_the_octomap_key_grid() {
     let mut x = 0.123_f64;
     for _ in 0..2000 {
         x = (x * 7919.0 + 0.377).fract();
-        let p = [
-            x * 5.0 - 2.5,
-            (x * 13.0).fract() * 5.0 - 2.5,
-            (x * 29.0).fract() * 3.0,
-        ];
+        let p = [x * 5.0 - 2.5, (x * 13.0).fract() * 5.0 - 2.5, (x * 29.0).fract() * 3.0];
         let k = tree.coord_to_key(p).unwrap();
-        assert_eq!(
-            [k.x as i64, k.y as i64, k.z as i64],
-            p.map(|c| coord_to_key(c, 0.03)),
-            "{p:?}"
-        );
+        assert_eq!([k.x as i64, k.y as i64, k.z as i64], p.map(|c| coord_to_key(c, 0.03)), "{p:?}");
     }
     // exact cell borders too
     for c in [0.0, 0.03, -0.03, 0.06, 2.7, -2.7] {
-        assert_eq!(
-            tree.coord_to_key([c, c, c]).unwrap().x as i64,
-            coord_to_key(c, 0.03),
-            "{c}"
-        );
+        assert_eq!(tree.coord_to_key([c, c, c]).unwrap().x as i64, coord_to_key(c, 0.03), "{c}");
     }
 }
 
@@ -61,23 +49,13 @@ fn an_empty_map_is_all_unknown() {
 
 #[test]
 fn metrics_count_what_a_known_frame_put_in_the_map() {
-    let cfg = MapConfig {
-        resolution_m: 0.1,
-        ..MapConfig::default()
-    };
+    let cfg = MapConfig { resolution_m: 0.1, ..MapConfig::default() };
     let cam = CameraConfig::default();
     let mut map = Map::new(&cfg, &cam).unwrap();
     // one ray along +x at z = 1.05 from x = 0.05 to a return at x = 1.05
-    let cloud = Cloud {
-        origin: [0.05, 0.05, 1.05],
-        hits: vec![1.05, 0.05, 1.05],
-        free_ends: vec![],
-    };
+    let cloud = Cloud { origin: [0.05, 0.05, 1.05], hits: vec![1.05, 0.05, 1.05], free_ends: vec![] };
     map.integrate(&cloud).unwrap();
-    let object = Object {
-        name: "cube".into(),
-        parts: vec![Part::cuboid([1.05, 0.05, 1.05], [0.08, 0.08, 0.08])],
-    };
+    let object = Object { name: "cube".into(), parts: vec![Part::cuboid([1.05, 0.05, 1.05], [0.08, 0.08, 0.08])] };
     let gt = GroundTruth::compute(&object, cfg.resolution_m, cfg.gt_z_min_m);
     assert_eq!(gt.len(), 1, "a small cube inside one voxel");
     let m = metrics::compute(&map.tree, &cfg, &gt).unwrap();
@@ -88,22 +66,13 @@ fn metrics_count_what_a_known_frame_put_in_the_map() {
     assert_eq!(m.unknown, cells - 11);
     let p_free = octomap_sys::probability(octomap_sys::logodds(0.4));
     let p_occ = octomap_sys::probability(octomap_sys::logodds(0.7));
-    let expect = (cells - 11) as f64 * std::f64::consts::LN_2
-        + 10.0 * voxel_entropy(p_free)
-        + voxel_entropy(p_occ);
-    assert!(
-        (m.entropy - expect).abs() < 1e-6,
-        "{} vs {expect}",
-        m.entropy
-    );
+    let expect = (cells - 11) as f64 * std::f64::consts::LN_2 + 10.0 * voxel_entropy(p_free) + voxel_entropy(p_occ);
+    assert!((m.entropy - expect).abs() < 1e-6, "{} vs {expect}", m.entropy);
 }
 
 #[test]
 fn the_hidden_bottom_is_not_ground_truth() {
-    let object = Object {
-        name: "slab".into(),
-        parts: vec![Part::cuboid([0.0, 0.0, 0.25], [2.0, 2.0, 0.5])],
-    };
+    let object = Object { name: "slab".into(), parts: vec![Part::cuboid([0.0, 0.0, 0.25], [2.0, 2.0, 0.5])] };
     let gt = GroundTruth::compute(&object, 0.05, 0.01);
     let bottom = coord_to_key(0.0, 0.05);
     let inner_bottom = gt
@@ -128,17 +97,8 @@ fn built_in_objects_have_the_papers_scale() {
         let ext = hi - lo;
         let long = ext.x.max(ext.y);
         assert!((1.5..=4.0).contains(&long), "{name}: {long} m long");
-        assert!(
-            hi.z <= 3.0 && lo.z >= -1e-9,
-            "{name}: z in {}..{}",
-            lo.z,
-            hi.z
-        );
-        assert!(
-            o.footprint_radius() <= 2.0,
-            "{name}: radius {}",
-            o.footprint_radius()
-        );
+        assert!(hi.z <= 3.0 && lo.z >= -1e-9, "{name}: z in {}..{}", lo.z, hi.z);
+        assert!(o.footprint_radius() <= 2.0, "{name}: radius {}", o.footprint_radius());
     }
     assert!(objects::builtin("sofa").is_none());
     assert!(objects::resolve("sofa", 3.0).unwrap_err().is_input());
@@ -149,10 +109,7 @@ fn small_scan(views: usize) -> focusnbv::scan::ScanReport {
     let opts = ScanOptions {
         object: "chair".into(),
         views: Some(views),
-        map: MapConfig {
-            resolution_m: 0.05,
-            ..MapConfig::default()
-        },
+        map: MapConfig { resolution_m: 0.05, ..MapConfig::default() },
         ..ScanOptions::default()
     };
     let r = scan::run(&opts, dir.path(), |_, _, _| {}).unwrap();
@@ -166,21 +123,13 @@ fn more_views_cover_more() {
     let all = small_scan(200);
     assert_eq!(all.steps.len(), 200);
     for w in all.steps.windows(2) {
-        assert!(
-            w[1].metrics.covered_volume_m3 >= w[0].metrics.covered_volume_m3 - 1e-12,
-            "known volume never shrinks"
-        );
+        assert!(w[1].metrics.covered_volume_m3 >= w[0].metrics.covered_volume_m3 - 1e-12, "known volume never shrinks");
     }
     // (a single view may raise entropy a little: a miss on an occupied voxel
     // moves it towards 0.5; over the scan it falls)
     assert!(all.entropy < 0.9 * all.steps[0].metrics.entropy);
     assert!(all.covered_volume_m3 > all.steps[0].metrics.covered_volume_m3);
     assert!(all.coverage > 0.0 && all.coverage <= 1.0);
-    assert!(
-        all.coverage > few.coverage + 0.04,
-        "200 views {} vs 5 views {}",
-        all.coverage,
-        few.coverage
-    );
+    assert!(all.coverage > few.coverage + 0.04, "200 views {} vs 5 views {}", all.coverage, few.coverage);
     assert!(all.complete && few.complete);
 }

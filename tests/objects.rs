@@ -14,24 +14,12 @@ fn obj_meshes_are_scaled_centred_and_on_the_floor() {
     std::fs::write(&p, CUBE_OBJ).unwrap();
     let o = import_mesh(&p, 3.0).unwrap();
     let (lo, hi) = o.bounds();
-    assert!(
-        (hi.x - lo.x - 3.0).abs() < 1e-9,
-        "longest side scaled to 3 m"
-    );
+    assert!((hi.x - lo.x - 3.0).abs() < 1e-9, "longest side scaled to 3 m");
     assert!((hi.y - lo.y - 1.5).abs() < 1e-9 && (hi.z - 0.75).abs() < 1e-9 && lo.z.abs() < 1e-9);
-    assert!(
-        (hi.x + lo.x).abs() < 1e-9 && (hi.y + lo.y).abs() < 1e-9,
-        "centred on the axis"
-    );
+    assert!((hi.x + lo.x).abs() < 1e-9 && (hi.y + lo.y).abs() < 1e-9, "centred on the axis");
     assert_eq!(o.name, "box");
     // it loads into MuJoCo as a mesh geom
-    let spec = SceneSpec {
-        object: &o,
-        robot: None,
-        obstacles: vec![],
-        camera: Default::default(),
-        scan_rig: true,
-    };
+    let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
     Scene::build(&spec).unwrap();
 }
 
@@ -54,18 +42,8 @@ fn stl_binary(tris: &[[[f32; 3]; 3]]) -> Vec<u8> {
 fn stl_meshes_binary_and_ascii() {
     let dir = tempfile::tempdir().unwrap();
     // a tetrahedron
-    let v = [
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.0, 0.0, 2.0],
-    ];
-    let tris = [
-        [v[0], v[2], v[1]],
-        [v[0], v[1], v[3]],
-        [v[1], v[2], v[3]],
-        [v[2], v[0], v[3]],
-    ];
+    let v = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 2.0]];
+    let tris = [[v[0], v[2], v[1]], [v[0], v[1], v[3]], [v[1], v[2], v[3]], [v[2], v[0], v[3]]];
     let p = dir.path().join("tet.stl");
     std::fs::write(&p, stl_binary(&tris)).unwrap();
     let o = import_mesh(&p, 2.5).unwrap();

@@ -13,10 +13,7 @@ fn wall_object(half_width: f64, half_height: f64, center_z: f64) -> Object {
     // a wall whose face is the plane x = 0.5
     Object {
         name: "wall".into(),
-        parts: vec![Part::cuboid(
-            [0.0, 0.0, center_z],
-            [1.0, 2.0 * half_width, 2.0 * half_height],
-        )],
+        parts: vec![Part::cuboid([0.0, 0.0, center_z], [1.0, 2.0 * half_width, 2.0 * half_height])],
     }
 }
 
@@ -48,14 +45,7 @@ fn a_face_at_a_known_distance_reads_within_a_millimetre() {
 
 #[test]
 fn the_field_of_view_matches_the_configuration() {
-    for cam in [
-        CameraConfig::default(),
-        CameraConfig {
-            width: 640,
-            height: 480,
-            ..CameraConfig::default()
-        },
-    ] {
+    for cam in [CameraConfig::default(), CameraConfig { width: 640, height: 480, ..CameraConfig::default() }] {
         // a wall 2.8 m wide and 2.2 m tall, 2 m ahead, nearly filling the image:
         // count the columns and rows it fills
         let (hw, hh, d) = (1.4, 1.1, 2.0);
@@ -63,12 +53,8 @@ fn the_field_of_view_matches_the_configuration() {
         rig.place(&pose_looking([0.5 + d, 0.0, 1.5], [-1.0, 0.0, 0.0]));
         let img = rig.camera.render(&mut rig.scene).unwrap();
         let (w, h) = (img.width, img.height);
-        let cols = (0..w)
-            .filter(|&c| (img.at(h / 2, c) as f64 - d).abs() < 0.01)
-            .count() as f64;
-        let rows = (0..h)
-            .filter(|&r| (img.at(r, w / 2) as f64 - d).abs() < 0.01)
-            .count() as f64;
+        let cols = (0..w).filter(|&c| (img.at(h / 2, c) as f64 - d).abs() < 0.01).count() as f64;
+        let rows = (0..h).filter(|&r| (img.at(r, w / 2) as f64 - d).abs() < 0.01).count() as f64;
         let hfov_measured = 2.0 * ((hw / d) * w as f64 / cols).atan().to_degrees();
         let vfov_measured = 2.0 * ((hh / d) * h as f64 / rows).atan().to_degrees();
         let pix_h = cam.hfov_deg() / w as f64;
@@ -79,13 +65,7 @@ fn the_field_of_view_matches_the_configuration() {
             h,
             cam.hfov_deg()
         );
-        assert!(
-            (vfov_measured - cam.vfov_deg).abs() < 0.5,
-            "{}x{}: vfov {vfov_measured} vs {}",
-            w,
-            h,
-            cam.vfov_deg
-        );
+        assert!((vfov_measured - cam.vfov_deg).abs() < 0.5, "{}x{}: vfov {vfov_measured} vs {}", w, h, cam.vfov_deg);
     }
     // the default image is the paper's 74 x 60 deg camera within half a degree
     let c = CameraConfig::default();
@@ -97,9 +77,7 @@ fn image_rows_go_down_and_columns_go_right() {
     // a block in front of the wall, up and to the left of the optical axis
     let mut object = wall_object(3.0, 3.0, 3.5);
     // camera at x = 2.5 looking -x: its left is -y, its up is +z
-    object
-        .parts
-        .push(Part::cuboid([1.0, -0.5, 2.0], [0.2, 0.3, 0.3]));
+    object.parts.push(Part::cuboid([1.0, -0.5, 2.0], [0.2, 0.3, 0.3]));
     let cam = CameraConfig::default();
     let mut rig = ScanRig::new(&object, &cam).unwrap();
     rig.place(&pose_looking([2.5, 0.0, 1.5], [-1.0, 0.0, 0.0]));
@@ -111,10 +89,7 @@ fn image_rows_go_down_and_columns_go_right() {
     assert!(top_left, "the block shows in the top-left quarter");
     assert!(!elsewhere, "and nowhere else");
     // the world point of a block pixel is on its front face (x = 1.1)
-    let (r, c) = (0..h)
-        .flat_map(|r| (0..w).map(move |c| (r, c)))
-        .find(|&(r, c)| near(r, c))
-        .unwrap();
+    let (r, c) = (0..h).flat_map(|r| (0..w).map(move |c| (r, c))).find(|&(r, c)| near(r, c)).unwrap();
     let p = img.pixel_point(r, c);
     assert!((p.x - 1.1).abs() < 2e-3 && p.y < 0.0 && p.z > 1.5, "{p:?}");
 }
@@ -123,13 +98,8 @@ fn image_rows_go_down_and_columns_go_right() {
 fn the_robot_does_not_see_itself() {
     let object = wall_object(0.5, 0.5, 0.5);
     let cam = CameraConfig::default();
-    let spec = SceneSpec {
-        object: &object,
-        robot: Some(RobotKind::Wheeled),
-        obstacles: vec![],
-        camera: cam,
-        scan_rig: true,
-    };
+    let spec =
+        SceneSpec { object: &object, robot: Some(RobotKind::Wheeled), obstacles: vec![], camera: cam, scan_rig: true };
     let mut scene = Scene::build(&spec).unwrap();
     // the robot stands at the origin of its frame (x = 0, inside the wall
     // object's box is irrelevant: the wall is 0.5 m high at x in [-0.5, 0.5]);
@@ -147,19 +117,13 @@ fn the_robot_does_not_see_itself() {
     // every return is the wall object or the floor, never the robot's base or arm
     for p in cloud.hits.chunks(3) {
         let on_wall = p[0].abs() <= 0.501 && p[1].abs() <= 0.501 && p[2] <= 1.001;
-        assert!(
-            on_wall,
-            "return {p:?} is not on the object: the robot is visible"
-        );
+        assert!(on_wall, "return {p:?} is not on the object: the robot is visible");
     }
     // the robot's own camera renders too, and neither sees the robot
     let mut own = DepthCamera::new(&scene, "depth_camera", &cam).unwrap();
     let img = own.render(&mut scene).unwrap();
     let nearest = img.depth.iter().cloned().fold(f32::INFINITY, f32::min);
-    assert!(
-        nearest > 0.2,
-        "nearest return {nearest} m: the camera sees its own robot"
-    );
+    assert!(nearest > 0.2, "nearest return {nearest} m: the camera sees its own robot");
 }
 
 #[test]

@@ -18,10 +18,7 @@ pub struct ConfigDistance {
 
 fn to_config(d: &Distance, sphere: &Sphere) -> ConfigDistance {
     // dD/dq = J^T dD/dp
-    ConfigDistance {
-        value: d.value,
-        gradient: sphere.jacobian.transpose() * d.gradient,
-    }
+    ConfigDistance { value: d.value, gradient: sphere.jacobian.transpose() * d.gradient }
 }
 
 /// `D~` of a sphere to the obstacles (smooth min less `delta`), in configuration space.
@@ -30,9 +27,9 @@ pub fn obstacle_distance(
     solids: &[Solid],
     h: f64,
     delta: f64,
+    influence: f64,
 ) -> Option<ConfigDistance> {
-    obstacles_distance(solids, &sphere.center, sphere.radius, h, delta)
-        .map(|d| to_config(&d, sphere))
+    obstacles_distance(solids, &sphere.center, sphere.radius, h, delta, influence).map(|d| to_config(&d, sphere))
 }
 
 /// Distance of a sphere to the outside of the forbidden vertical cylinder of
@@ -61,7 +58,11 @@ pub fn combine(ds: &[ConfigDistance], h: f64) -> Option<ConfigDistance> {
 /// The circulation row for the base: `-T^T qdot_base <= -beta(D_b)` with
 /// `T = Omega grad D_b / ||Omega grad D_b||`, `beta = b (1 - D_b / D_0)`.
 /// Returns (row over the 3 base joints, bound), or None where the tangent is undefined.
-pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64) -> Option<([f64; 3], f64)> {
+///
+/// With `toward` (a desired planar direction of the base), the sense of `T`
+/// is the one that goes that way (`-Omega` when `Omega` would go back);
+/// without it, `Omega`'s fixed sense as in the paper.
+pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, toward: Option<[f64; 2]>) -> Option<([f64; 3], f64)> {
     let g = &d.gradient;
     // Omega = [[0, 1, 0], [-1, 0, 0], [0, 0, 0]]
     let t = [g[1], -g[0], 0.0];
@@ -69,7 +70,11 @@ pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64) -> Option<([f64; 3],
     if norm < 1e-9 {
         return None;
     }
-    let t = [t[0] / norm, t[1] / norm, 0.0];
+    let sense = match toward {
+        Some(v) if t[0] * v[0] + t[1] * v[1] < 0.0 => -1.0,
+        _ => 1.0,
+    };
+    let t = [sense * t[0] / norm, sense * t[1] / norm, 0.0];
     let beta = b * (1.0 - d.value / d0);
     Some(([-t[0], -t[1], -t[2]], -beta))
 }

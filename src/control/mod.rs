@@ -74,11 +74,17 @@ pub struct ControllerConfig {
     /// smin / smax parameter h_m and offset delta (m).
     pub h_m: f64,
     pub delta_m: f64,
+    /// Obstacles farther than this from a sphere are left out of its smooth
+    /// minimum (and its VFI when none is nearer), m.
+    pub influence_distance_m: f64,
     /// Circulation speed factor b (m/s) and activation distance D_0 (m).
     pub circulation_b: f64,
     pub circulation_d0_m: f64,
     /// The forbidden region also counts for the circulation of the base.
     pub circulate_forbidden: bool,
+    /// Circulate in the sense that heads for the target (T or -T) instead of
+    /// the fixed sense of the paper's Omega (which turns clockwise round obstacles).
+    pub circulation_toward_target: bool,
     /// Radius of the forbidden vertical cylinder around the object axis (m).
     pub forbidden_radius_m: f64,
     /// Velocity limits: base x, y (m/s) and yaw (rad/s); arm joints (rad/s).
@@ -95,15 +101,17 @@ impl Default for ControllerConfig {
             alpha: 2.0,
             gamma: 1.2,
             d_th_m: 0.75,
-            lambda_v: 1.0,
+            lambda_v: 5.0,
             lambda_e: 1.0,
             lambda_d: 1.0,
             lambda_phi: 1.0,
             h_m: 0.03,
             delta_m: 0.05,
+            influence_distance_m: 1.0,
             circulation_b: 0.044,
             circulation_d0_m: 0.14,
             circulate_forbidden: false,
+            circulation_toward_target: false,
             forbidden_radius_m: 2.75,
             base_velocity_limit: 0.1,
             arm_velocity_limit: 0.1,
@@ -124,15 +132,14 @@ impl ControllerConfig {
             ("controller.lambda_d", self.lambda_d),
             ("controller.lambda_phi", self.lambda_phi),
             ("controller.h_m", self.h_m),
+            ("controller.influence_distance_m", self.influence_distance_m),
             ("controller.circulation_d0_m", self.circulation_d0_m),
             ("controller.base_velocity_limit", self.base_velocity_limit),
             ("controller.arm_velocity_limit", self.arm_velocity_limit),
         ];
         for (k, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::Input(format!(
-                    "{k} = {v}: expected a positive number"
-                )));
+                return Err(Error::Input(format!("{k} = {v}: expected a positive number")));
             }
         }
         for (k, v) in [
@@ -202,13 +209,7 @@ impl Controller {
         arm_limits: Vec<(f64, f64)>,
     ) -> Result<Self> {
         cfg.validate()?;
-        Ok(Self {
-            cfg,
-            obstacles,
-            hfov,
-            vfov,
-            arm_limits,
-        })
+        Ok(Self { cfg, obstacles, hfov, vfov, arm_limits })
     }
 
     /// Builds the QP for a state and task.
@@ -243,10 +244,7 @@ impl Controller {
         for k in 0..nk {
             qp.p[(n + k, n + k)] = 2.0 * lambda_kappa;
         }
-        let mut info = ControlInfo {
-            error: err,
-            ..Default::default()
-        };
+        let mut info = ControlInfo { error: err, ..Default::default() };
         let base_row = |grad: &DVector<f64>| {
             let mut r = vec![0.0; n + nk];
             for k in 0..nb {
@@ -254,58 +252,54 @@ impl Controller {
             }
             r
         };
-        // 1. end-effector VFI against obstacles
+        let arm_spheres: Vec<&crate::robot::Sphere> =
+            std::iter::once(&st.ee_sphere).chain(st.arm_spheres.iter()).collect();
+        let inf = c.influence_distance_m;
+        // 1. end-effector (and arm) VFIs against obstacles
         if g.ee_obstacles {
-            if let Some(d) = obstacle_distance(&st.ee_sphere, &self.obstacles, c.h_m, c.delta_m) {
-                let mut r = vec![0.0; n + nk];
-                for k in 0..n {
-                    r[k] = -d.gradient[k];
+            for s in &arm_spheres {
+                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
+                    let mut r = vec![0.0; n + nk];
+                    for k in 0..n {
+                        r[k] = -d.gradient[k];
+                    }
+                    qp.push(r, c.lambda_e * d.value, "ee_obstacles");
+                    info.ee_distance = Some(info.ee_distance.map_or(d.value, |v: f64| v.min(d.value)));
                 }
-                qp.push(r, c.lambda_e * d.value, "ee_obstacles");
-                info.ee_distance = Some(d.value);
             }
         }
         // 2. base-sphere VFIs against obstacles
         let mut base_ds: Vec<ConfigDistance> = vec![];
         if g.base_obstacles || g.circulation {
             for s in &st.base_spheres {
-                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m) {
+                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
                     if g.base_obstacles {
-                        qp.push(
-                            base_row(&d.gradient),
-                            c.lambda_d * d.value,
-                            "base_obstacles",
-                        );
+                        qp.push(base_row(&d.gradient), c.lambda_d * d.value, "base_obstacles");
                     }
-                    info.base_distance =
-                        Some(info.base_distance.map_or(d.value, |v: f64| v.min(d.value)));
+                    info.base_distance = Some(info.base_distance.map_or(d.value, |v: f64| v.min(d.value)));
                     base_ds.push(d);
                 }
             }
         }
         // forbidden vertical cylinder around the object, for every sphere
         let mut base_forbidden = vec![];
-        if c.forbidden_radius_m > 0.0
-            && (g.forbidden_region || (g.circulation && c.circulate_forbidden))
-        {
+        if c.forbidden_radius_m > 0.0 && (g.forbidden_region || (g.circulation && c.circulate_forbidden)) {
             for s in &st.base_spheres {
                 let d = forbidden_distance(s, c.forbidden_radius_m);
                 if g.forbidden_region {
-                    qp.push(
-                        base_row(&d.gradient),
-                        c.lambda_d * d.value,
-                        "forbidden_region",
-                    );
+                    qp.push(base_row(&d.gradient), c.lambda_d * d.value, "forbidden_region");
                 }
                 base_forbidden.push(d);
             }
             if g.forbidden_region {
-                let d = forbidden_distance(&st.ee_sphere, c.forbidden_radius_m);
-                let mut r = vec![0.0; n + nk];
-                for k in 0..n {
-                    r[k] = -d.gradient[k];
+                for s in &arm_spheres {
+                    let d = forbidden_distance(s, c.forbidden_radius_m);
+                    let mut r = vec![0.0; n + nk];
+                    for k in 0..n {
+                        r[k] = -d.gradient[k];
+                    }
+                    qp.push(r, c.lambda_e * d.value, "forbidden_region");
                 }
-                qp.push(r, c.lambda_e * d.value, "forbidden_region");
             }
         }
         // 3. circulation of the base around what is near it
@@ -315,8 +309,11 @@ impl Controller {
                 all.extend(base_forbidden);
             }
             if let Some(d) = combine(&all, c.h_m) {
-                if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m)
-                {
+                let toward = c.circulation_toward_target.then(|| {
+                    let v = task.position - st.camera.position;
+                    [v.x, v.y]
+                });
+                if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, toward) {
                     let mut r = vec![0.0; n + nk];
                     r[..3].copy_from_slice(&row);
                     qp.push(r, bound, "circulation");
@@ -326,11 +323,7 @@ impl Controller {
         // 4. velocity limits
         if g.velocity_limits {
             for k in 0..n {
-                let lim = if k < nb {
-                    c.base_velocity_limit
-                } else {
-                    c.arm_velocity_limit
-                };
+                let lim = if k < nb { c.base_velocity_limit } else { c.arm_velocity_limit };
                 let mut r = vec![0.0; n + nk];
                 r[k] = 1.0;
                 qp.push(r.clone(), lim, "velocity_limits");

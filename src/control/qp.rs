@@ -3,9 +3,7 @@
 //! infinite bounds (its issues 216-218), so inactive constraints are left out.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
-};
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 
 /// Solver outcome, as clarabel reports it.
@@ -35,9 +33,7 @@ impl QpStatus {
             | SolverStatus::AlmostPrimalInfeasible
             | SolverStatus::AlmostDualInfeasible => QpStatus::Infeasible,
             SolverStatus::MaxIterations | SolverStatus::MaxTime => QpStatus::MaxIterations,
-            SolverStatus::NumericalError | SolverStatus::InsufficientProgress => {
-                QpStatus::NumericalError
-            }
+            SolverStatus::NumericalError | SolverStatus::InsufficientProgress => QpStatus::NumericalError,
             _ => QpStatus::Other,
         }
     }
@@ -55,13 +51,7 @@ pub struct Qp {
 
 impl Qp {
     pub fn new(n: usize) -> Self {
-        Self {
-            p: DMatrix::zeros(n, n),
-            q: DVector::zeros(n),
-            a: vec![],
-            b: vec![],
-            groups: vec![],
-        }
+        Self { p: DMatrix::zeros(n, n), q: DVector::zeros(n), a: vec![], b: vec![], groups: vec![] }
     }
 
     pub fn n(&self) -> usize {
@@ -118,23 +108,12 @@ impl Qp {
             colptr.push(rowval.len());
         }
         let a = CscMatrix::new(m, n, colptr, rowval, nzval);
-        let settings = DefaultSettingsBuilder::default()
-            .verbose(false)
-            .max_iter(100)
-            .build()
-            .map_err(|e| format!("{e:?}"))?;
-        let cones = if m > 0 {
-            vec![NonnegativeConeT(m)]
-        } else {
-            vec![]
-        };
+        let settings =
+            DefaultSettingsBuilder::default().verbose(false).max_iter(100).build().map_err(|e| format!("{e:?}"))?;
+        let cones = if m > 0 { vec![NonnegativeConeT(m)] } else { vec![] };
         let q: Vec<f64> = self.q.iter().cloned().collect();
-        let mut solver = DefaultSolver::new(&p, &q, &a, &self.b, &cones, settings)
-            .map_err(|e| format!("{e:?}"))?;
+        let mut solver = DefaultSolver::new(&p, &q, &a, &self.b, &cones, settings).map_err(|e| format!("{e:?}"))?;
         solver.solve();
-        Ok((
-            solver.solution.x.clone(),
-            QpStatus::from_clarabel(solver.solution.status),
-        ))
+        Ok((solver.solution.x.clone(), QpStatus::from_clarabel(solver.solution.status)))
     }
 }

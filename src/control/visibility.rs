@@ -28,8 +28,7 @@ pub fn visibility_distances(
         for j in 0..st.q.len() {
             let w = st.jr.column(j);
             let v = st.jp.column(j);
-            jv[(k, j)] =
-                a.x * w[0] + a.y * w[1] + a.z * w[2] - (n.x * v[0] + n.y * v[1] + n.z * v[2]);
+            jv[(k, j)] = a.x * w[0] + a.y * w[1] + a.z * w[2] - (n.x * v[0] + n.y * v[1] + n.z * v[2]);
         }
     }
     (d, jv)

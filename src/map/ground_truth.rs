@@ -23,11 +23,7 @@ impl GroundTruth {
                 continue;
             }
             let k = |c: f64| coord_to_key(c, resolution).clamp(0, u16::MAX as i64) as u16;
-            set.insert(Key {
-                x: k(p.x),
-                y: k(p.y),
-                z: k(p.z),
-            });
+            set.insert(Key { x: k(p.x), y: k(p.y), z: k(p.z) });
         }
         let mut keys: Vec<Key> = set.into_iter().collect();
         keys.sort();

@@ -38,9 +38,7 @@ impl KeyBox {
     }
 
     pub fn cells(&self) -> u64 {
-        (0..3)
-            .map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64)
-            .product()
+        (0..3).map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64).product()
     }
 
     pub fn contains(&self, k: &Key) -> bool {
@@ -81,11 +79,8 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth) -> Result<Metri
     let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
     let (mut occupied, mut free, mut entropy_known) = (0u64, 0u64, 0.0f64);
     for leaf in &leaves {
-        let half = if leaf.depth >= octomap_sys::TREE_DEPTH {
-            0
-        } else {
-            1i64 << (octomap_sys::TREE_DEPTH - leaf.depth - 1)
-        };
+        let half =
+            if leaf.depth >= octomap_sys::TREE_DEPTH { 0 } else { 1i64 << (octomap_sys::TREE_DEPTH - leaf.depth - 1) };
         let size = if half == 0 { 1 } else { 2 * half };
         let key = [leaf.key.x as i64, leaf.key.y as i64, leaf.key.z as i64];
         let mut n = 1u64;

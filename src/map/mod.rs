@@ -47,12 +47,7 @@ impl Map {
         let mut tree = OcTree::new(cfg.resolution_m)?;
         tree.set_sensor_model(&cfg.sensor_model())?;
         let discretize = camera.width as u64 * camera.height as u64 > cfg.discretize_above_pixels;
-        Ok(Self {
-            tree,
-            cfg: *cfg,
-            max_range_m: camera.max_range_m,
-            discretize,
-        })
+        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m, discretize })
     }
 
     /// Integrates one frame: returns are occupied endpoints with free space up

@@ -26,20 +26,13 @@ pub fn generate(cfg: &ViewSpaceConfig) -> Vec<View> {
     let mut views = Vec::with_capacity(n * ORIENTATIONS_PER_POSITION);
     for i in 0..n {
         let th = std::f64::consts::TAU * i as f64 / n as f64;
-        let position = Point3::new(
-            cfg.radius_m * th.cos(),
-            cfg.radius_m * th.sin(),
-            cfg.height_m,
-        );
+        let position = Point3::new(cfg.radius_m * th.cos(), cfg.radius_m * th.sin(), cfg.height_m);
         let fwd = Vector3::new(-th.cos(), -th.sin(), 0.0);
         let yaw = |a: f64| Rotation3::from_axis_angle(&Vector3::z_axis(), a) * fwd;
         let pitch = |a: f64| fwd * a.cos() + Vector3::z() * a.sin();
         for dir in [fwd, yaw(-off), yaw(off), pitch(off), pitch(-off)] {
             let rotation = look_rotation(&dir, &Vector3::z());
-            views.push(View {
-                id: views.len(),
-                pose: CameraPose { position, rotation },
-            });
+            views.push(View { id: views.len(), pose: CameraPose { position, rotation } });
         }
     }
     views

@@ -83,8 +83,7 @@ pub fn depth_to_cloud(img: &DepthImage, max_range: f64, floor_z: f64, out: &mut 
             let ray = r * img.pixel_ray_camera(row, col);
             if !d.is_finite() || d >= no_return {
                 let p = o + ray.normalize() * (max_range + 1.0);
-                out.free_ends
-                    .extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
+                out.free_ends.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
                 continue;
             }
             let p = o + ray * d;
@@ -122,16 +121,8 @@ impl DepthCamera {
             .camera(MjvCamera::new_fixed(camera_id))
             .opts(opts)
             .build(&scene.model)
-            .map_err(|e| {
-                Error::Render(format!(
-                    "cannot create the offscreen depth renderer (EGL): {e:?}"
-                ))
-            })?;
-        Ok(Self {
-            renderer,
-            camera_id,
-            cfg: *cfg,
-        })
+            .map_err(|e| Error::Render(format!("cannot create the offscreen depth renderer (EGL): {e:?}")))?;
+        Ok(Self { renderer, camera_id, cfg: *cfg })
     }
 
     pub fn config(&self) -> &CameraConfig {
@@ -142,24 +133,14 @@ impl DepthCamera {
     pub fn pose(&self, scene: &Scene) -> CameraPose {
         let p = scene.data.cam_xpos()[self.camera_id];
         let m = scene.data.cam_xmat()[self.camera_id];
-        CameraPose {
-            position: Point3::new(p[0], p[1], p[2]),
-            rotation: rotation_from_mujoco(&m),
-        }
+        CameraPose { position: Point3::new(p[0], p[1], p[2]), rotation: rotation_from_mujoco(&m) }
     }
 
     /// Renders the depth image of the current state into `img` (reusing its buffer).
     pub fn render_into(&mut self, scene: &mut Scene, img: &mut DepthImage) -> Result<()> {
-        self.renderer
-            .sync_data(&mut scene.data)
-            .map_err(|e| Error::Render(format!("{e:?}")))?;
-        self.renderer
-            .render()
-            .map_err(|e| Error::Render(format!("{e:?}")))?;
-        let depth = self
-            .renderer
-            .depth_flat()
-            .ok_or_else(|| Error::Render("depth rendering is off".into()))?;
+        self.renderer.sync_data(&mut scene.data).map_err(|e| Error::Render(format!("{e:?}")))?;
+        self.renderer.render().map_err(|e| Error::Render(format!("{e:?}")))?;
+        let depth = self.renderer.depth_flat().ok_or_else(|| Error::Render("depth rendering is off".into()))?;
         img.width = self.cfg.width as usize;
         img.height = self.cfg.height as usize;
         img.depth.clear();
@@ -177,10 +158,7 @@ impl DepthCamera {
             width: 0,
             height: 0,
             depth: Vec::new(),
-            pose: CameraPose {
-                position: Point3::origin(),
-                rotation: Default::default(),
-            },
+            pose: CameraPose { position: Point3::origin(), rotation: Default::default() },
             tan_half_h: 0.0,
             tan_half_v: 0.0,
             far_m: 0.0,

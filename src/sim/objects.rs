@@ -20,10 +20,7 @@ pub enum Shape {
     /// Axis along local z.
     Cylinder { radius: f64, half_height: f64 },
     /// Triangle mesh in world coordinates (its pose is the identity).
-    Mesh {
-        vertices: Vec<Point3<f64>>,
-        triangles: Vec<[u32; 3]>,
-    },
+    Mesh { vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]> },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -36,9 +33,7 @@ impl Part {
     /// Axis-aligned box from its centre and full size.
     pub fn cuboid(center: [f64; 3], size: [f64; 3]) -> Self {
         Part {
-            shape: Shape::Box {
-                half: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
-            },
+            shape: Shape::Box { half: Vector3::new(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0) },
             pose: Isometry3::translation(center[0], center[1], center[2]),
         }
     }
@@ -46,10 +41,7 @@ impl Part {
     /// Vertical cylinder from z0 to z1.
     pub fn post(x: f64, y: f64, radius: f64, z0: f64, z1: f64) -> Self {
         Part {
-            shape: Shape::Cylinder {
-                radius,
-                half_height: (z1 - z0) / 2.0,
-            },
+            shape: Shape::Cylinder { radius, half_height: (z1 - z0) / 2.0 },
             pose: Isometry3::translation(x, y, (z0 + z1) / 2.0),
         }
     }
@@ -59,10 +51,9 @@ impl Part {
         let q = self.pose.inverse_transform_point(p);
         match &self.shape {
             Shape::Box { half } => (0..3).all(|i| q[i].abs() < half[i] - margin),
-            Shape::Cylinder {
-                radius,
-                half_height,
-            } => q.z.abs() < half_height - margin && q.x.hypot(q.y) < radius - margin,
+            Shape::Cylinder { radius, half_height } => {
+                q.z.abs() < half_height - margin && q.x.hypot(q.y) < radius - margin
+            }
             Shape::Mesh { .. } => false,
         }
     }
@@ -103,8 +94,8 @@ pub fn builtin(name: &str) -> Option<Object> {
     let parts = match name {
         "chair" => {
             let mut p = vec![
-                Part::cuboid([0.0, 0.0, 1.0], [1.7, 1.7, 0.12]), // seat, top at 1.06 m
-                Part::cuboid([-0.8, 0.0, 1.95], [0.1, 1.7, 1.0]), // backrest panel
+                Part::cuboid([0.0, 0.0, 1.0], [1.7, 1.7, 0.12]),   // seat, top at 1.06 m
+                Part::cuboid([-0.8, 0.0, 1.95], [0.1, 1.7, 1.0]),  // backrest panel
                 Part::cuboid([-0.8, 0.0, 2.55], [0.14, 1.9, 0.2]), // top rail
             ];
             for (x, y) in [(0.75, 0.75), (0.75, -0.75), (-0.8, 0.75), (-0.8, -0.75)] {
@@ -116,7 +107,7 @@ pub fn builtin(name: &str) -> Option<Object> {
         }
         "table" => {
             let mut p = vec![
-                Part::cuboid([0.0, 0.0, 1.45], [3.0, 1.6, 0.1]), // top
+                Part::cuboid([0.0, 0.0, 1.45], [3.0, 1.6, 0.1]),  // top
                 Part::cuboid([0.0, 0.0, 0.45], [2.5, 1.2, 0.06]), // lower shelf
                 Part::cuboid([0.0, 0.72, 1.3], [2.7, 0.05, 0.2]), // aprons
                 Part::cuboid([0.0, -0.72, 1.3], [2.7, 0.05, 0.2]),
@@ -139,7 +130,7 @@ pub fn builtin(name: &str) -> Option<Object> {
         }
         "shelf" => {
             let mut p = vec![
-                Part::cuboid([0.0, 0.28, 1.2], [2.4, 0.05, 2.4]), // back panel
+                Part::cuboid([0.0, 0.28, 1.2], [2.4, 0.05, 2.4]),   // back panel
                 Part::cuboid([-1.175, 0.0, 1.2], [0.05, 0.6, 2.4]), // sides
                 Part::cuboid([1.175, 0.0, 1.2], [0.05, 0.6, 2.4]),
             ];
@@ -151,28 +142,21 @@ pub fn builtin(name: &str) -> Option<Object> {
         }
         _ => return None,
     };
-    Some(Object {
-        name: name.to_string(),
-        parts,
-    })
+    Some(Object { name: name.to_string(), parts })
 }
 
 /// Imports an OBJ or STL mesh: scaled uniformly so that its longest side is
 /// `size_m`, z up, centred on the z axis and resting on the floor.
 pub fn import_mesh(path: &Path, size_m: f64) -> Result<Object> {
     if !(size_m > 0.0 && size_m.is_finite()) {
-        return Err(Error::Input(format!(
-            "mesh size {size_m} m: expected a positive length"
-        )));
+        return Err(Error::Input(format!("mesh size {size_m} m: expected a positive length")));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| Error::input_file(path, format!("cannot read mesh: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::input_file(path, format!("cannot read mesh: {e}")))?;
     let lower = path.to_string_lossy().to_ascii_lowercase();
     let (mut vertices, triangles) = if lower.ends_with(".stl") {
         parse_stl(&bytes).map_err(|m| Error::input_file(path, m))?
     } else {
-        let text = String::from_utf8(bytes)
-            .map_err(|_| Error::input_file(path, "OBJ file is not UTF-8 text"))?;
+        let text = String::from_utf8(bytes).map_err(|_| Error::input_file(path, "OBJ file is not UTF-8 text"))?;
         parse_obj(&text).map_err(|m| Error::input_file(path, m))?
     };
     if triangles.is_empty() {
@@ -182,30 +166,15 @@ pub fn import_mesh(path: &Path, size_m: f64) -> Result<Object> {
     let ext = hi - lo;
     let longest = ext.max();
     if !(longest.is_finite() && longest > 0.0) {
-        return Err(Error::input_file(
-            path,
-            "mesh is degenerate (zero or non-finite extent)",
-        ));
+        return Err(Error::input_file(path, "mesh is degenerate (zero or non-finite extent)"));
     }
     let s = size_m / longest;
     let c = Vector3::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0, lo.z);
     for v in &mut vertices {
         *v = Point3::from((v.coords - c) * s);
     }
-    let name = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "mesh".into());
-    Ok(Object {
-        name,
-        parts: vec![Part {
-            shape: Shape::Mesh {
-                vertices,
-                triangles,
-            },
-            pose: Isometry3::identity(),
-        }],
-    })
+    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
+    Ok(Object { name, parts: vec![Part { shape: Shape::Mesh { vertices, triangles }, pose: Isometry3::identity() }] })
 }
 
 fn bounds(v: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
@@ -237,10 +206,7 @@ pub fn parse_obj(text: &str) -> std::result::Result<MeshData, String> {
                     .collect::<std::result::Result<_, _>>()
                     .map_err(|_| format!("line {}: malformed vertex '{line}'", ln + 1))?;
                 if c.len() != 3 || c.iter().any(|v| !v.is_finite()) {
-                    return Err(format!(
-                        "line {}: a vertex needs three finite coordinates",
-                        ln + 1
-                    ));
+                    return Err(format!("line {}: a vertex needs three finite coordinates", ln + 1));
                 }
                 vertices.push(Point3::new(c[0], c[1], c[2]));
             }
@@ -248,24 +214,16 @@ pub fn parse_obj(text: &str) -> std::result::Result<MeshData, String> {
                 let mut idx = Vec::new();
                 for t in it {
                     let first = t.split('/').next().unwrap_or("");
-                    let i: i64 = first
-                        .parse()
-                        .map_err(|_| format!("line {}: malformed face index '{t}'", ln + 1))?;
+                    let i: i64 = first.parse().map_err(|_| format!("line {}: malformed face index '{t}'", ln + 1))?;
                     let n = vertices.len() as i64;
                     let k = if i > 0 { i - 1 } else { n + i };
                     if i == 0 || k < 0 || k >= n {
-                        return Err(format!(
-                            "line {}: face index {i} out of range (1..={n})",
-                            ln + 1
-                        ));
+                        return Err(format!("line {}: face index {i} out of range (1..={n})", ln + 1));
                     }
                     idx.push(k as u32);
                 }
                 if idx.len() < 3 {
-                    return Err(format!(
-                        "line {}: a face needs at least three vertices",
-                        ln + 1
-                    ));
+                    return Err(format!("line {}: a face needs at least three vertices", ln + 1));
                 }
                 for j in 1..idx.len() - 1 {
                     triangles.push([idx[0], idx[j], idx[j + 1]]);
@@ -295,17 +253,17 @@ pub fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshData, String> {
                 let mut p = [0.0; 3];
                 for (c, pc) in p.iter_mut().enumerate() {
                     let o = base + 12 * v + 4 * c;
-                    *pc = f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]])
-                        as f64;
+                    *pc = f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64;
                 }
                 raw.push(p);
             }
         }
     } else {
-        let text = std::str::from_utf8(bytes)
-            .map_err(|_| "neither a binary nor an ASCII STL file".to_string())?;
+        let text = std::str::from_utf8(bytes).map_err(|_| "neither a binary nor an ASCII STL file".to_string())?;
         if !text.trim_start().starts_with("solid") {
-            return Err("neither a binary STL (size does not match its triangle count) nor an ASCII STL ('solid ...')".into());
+            return Err(
+                "neither a binary STL (size does not match its triangle count) nor an ASCII STL ('solid ...')".into()
+            );
         }
         for (ln, line) in text.lines().enumerate() {
             let mut it = line.split_whitespace();
@@ -354,10 +312,7 @@ impl Object {
 
     /// Radius of the smallest vertical cylinder about the z axis holding it.
     pub fn footprint_radius(&self) -> f64 {
-        self.surface_samples(0.05)
-            .iter()
-            .map(|p| p.x.hypot(p.y))
-            .fold(0.0, f64::max)
+        self.surface_samples(0.05).iter().map(|p| p.x.hypot(p.y)).fold(0.0, f64::max)
     }
 
     /// Dense samples of the object's outer surface, at most `spacing` apart.
@@ -368,13 +323,7 @@ impl Object {
         for (i, part) in self.parts.iter().enumerate() {
             let start = out.len();
             sample_part(part, spacing, &mut out);
-            let others: Vec<&Part> = self
-                .parts
-                .iter()
-                .enumerate()
-                .filter(|(j, _)| *j != i)
-                .map(|(_, p)| p)
-                .collect();
+            let others: Vec<&Part> = self.parts.iter().enumerate().filter(|(j, _)| *j != i).map(|(_, p)| p).collect();
             if !others.is_empty() {
                 let mut kept = start;
                 for k in start..out.len() {
@@ -394,11 +343,7 @@ impl Object {
     pub fn mjcf_assets(&self) -> String {
         let mut s = String::new();
         for (i, part) in self.parts.iter().enumerate() {
-            if let Shape::Mesh {
-                vertices,
-                triangles,
-            } = &part.shape
-            {
+            if let Shape::Mesh { vertices, triangles } = &part.shape {
                 let _ = write!(s, "<mesh name=\"object_mesh_{i}\" vertex=\"");
                 for v in vertices {
                     let _ = write!(s, "{} {} {} ", v.x, v.y, v.z);
@@ -419,32 +364,16 @@ impl Object {
         for (i, part) in self.parts.iter().enumerate() {
             let t = part.pose.translation.vector;
             let q = part.pose.rotation.quaternion();
-            let pose = format!(
-                "pos=\"{} {} {}\" quat=\"{} {} {} {}\"",
-                t.x, t.y, t.z, q.w, q.i, q.j, q.k
-            );
+            let pose = format!("pos=\"{} {} {}\" quat=\"{} {} {} {}\"", t.x, t.y, t.z, q.w, q.i, q.j, q.k);
             let common = format!("name=\"object_{i}\" group=\"0\" rgba=\"0.75 0.6 0.45 1\"");
             let _ = match &part.shape {
                 Shape::Box { half } => {
-                    writeln!(
-                        s,
-                        "<geom {common} type=\"box\" size=\"{} {} {}\" {pose}/>",
-                        half.x, half.y, half.z
-                    )
+                    writeln!(s, "<geom {common} type=\"box\" size=\"{} {} {}\" {pose}/>", half.x, half.y, half.z)
                 }
-                Shape::Cylinder {
-                    radius,
-                    half_height,
-                } => {
-                    writeln!(
-                        s,
-                        "<geom {common} type=\"cylinder\" size=\"{radius} {half_height}\" {pose}/>"
-                    )
+                Shape::Cylinder { radius, half_height } => {
+                    writeln!(s, "<geom {common} type=\"cylinder\" size=\"{radius} {half_height}\" {pose}/>")
                 }
-                Shape::Mesh { .. } => writeln!(
-                    s,
-                    "<geom {common} type=\"mesh\" mesh=\"object_mesh_{i}\" {pose}/>"
-                ),
+                Shape::Mesh { .. } => writeln!(s, "<geom {common} type=\"mesh\" mesh=\"object_mesh_{i}\" {pose}/>"),
             };
         }
         s
@@ -472,10 +401,7 @@ fn sample_part(part: &Part, h: f64, out: &mut Vec<Point3<f64>>) {
                 }
             }
         }
-        Shape::Cylinder {
-            radius,
-            half_height,
-        } => {
+        Shape::Cylinder { radius, half_height } => {
             let na = (std::f64::consts::TAU * radius / h).ceil().max(8.0) as usize;
             let nz = (2.0 * half_height / h).ceil().max(1.0) as usize;
             for ia in 0..na {
@@ -498,16 +424,9 @@ fn sample_part(part: &Part, h: f64, out: &mut Vec<Point3<f64>>) {
                 }
             }
         }
-        Shape::Mesh {
-            vertices,
-            triangles,
-        } => {
+        Shape::Mesh { vertices, triangles } => {
             for t in triangles {
-                let (a, b, c) = (
-                    vertices[t[0] as usize],
-                    vertices[t[1] as usize],
-                    vertices[t[2] as usize],
-                );
+                let (a, b, c) = (vertices[t[0] as usize], vertices[t[1] as usize], vertices[t[2] as usize]);
                 let longest = (b - a).norm().max((c - b).norm()).max((a - c).norm());
                 let n = (longest / h).ceil().max(1.0) as usize;
                 for i in 0..=n {

@@ -44,9 +44,7 @@ impl RobotKind {
         match s {
             "wheeled" => Ok(RobotKind::Wheeled),
             "legged" => Ok(RobotKind::Legged),
-            _ => Err(Error::Input(format!(
-                "unknown robot '{s}': expected wheeled or legged"
-            ))),
+            _ => Err(Error::Input(format!("unknown robot '{s}': expected wheeled or legged"))),
         }
     }
 }
@@ -54,16 +52,8 @@ impl RobotKind {
 /// A static obstacle (a box or a vertical cylinder standing on the floor).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Obstacle {
-    Box {
-        center: [f64; 3],
-        half: [f64; 3],
-        yaw_rad: f64,
-    },
-    Cylinder {
-        center_xy: [f64; 2],
-        radius: f64,
-        height: f64,
-    },
+    Box { center: [f64; 3], half: [f64; 3], yaw_rad: f64 },
+    Cylinder { center_xy: [f64; 2], radius: f64, height: f64 },
 }
 
 /// What goes into a scene.
@@ -95,16 +85,12 @@ fn robot_fragment(path: &Path) -> Result<(String, Option<String>)> {
         .find("<mujoco")
         .and_then(|i| text[i..].find('>').map(|j| i + j + 1))
         .ok_or_else(|| Error::input_file(path, "no <mujoco> element"))?;
-    let end = text
-        .rfind("</mujoco>")
-        .ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
+    let end = text.rfind("</mujoco>").ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
     let mut body = text[start..end].to_string();
     let mut compiler = None;
     while let Some(i) = body.find("<compiler") {
-        let j = body[i..]
-            .find("/>")
-            .map(|j| i + j + 2)
-            .ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
+        let j =
+            body[i..].find("/>").map(|j| i + j + 2).ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
         compiler = Some(body[i..j].to_string());
         body.replace_range(i..j, "");
     }
@@ -121,10 +107,7 @@ fn set_camera_fovy(xml: &str, vfov_deg: f64) -> String {
         let tag = &rest[i..end];
         let tag = match tag.find("fovy=\"") {
             Some(a) => {
-                let b = tag[a + 6..]
-                    .find('"')
-                    .map(|b| a + 6 + b + 1)
-                    .unwrap_or(tag.len());
+                let b = tag[a + 6..].find('"').map(|b| a + 6 + b + 1).unwrap_or(tag.len());
                 format!("{}fovy=\"{vfov_deg}\"{}", &tag[..a], &tag[b..])
             }
             None => format!("{tag} fovy=\"{vfov_deg}\""),
@@ -180,8 +163,7 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     };
     // Everything the scene itself writes is unit-free (quaternions), so the
     // robot file's angle convention holds for the whole model.
-    let compiler =
-        compiler.unwrap_or_else(|| r#"<compiler angle="degree" autolimits="true"/>"#.to_string());
+    let compiler = compiler.unwrap_or_else(|| r#"<compiler angle="degree" autolimits="true"/>"#.to_string());
     let (w, h) = (spec.camera.width.max(640), spec.camera.height.max(480));
     let rig = if spec.scan_rig {
         format!(
@@ -230,8 +212,7 @@ pub struct Scene {
 impl Scene {
     pub fn build(spec: &SceneSpec) -> Result<Self> {
         let xml = scene_xml(spec)?;
-        let model = MjModel::from_xml_string(&xml)
-            .map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
+        let model = MjModel::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
         let model = Rc::new(model);
         let mut data = MjData::new(model.clone());
         data.forward();
@@ -256,20 +237,12 @@ impl Obstacle {
     pub fn solid(&self) -> crate::geometry::Solid {
         use nalgebra::{Point3, Vector3};
         match *self {
-            Obstacle::Box {
-                center,
-                half,
-                yaw_rad,
-            } => crate::geometry::Solid::Box {
+            Obstacle::Box { center, half, yaw_rad } => crate::geometry::Solid::Box {
                 center: Point3::new(center[0], center[1], center[2]),
                 half: Vector3::new(half[0], half[1], half[2]),
                 yaw: yaw_rad,
             },
-            Obstacle::Cylinder {
-                center_xy,
-                radius,
-                height,
-            } => crate::geometry::Solid::Cylinder {
+            Obstacle::Cylinder { center_xy, radius, height } => crate::geometry::Solid::Cylinder {
                 center: Point3::new(center_xy[0], center_xy[1], 0.0),
                 radius,
                 z_min: 0.0,
@@ -333,11 +306,7 @@ pub fn cluttered() -> Vec<Obstacle> {
             yaw_rad: yaw_deg.to_radians(),
         }
     };
-    let cyl = |deg: f64, r: f64, radius: f64, height: f64| Obstacle::Cylinder {
-        center_xy: at(deg, r),
-        radius,
-        height,
-    };
+    let cyl = |deg: f64, r: f64, radius: f64, height: f64| Obstacle::Cylinder { center_xy: at(deg, r), radius, height };
     // Just outside the ring the bases travel on (camera at 3 m, base about 0.5 m
     // behind it): each one reaches into the straight base paths between
     // neighbouring views, so the base has to swerve round it.
@@ -362,23 +331,14 @@ pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
     }
     let path = Path::new(spec);
     if !path.exists() {
-        return Err(Error::Input(format!(
-            "scene '{spec}': expected free, cluttered or a path to a TOML scene file"
-        )));
+        return Err(Error::Input(format!("scene '{spec}': expected free, cluttered or a path to a TOML scene file")));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::input_file(path, format!("cannot read: {e}")))?;
-    let file: SceneFile = toml::from_str(&text)
-        .map_err(|e| Error::input_file(path, format!("invalid scene: {e}")))?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::input_file(path, format!("cannot read: {e}")))?;
+    let file: SceneFile = toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid scene: {e}")))?;
     let mut out = vec![];
     for (i, b) in file.boxes.iter().enumerate() {
-        if b.size.iter().any(|v| !(v.is_finite() && *v > 0.0))
-            || b.center.iter().any(|v| !v.is_finite())
-        {
-            return Err(Error::input_file(
-                path,
-                format!("box {i}: size must be positive and center finite"),
-            ));
+        if b.size.iter().any(|v| !(v.is_finite() && *v > 0.0)) || b.center.iter().any(|v| !v.is_finite()) {
+            return Err(Error::input_file(path, format!("box {i}: size must be positive and center finite")));
         }
         out.push(Obstacle::Box {
             center: [b.center[0], b.center[1], b.size[2] / 2.0],
@@ -388,16 +348,9 @@ pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
     }
     for (i, c) in file.cylinders.iter().enumerate() {
         if !(c.radius > 0.0 && c.height > 0.0) || c.center.iter().any(|v| !v.is_finite()) {
-            return Err(Error::input_file(
-                path,
-                format!("cylinder {i}: radius and height must be positive"),
-            ));
+            return Err(Error::input_file(path, format!("cylinder {i}: radius and height must be positive")));
         }
-        out.push(Obstacle::Cylinder {
-            center_xy: c.center,
-            radius: c.radius,
-            height: c.height,
-        });
+        out.push(Obstacle::Cylinder { center_xy: c.center, radius: c.radius, height: c.height });
     }
     Ok(out)
 }

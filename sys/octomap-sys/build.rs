@@ -1,10 +1,7 @@
 fn main() {
-    let lib = pkg_config::Config::new()
-        .atleast_version("1.9")
-        .probe("octomap")
-        .unwrap_or_else(|e| {
-            panic!("OctoMap >= 1.9 not found through pkg-config ({e}); install Debian's liboctomap-dev (`make setup`)")
-        });
+    let lib = pkg_config::Config::new().atleast_version("1.9").probe("octomap").unwrap_or_else(|e| {
+        panic!("OctoMap >= 1.9 not found through pkg-config ({e}); install Debian's liboctomap-dev (`make setup`)")
+    });
     let mut build = cxx_build::bridge("src/lib.rs");
     build
         .file("src/shim.cc")

@@ -109,15 +109,7 @@ mod ffi {
         fn search_key(self: &Tree, x: u16, y: u16, z: u16, depth: u32) -> Result<NodeInfo>;
         fn search_coord(self: &Tree, x: f64, y: f64, z: f64) -> Result<NodeInfo>;
         fn coord_to_key_checked(self: &Tree, x: f64, y: f64, z: f64) -> Result<Key>;
-        fn key_to_coord_xyz(
-            self: &Tree,
-            x: u16,
-            y: u16,
-            z: u16,
-            cx: &mut f64,
-            cy: &mut f64,
-            cz: &mut f64,
-        );
+        fn key_to_coord_xyz(self: &Tree, x: u16, y: u16, z: u16, cx: &mut f64, cy: &mut f64, cz: &mut f64);
         fn cast_ray_to(
             self: &Tree,
             ox: f64,
@@ -149,15 +141,7 @@ mod ffi {
             maxz: f64,
             out: &mut Vec<Leaf>,
         );
-        fn set_bbx(
-            self: Pin<&mut Tree>,
-            minx: f64,
-            miny: f64,
-            minz: f64,
-            maxx: f64,
-            maxy: f64,
-            maxz: f64,
-        );
+        fn set_bbx(self: Pin<&mut Tree>, minx: f64, miny: f64, minz: f64, maxx: f64, maxy: f64, maxz: f64);
         fn useBBXLimit(self: Pin<&mut Tree>, enable: bool);
         fn bbxSet(self: &Tree) -> bool;
         fn enableChangeDetection(self: Pin<&mut Tree>, enable: bool);
@@ -210,13 +194,7 @@ pub struct SensorModel {
 
 impl Default for SensorModel {
     fn default() -> Self {
-        Self {
-            prob_hit: 0.7,
-            prob_miss: 0.4,
-            clamping_min: 0.1192,
-            clamping_max: 0.971,
-            occupancy_threshold: 0.5,
-        }
+        Self { prob_hit: 0.7, prob_miss: 0.4, clamping_min: 0.1192, clamping_max: 0.971, occupancy_threshold: 0.5 }
     }
 }
 
@@ -224,10 +202,7 @@ impl SensorModel {
     fn validate(&self) -> Result<()> {
         let in_unit = |v: f64| v.is_finite() && v > 0.0 && v < 1.0;
         let bad = |what: &'static str, v: f64, expected: &str| {
-            Err(Error::InvalidInput {
-                what,
-                msg: format!("{v} is invalid, expected {expected}"),
-            })
+            Err(Error::InvalidInput { what, msg: format!("{v} is invalid, expected {expected}") })
         };
         if !in_unit(self.prob_hit) || self.prob_hit <= 0.5 {
             return bad("prob_hit", self.prob_hit, "a probability in (0.5, 1)");
@@ -235,22 +210,11 @@ impl SensorModel {
         if !in_unit(self.prob_miss) || self.prob_miss >= 0.5 {
             return bad("prob_miss", self.prob_miss, "a probability in (0, 0.5)");
         }
-        if !in_unit(self.clamping_min)
-            || !in_unit(self.clamping_max)
-            || self.clamping_min >= self.clamping_max
-        {
-            return bad(
-                "clamping_min",
-                self.clamping_min,
-                "0 < clamping_min < clamping_max < 1",
-            );
+        if !in_unit(self.clamping_min) || !in_unit(self.clamping_max) || self.clamping_min >= self.clamping_max {
+            return bad("clamping_min", self.clamping_min, "0 < clamping_min < clamping_max < 1");
         }
         if !in_unit(self.occupancy_threshold) {
-            return bad(
-                "occupancy_threshold",
-                self.occupancy_threshold,
-                "a probability in (0, 1)",
-            );
+            return bad("occupancy_threshold", self.occupancy_threshold, "a probability in (0, 1)");
         }
         Ok(())
     }
@@ -265,16 +229,12 @@ fn finite3(what: &'static str, p: [f64; 3]) -> Result<()> {
     if p.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(Error::InvalidInput {
-            what,
-            msg: format!("{p:?} is not finite"),
-        })
+        Err(Error::InvalidInput { what, msg: format!("{p:?} is not finite") })
     }
 }
 
 fn path_str(path: &Path) -> Result<&str> {
-    path.to_str()
-        .ok_or_else(|| Error::Path(path.display().to_string()))
+    path.to_str().ok_or_else(|| Error::Path(path.display().to_string()))
 }
 
 impl OcTree {
@@ -343,9 +303,7 @@ impl OcTree {
         discretize: bool,
     ) -> Result<()> {
         finite3("sensor origin", origin.map(f64::from))?;
-        self.pin().insert_point_cloud(
-            xyz, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize,
-        )?;
+        self.pin().insert_point_cloud(xyz, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize)?;
         Ok(())
     }
 
@@ -368,9 +326,9 @@ impl OcTree {
         discretize: bool,
     ) -> Result<FrameStats> {
         finite3("sensor origin", origin.map(f64::from))?;
-        Ok(self.pin().integrate_frame(
-            hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize,
-        )?)
+        Ok(self
+            .pin()
+            .integrate_frame(hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize)?)
     }
 
     /// The node at `key` searched down to `depth` (0 = finest).
@@ -390,19 +348,12 @@ impl OcTree {
     /// Centre of the voxel of `key`.
     pub fn key_to_coord(&self, key: Key) -> [f64; 3] {
         let (mut x, mut y, mut z) = (0.0, 0.0, 0.0);
-        self.tree()
-            .key_to_coord_xyz(key.x, key.y, key.z, &mut x, &mut y, &mut z);
+        self.tree().key_to_coord_xyz(key.x, key.y, key.z, &mut x, &mut y, &mut z);
         [x, y, z]
     }
 
     /// OctoMap's `castRay`: `hit` only on an occupied voxel (end = its centre).
-    pub fn cast_ray(
-        &self,
-        origin: [f64; 3],
-        dir: [f64; 3],
-        ignore_unknown: bool,
-        max_range: f64,
-    ) -> Result<RayHit> {
+    pub fn cast_ray(&self, origin: [f64; 3], dir: [f64; 3], ignore_unknown: bool, max_range: f64) -> Result<RayHit> {
         Ok(self.tree().cast_ray_to(
             origin[0],
             origin[1],
@@ -417,17 +368,10 @@ impl OcTree {
 
     /// OctoMap's `computeRayKeys`: the keys from `origin` to `end`, end voxel
     /// excluded. False when either point is outside the tree's range.
-    pub fn compute_ray_keys(
-        &self,
-        origin: [f64; 3],
-        end: [f64; 3],
-        out: &mut Vec<Key>,
-    ) -> Result<bool> {
+    pub fn compute_ray_keys(&self, origin: [f64; 3], end: [f64; 3], out: &mut Vec<Key>) -> Result<bool> {
         finite3("ray origin", origin)?;
         finite3("ray end", end)?;
-        Ok(self
-            .tree()
-            .compute_ray_keys_into(origin[0], origin[1], origin[2], end[0], end[1], end[2], out))
+        Ok(self.tree().compute_ray_keys_into(origin[0], origin[1], origin[2], end[0], end[1], end[2], out))
     }
 
     /// Every leaf that `begin_leafs_bbx` yields for the box (coarse leaves may
@@ -435,8 +379,7 @@ impl OcTree {
     pub fn leaves_in_box(&self, min: [f64; 3], max: [f64; 3], out: &mut Vec<Leaf>) -> Result<()> {
         finite3("box min", min)?;
         finite3("box max", max)?;
-        self.tree()
-            .leaves_in_bbx(min[0], min[1], min[2], max[0], max[1], max[2], out);
+        self.tree().leaves_in_bbx(min[0], min[1], min[2], max[0], max[1], max[2], out);
         Ok(())
     }
 
@@ -504,10 +447,7 @@ impl OcTree {
 
 impl std::fmt::Debug for OcTree {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("OcTree")
-            .field("resolution", &self.resolution())
-            .field("nodes", &self.num_nodes())
-            .finish()
+        f.debug_struct("OcTree").field("resolution", &self.resolution()).field("nodes", &self.num_nodes()).finish()
     }
 }
 

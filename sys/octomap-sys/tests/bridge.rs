@@ -6,10 +6,7 @@ use octomap_sys::{Key, Leaf, OcTree, SensorModel};
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn range(&mut self, a: f64, b: f64) -> f64 {
@@ -29,13 +26,9 @@ fn all_leaves(t: &OcTree) -> Vec<(Key, u32, f32)> {
 fn a_known_cloud_gives_hit_free_and_unknown_voxels() {
     let mut t = OcTree::new(0.1).unwrap();
     // one point 1 m in front of the sensor along +x
-    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
-        .unwrap();
+    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false).unwrap();
     let hit = t.search([1.05, 0.05, 0.05]).unwrap();
-    assert!(
-        hit.known && hit.log_odds > 0.0,
-        "hit voxel occupied: {hit:?}"
-    );
+    assert!(hit.known && hit.log_odds > 0.0, "hit voxel occupied: {hit:?}");
     for x in [0.15, 0.45, 0.85, 0.95] {
         let n = t.search([x, 0.05, 0.05]).unwrap();
         assert!(n.known && n.log_odds < 0.0, "voxel at x={x} free: {n:?}");
@@ -53,8 +46,7 @@ fn binary_files_round_trip() {
     let mut t = OcTree::new(0.05).unwrap();
     let mut rng = Lcg(7);
     let pts: Vec<f32> = (0..300).map(|_| rng.range(-1.0, 1.0) as f32).collect();
-    t.insert_point_cloud(&pts, [0.0, 0.0, 2.0], 5.0, false, false)
-        .unwrap();
+    t.insert_point_cloud(&pts, [0.0, 0.0, 2.0], 5.0, false, false).unwrap();
     let dir = std::env::temp_dir().join(format!("octomap-sys-rt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("t.bt");
@@ -63,14 +55,8 @@ fn binary_files_round_trip() {
     assert_eq!(r.resolution(), 0.05);
     assert_eq!(r.num_nodes(), t.num_nodes());
     // .bt stores maximum-likelihood values (clamped to the thresholds): compare occupancy.
-    let a: Vec<_> = all_leaves(&t)
-        .iter()
-        .map(|l| (l.0, l.1, l.2 >= 0.0))
-        .collect();
-    let b: Vec<_> = all_leaves(&r)
-        .iter()
-        .map(|l| (l.0, l.1, l.2 >= 0.0))
-        .collect();
+    let a: Vec<_> = all_leaves(&t).iter().map(|l| (l.0, l.1, l.2 >= 0.0)).collect();
+    let b: Vec<_> = all_leaves(&r).iter().map(|l| (l.0, l.1, l.2 >= 0.0)).collect();
     assert_eq!(a, b);
     assert!(OcTree::read_binary(&dir.join("missing.bt")).is_err());
     std::fs::write(dir.join("junk.bt"), b"not an octree").unwrap();
@@ -84,59 +70,32 @@ fn bad_input_is_an_error() {
     assert!(OcTree::new(-0.1).is_err());
     assert!(OcTree::new(f64::NAN).is_err());
     let mut t = OcTree::new(0.1).unwrap();
-    assert!(t
-        .insert_point_cloud(&[1.0, f32::NAN, 0.0], [0.0; 3], 5.0, false, false)
-        .is_err());
-    assert!(t
-        .insert_point_cloud(&[1.0, 0.0], [0.0; 3], 5.0, false, false)
-        .is_err());
-    assert!(t
-        .integrate_frame(&[1.0, f32::INFINITY, 0.0], &[], [0.0; 3], 5.0, false, false)
-        .is_err());
-    assert!(t
-        .insert_point_cloud(&[1.0, 0.0, 0.0], [f32::NAN, 0.0, 0.0], 5.0, false, false)
-        .is_err());
+    assert!(t.insert_point_cloud(&[1.0, f32::NAN, 0.0], [0.0; 3], 5.0, false, false).is_err());
+    assert!(t.insert_point_cloud(&[1.0, 0.0], [0.0; 3], 5.0, false, false).is_err());
+    assert!(t.integrate_frame(&[1.0, f32::INFINITY, 0.0], &[], [0.0; 3], 5.0, false, false).is_err());
+    assert!(t.insert_point_cloud(&[1.0, 0.0, 0.0], [f32::NAN, 0.0, 0.0], 5.0, false, false).is_err());
     assert!(t.cast_ray([0.0; 3], [0.0; 3], false, 1.0).is_err());
     assert!(t.search([f64::NAN, 0.0, 0.0]).is_err());
-    assert!(t
-        .set_sensor_model(&SensorModel {
-            prob_hit: 0.3,
-            ..SensorModel::default()
-        })
-        .is_err());
+    assert!(t.set_sensor_model(&SensorModel { prob_hit: 0.3, ..SensorModel::default() }).is_err());
 }
 
 #[test]
 fn keys_rays_and_cast_ray() {
     let mut t = OcTree::new(0.1).unwrap();
     let k = t.coord_to_key([0.05, -0.05, 0.25]).unwrap();
-    assert_eq!(
-        k,
-        Key {
-            x: 32768,
-            y: 32767,
-            z: 32770
-        }
-    );
+    assert_eq!(k, Key { x: 32768, y: 32767, z: 32770 });
     let c = t.key_to_coord(k);
     assert!((c[0] - 0.05).abs() < 1e-9 && (c[1] + 0.05).abs() < 1e-9 && (c[2] - 0.25).abs() < 1e-9);
     let mut keys = Vec::new();
-    assert!(t
-        .compute_ray_keys([0.05, 0.05, 0.05], [0.95, 0.05, 0.05], &mut keys)
-        .unwrap());
+    assert!(t.compute_ray_keys([0.05, 0.05, 0.05], [0.95, 0.05, 0.05], &mut keys).unwrap());
     // end voxel excluded
     assert_eq!(keys.len(), 9);
     assert_eq!(keys[0], t.coord_to_key([0.05, 0.05, 0.05]).unwrap());
-    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
-        .unwrap();
-    let hit = t
-        .cast_ray([0.05, 0.05, 0.05], [1.0, 0.0, 0.0], false, 3.0)
-        .unwrap();
+    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false).unwrap();
+    let hit = t.cast_ray([0.05, 0.05, 0.05], [1.0, 0.0, 0.0], false, 3.0).unwrap();
     assert!(hit.hit);
     assert!((hit.x - 1.05).abs() < 1e-5);
-    let miss = t
-        .cast_ray([0.05, 0.05, 0.05], [-1.0, 0.0, 0.0], true, 1.0)
-        .unwrap();
+    let miss = t.cast_ray([0.05, 0.05, 0.05], [-1.0, 0.0, 0.0], true, 1.0).unwrap();
     assert!(!miss.hit);
 }
 
@@ -145,8 +104,7 @@ fn change_detection_reports_new_and_flipped_keys() {
     let mut t = OcTree::new(0.1).unwrap();
     t.enable_change_detection(true);
     assert!(t.change_detection_enabled());
-    t.insert_point_cloud(&[0.55, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
-        .unwrap();
+    t.insert_point_cloud(&[0.55, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false).unwrap();
     let mut ch = Vec::new();
     t.changed_keys(&mut ch);
     assert_eq!(ch.len(), 6, "5 free + 1 occupied new keys: {ch:?}");
@@ -158,11 +116,9 @@ fn change_detection_reports_new_and_flipped_keys() {
 #[test]
 fn leaves_in_a_box_and_counts() {
     let mut t = OcTree::new(0.1).unwrap();
-    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false)
-        .unwrap();
+    t.insert_point_cloud(&[1.05, 0.05, 0.05], [0.05, 0.05, 0.05], -1.0, false, false).unwrap();
     let mut v = Vec::new();
-    t.leaves_in_box([0.0, 0.0, 0.0], [0.49, 0.09, 0.09], &mut v)
-        .unwrap();
+    t.leaves_in_box([0.0, 0.0, 0.0], [0.49, 0.09, 0.09], &mut v).unwrap();
     assert_eq!(v.len(), 5);
     assert!(v.iter().all(|l| l.depth == 16 && l.log_odds < 0.0));
     assert_eq!(t.num_leaves(), 11);
@@ -180,20 +136,12 @@ fn integrate_frame_equals_insert_point_cloud() {
         a.enable_change_detection(true);
         b.enable_change_detection(true);
         for frame in 0..12 {
-            let origin = [
-                rng.range(-0.3, 0.3) as f32,
-                rng.range(-0.3, 0.3) as f32,
-                rng.range(0.2, 0.6) as f32,
-            ];
+            let origin = [rng.range(-0.3, 0.3) as f32, rng.range(-0.3, 0.3) as f32, rng.range(0.2, 0.6) as f32];
             let mut hits = Vec::new();
             for _ in 0..1500 {
                 // a lumpy "object" near the origin plus some far returns (beyond range)
                 let far = rng.next() < 0.15;
-                let r = if far {
-                    rng.range(2.1, 3.0)
-                } else {
-                    rng.range(0.4, 1.4)
-                };
+                let r = if far { rng.range(2.1, 3.0) } else { rng.range(0.4, 1.4) };
                 let th = rng.range(0.0, std::f64::consts::TAU);
                 let z = rng.range(-0.8, 0.8);
                 let s = (1.0 - z * z).sqrt();
@@ -206,26 +154,15 @@ fn integrate_frame_equals_insert_point_cloud() {
                 ]);
             }
             let max_range = 2.0;
-            a.insert_point_cloud(&hits, origin, max_range, lazy, false)
-                .unwrap();
-            let st = b
-                .integrate_frame(&hits, &[], origin, max_range, lazy, false)
-                .unwrap();
+            a.insert_point_cloud(&hits, origin, max_range, lazy, false).unwrap();
+            let st = b.integrate_frame(&hits, &[], origin, max_range, lazy, false).unwrap();
             assert!(st.free_updates > 0 && st.occupied_updates > 0);
             if lazy && frame % 4 == 3 {
                 a.update_inner_occupancy();
                 b.update_inner_occupancy();
             }
-            assert_eq!(
-                a.num_nodes(),
-                b.num_nodes(),
-                "seed {seed} frame {frame}: node count"
-            );
-            assert_eq!(
-                all_leaves(&a),
-                all_leaves(&b),
-                "seed {seed} frame {frame}: leaves"
-            );
+            assert_eq!(a.num_nodes(), b.num_nodes(), "seed {seed} frame {frame}: node count");
+            assert_eq!(all_leaves(&a), all_leaves(&b), "seed {seed} frame {frame}: leaves");
             let (mut ca, mut cb) = (Vec::new(), Vec::new());
             a.changed_keys(&mut ca);
             b.changed_keys(&mut cb);
@@ -261,23 +198,16 @@ fn free_only_rays_clear_without_occupying() {
             let d = [p[0] - origin[0], p[1] - origin[1], p[2] - origin[2]];
             let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
             let s = 10.0 / n;
-            [
-                origin[0] + d[0] * s,
-                origin[1] + d[1] * s,
-                origin[2] + d[2] * s,
-            ]
+            [origin[0] + d[0] * s, origin[1] + d[1] * s, origin[2] + d[2] * s]
         })
         .collect();
-    a.insert_point_cloud(&far, origin, 2.5, false, false)
-        .unwrap();
-    b.integrate_frame(&[], &far, origin, 2.5, false, false)
-        .unwrap();
+    a.insert_point_cloud(&far, origin, 2.5, false, false).unwrap();
+    b.integrate_frame(&[], &far, origin, 2.5, false, false).unwrap();
     assert_eq!(all_leaves(&a), all_leaves(&b));
     assert!(all_leaves(&b).iter().all(|l| l.2 < 0.0));
     // a free end within range clears up to (not including) its voxel
     let mut c = OcTree::new(0.1).unwrap();
-    c.integrate_frame(&[], &[1.05, 0.05, 0.05], origin, 2.5, false, false)
-        .unwrap();
+    c.integrate_frame(&[], &[1.05, 0.05, 0.05], origin, 2.5, false, false).unwrap();
     assert!(c.search([0.95, 0.05, 0.05]).unwrap().known);
     assert!(!c.search([1.05, 0.05, 0.05]).unwrap().known);
 }
@@ -290,11 +220,7 @@ fn discretized_integration_equals_octomap_discretize() {
     let mut a = OcTree::new(0.05).unwrap();
     let mut b = OcTree::new(0.05).unwrap();
     for frame in 0..6 {
-        let origin = [
-            rng.range(-0.2, 0.2) as f32,
-            rng.range(-0.2, 0.2) as f32,
-            0.5,
-        ];
+        let origin = [rng.range(-0.2, 0.2) as f32, rng.range(-0.2, 0.2) as f32, 0.5];
         let mut hits = Vec::new();
         for _ in 0..4000 {
             let r = rng.range(0.5, 1.9);
@@ -307,10 +233,8 @@ fn discretized_integration_equals_octomap_discretize() {
                 origin[2] + (r * z) as f32,
             ]);
         }
-        a.insert_point_cloud(&hits, origin, 2.0, false, true)
-            .unwrap();
-        b.integrate_frame(&hits, &[], origin, 2.0, false, true)
-            .unwrap();
+        a.insert_point_cloud(&hits, origin, 2.0, false, true).unwrap();
+        b.integrate_frame(&hits, &[], origin, 2.0, false, true).unwrap();
         assert_eq!(all_leaves(&a), all_leaves(&b), "frame {frame}");
     }
 }
