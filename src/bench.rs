@@ -90,3 +90,48 @@ pub fn perception(frames: usize) -> Result<BenchResults> {
     perception_at(&big, frames.div_ceil(2), "_640", &mut out)?;
     Ok(out)
 }
+
+/// Control benchmark: median QP build + solve per control step, all constraint
+/// groups on (cluttered scene, a focus point), along a motion of each robot.
+pub fn control() -> Result<BenchResults> {
+    use crate::control::{Controller, Task};
+    use crate::goto::{goto_scene, GotoOptions};
+    use crate::motion::{drive, MotionLimits, Watch};
+    use crate::sim::scene::{cluttered, RobotKind};
+    use nalgebra::{Point3, Vector3};
+    let mut out = BenchResults::new();
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        let a = 60f64.to_radians();
+        let z = kind.spec().view_height_m;
+        let target = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), z);
+        let mut opts = GotoOptions::new(kind, target, Vector3::new(-a.cos(), -a.sin(), 0.0));
+        opts.obstacles = cluttered();
+        opts.controller.constraints = Default::default(); // every group on
+        let (mut scene, robot) = goto_scene(&opts)?;
+        let cam = CameraConfig::default();
+        let solids = opts.obstacles.iter().map(|o| o.solid()).collect();
+        let c = Controller::new(
+            opts.controller,
+            solids,
+            cam.hfov_deg().to_radians(),
+            cam.vfov_deg.to_radians(),
+            robot.arm_limits.clone(),
+        )?;
+        let mut task = Task { position: target, direction: opts.direction, focus: Some(Point3::new(0.0, 0.0, 1.0)) };
+        let limits = MotionLimits { time_limit_s: 20.0, ..Default::default() };
+        let watch = Watch::new(&scene, 0);
+        let mut times = vec![];
+        let mut rows = vec![];
+        drive(&mut scene, &robot, &c, &mut task, &limits, &watch, |s, t, _| {
+            let st = robot.state(s);
+            let t0 = Instant::now();
+            let o = c.compute(&st, t);
+            times.push(t0.elapsed().as_secs_f64() * 1e3);
+            rows.push(o.qp.b.len() as f64);
+            Ok(())
+        })?;
+        out.insert(format!("qp_{}_ms", kind.name()), median(&times));
+        out.insert(format!("qp_{}_rows", kind.name()), median(&rows));
+    }
+    Ok(out)
+}

@@ -227,7 +227,7 @@ mod tests {
                 assert!((fd - d.gradient).norm() < 1e-5, "{s:?} at {p:?}: {fd:?} vs {:?}", d.gradient);
             }
             let d = obstacles_distance(&solids, &p, 0.1, 0.03, 0.05, 100.0).unwrap();
-            let fd = fd_gradient(|x| obstacles_distance(&solids, x, 0.1, 0.03, 0.05).unwrap().value, &p);
+            let fd = fd_gradient(|x| obstacles_distance(&solids, x, 0.1, 0.03, 0.05, 100.0).unwrap().value, &p);
             assert!((fd - d.gradient).norm() < 1e-5);
             let l = line_distance(&p, &Point3::origin(), &Vector3::z());
             let fd = fd_gradient(|x| line_distance(x, &Point3::origin(), &Vector3::z()).value, &p);

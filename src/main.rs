@@ -114,6 +114,7 @@ enum ObjectsCommand {
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum BenchWhat {
     Perception,
+    Control,
     All,
 }
 
@@ -196,7 +197,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
         Command::Bench { what, json, frames } => {
             let results = match what {
-                BenchWhat::Perception | BenchWhat::All => focusnbv::bench::perception(frames.max(1))?,
+                BenchWhat::Perception => focusnbv::bench::perception(frames.max(1))?,
+                BenchWhat::Control => focusnbv::bench::control()?,
+                BenchWhat::All => {
+                    let mut r = focusnbv::bench::perception(frames.max(1))?;
+                    r.extend(focusnbv::bench::control()?);
+                    r
+                }
             };
             if json {
                 println!("{}", serde_json::to_string(&results).context("serialising results")?);

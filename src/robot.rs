@@ -71,7 +71,7 @@ pub const WHEELED: RobotSpec = RobotSpec {
     view_height_m: 0.45,
     // camera at about (3.0, 0, 0.45) looking at the axis
     home_base: [3.5, 0.0, std::f64::consts::PI],
-    home_arm: &[0.0, 0.5236, 0.4957, 0.5515, 0.0],
+    home_arm: &[0.0, std::f64::consts::FRAC_PI_6, 0.4957, 0.5515, 0.0],
     gait: None,
     circulation: true,
 };

@@ -259,10 +259,7 @@ impl Controller {
         if g.ee_obstacles {
             for s in &arm_spheres {
                 if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
-                    let mut r = vec![0.0; n + nk];
-                    for k in 0..n {
-                        r[k] = -d.gradient[k];
-                    }
+                    let r = full_row(&d.gradient, n + nk);
                     qp.push(r, c.lambda_e * d.value, "ee_obstacles");
                     info.ee_distance = Some(info.ee_distance.map_or(d.value, |v: f64| v.min(d.value)));
                 }
@@ -294,10 +291,7 @@ impl Controller {
             if g.forbidden_region {
                 for s in &arm_spheres {
                     let d = forbidden_distance(s, c.forbidden_radius_m);
-                    let mut r = vec![0.0; n + nk];
-                    for k in 0..n {
-                        r[k] = -d.gradient[k];
-                    }
+                    let r = full_row(&d.gradient, n + nk);
                     qp.push(r, c.lambda_e * d.value, "forbidden_region");
                 }
             }
@@ -387,6 +381,13 @@ impl Controller {
             qp,
         }
     }
+}
+
+/// `[-grad; 0...]`: a VFI row over all joints, padded to the QP's size.
+fn full_row(grad: &DVector<f64>, len: usize) -> Vec<f64> {
+    let mut r: Vec<f64> = grad.iter().map(|g| -g).collect();
+    r.resize(len, 0.0);
+    r
 }
 
 /// What building the QP measured.
