@@ -135,3 +135,81 @@ pub fn control() -> Result<BenchResults> {
     }
     Ok(out)
 }
+
+/// Planning benchmark on a 0.03 m map of the default object after 10 views:
+/// focus point, one 200-view RSV pass, one ENT view, one RRT* plan.
+pub fn planning() -> Result<BenchResults> {
+    use crate::geometry::Solid;
+    use crate::map::metrics::KeyBox;
+    use crate::planning::focus::{focus_point, view_entropy, FocusConfig};
+    use crate::planning::nbv::ViewSet;
+    use crate::planning::rays::{Fov, RayConfig, RayCounters};
+    use crate::planning::rng::Rng;
+    use crate::planning::rrt::{plan, FreeSpace, RrtConfig};
+    let object = objects::builtin("chair").expect("built-in object");
+    let camera = CameraConfig::default();
+    let map_cfg = MapConfig::default();
+    let views = view_space::generate(&ViewSpaceConfig::default());
+    let mut rig = ScanRig::new(&object, &camera)?;
+    let mut map = Map::new(&map_cfg, &camera)?;
+    let mut img = rig.camera.render(&mut rig.scene)?;
+    let mut cloud = Cloud::default();
+    for i in 0..10 {
+        rig.place(&views[i * 20 + (i % 5)].pose);
+        rig.camera.render_into(&mut rig.scene, &mut img)?;
+        depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
+        map.integrate(&cloud)?;
+    }
+    let kb = KeyBox::from_config(&map_cfg);
+    let r = map_cfg.resolution_m;
+    let rays = RayConfig::default();
+    let fc = FocusConfig::default();
+    let (hfov, vfov) = (camera.hfov_deg().to_radians(), camera.vfov_deg.to_radians());
+    let mut c = RayCounters::default();
+    let mut out = BenchResults::new();
+    let mut t = vec![];
+    for v in views.iter().step_by(7) {
+        t.push(time_ms(|| {
+            focus_point(&map.mirror, &kb, r, &v.pose.position, &fc, &rays, &mut c);
+            Ok(())
+        })?);
+    }
+    out.insert("focus_point_ms".into(), median(&t));
+    let set = ViewSet::new(views.clone());
+    let mut t = vec![];
+    for _ in 0..3 {
+        t.push(time_ms(|| {
+            set.best(&map.mirror, &kb, r, Fov { h: hfov, v: vfov }, &rays, &mut c);
+            Ok(())
+        })?);
+    }
+    out.insert("rsv_pass_ms".into(), median(&t));
+    let mut t = vec![];
+    for v in views.iter().step_by(3) {
+        t.push(time_ms(|| {
+            view_entropy(&map.mirror, &kb, r, &v.pose, Fov { h: hfov, v: vfov }, &rays, &mut c);
+            Ok(())
+        })?);
+    }
+    out.insert("ent_view_ms".into(), median(&t));
+    // the same queries on plain OctoMap, for the ratio
+    let mut t = vec![];
+    for v in views.iter().step_by(29) {
+        t.push(time_ms(|| {
+            focus_point(&map.tree, &kb, r, &v.pose.position, &fc, &rays, &mut c);
+            Ok(())
+        })?);
+    }
+    out.insert("focus_point_octomap_ms".into(), median(&t));
+    let obstacles: Vec<Solid> = crate::sim::scene::cluttered().iter().map(|o| o.solid()).collect();
+    let space = FreeSpace { obstacles: &obstacles, cfg: RrtConfig::default() };
+    let mut t = vec![];
+    for seed in 0..3 {
+        t.push(time_ms(|| {
+            plan(&views[0].pose.position, &views[100].pose.position, &space, &mut Rng::new(seed));
+            Ok(())
+        })?);
+    }
+    out.insert("rrt_plan_ms".into(), median(&t));
+    Ok(out)
+}

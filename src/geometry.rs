@@ -98,8 +98,11 @@ pub enum Solid {
 /// and a solid of the paper: the smooth maximum of the distances to the
 /// half-spaces that make the solid (six planes of a box; two planes and the
 /// axis line of a cylinder), each less `r`, plus `delta` (smax <= max).
-pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64) -> Distance {
-    let parts: Vec<Distance> = match solid {
+/// Distances from `p` to the half-spaces whose intersection is the solid
+/// (six planes of a box; two planes and the axis line of a cylinder, less its
+/// radius): their maximum is a lower bound of the distance outside the solid.
+pub fn solid_parts(solid: &Solid, p: &Point3<f64>) -> Vec<Distance> {
+    match solid {
         Solid::Box { center, half, yaw } => {
             let (s, c) = yaw.sin_cos();
             let ax = [Vector3::new(c, s, 0.0), Vector3::new(-s, c, 0.0), Vector3::z()];
@@ -122,7 +125,17 @@ pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64
                 axis,
             ]
         }
-    };
+    }
+}
+
+/// The largest half-space distance: a lower bound of the distance from `p`
+/// to the solid (<= 0 inside).
+pub fn solid_lower_bound(solid: &Solid, p: &Point3<f64>) -> f64 {
+    solid_parts(solid, p).iter().map(|d| d.value).fold(f64::NEG_INFINITY, f64::max)
+}
+
+pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64) -> Distance {
+    let parts = solid_parts(solid, p);
     let values: Vec<f64> = parts.iter().map(|d| d.value - r).collect();
     let (value, w) = smax(&values, h);
     let gradient = parts.iter().zip(&w).fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);

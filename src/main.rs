@@ -114,6 +114,7 @@ enum ObjectsCommand {
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum BenchWhat {
     Perception,
+    Planning,
     Control,
     All,
 }
@@ -199,8 +200,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let results = match what {
                 BenchWhat::Perception => focusnbv::bench::perception(frames.max(1))?,
                 BenchWhat::Control => focusnbv::bench::control()?,
+                BenchWhat::Planning => focusnbv::bench::planning()?,
                 BenchWhat::All => {
                     let mut r = focusnbv::bench::perception(frames.max(1))?;
+                    r.extend(focusnbv::bench::planning()?);
                     r.extend(focusnbv::bench::control()?);
                     r
                 }

@@ -3,12 +3,16 @@
 
 pub mod ground_truth;
 pub mod metrics;
+pub mod mirror;
+pub mod raycast;
 
 pub use octomap_sys::{FrameStats, Key, OcTree};
 
 use crate::config::{CameraConfig, MapConfig};
 use crate::error::Result;
 use crate::sim::camera::Cloud;
+use metrics::KeyBox;
+use mirror::Mirror;
 
 /// Key offset of OctoMap's 16-bit keys (`tree_max_val`).
 pub const KEY_OFFSET: i64 = 32768;
@@ -39,6 +43,8 @@ pub struct Map {
     /// Integrate with OctoMap's `discretize` (one ray per end voxel): set for
     /// images above `MapConfig::discretize_above_pixels`.
     pub discretize: bool,
+    /// The read-optimised mirror of the metrics box (for planning queries).
+    pub mirror: Mirror,
 }
 
 impl Map {
@@ -47,20 +53,29 @@ impl Map {
         let mut tree = OcTree::new(cfg.resolution_m)?;
         tree.set_sensor_model(&cfg.sensor_model())?;
         let discretize = camera.width as u64 * camera.height as u64 > cfg.discretize_above_pixels;
-        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m, discretize })
+        let mirror = Mirror::new(KeyBox::from_config(cfg));
+        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m, discretize, mirror })
     }
 
     /// Integrates one frame: returns are occupied endpoints with free space up
     /// to them; floor returns and no-returns only clear space (to max range).
     pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
-        Ok(self.tree.integrate_frame(
+        let st = self.tree.integrate_frame_tracked(
             &cloud.hits,
             &cloud.free_ends,
             cloud.origin,
             self.max_range_m,
             false,
             self.discretize,
-        )?)
+        )?;
+        self.mirror.apply(self.tree.frame_changes());
+        Ok(st)
+    }
+
+    /// Rebuilds the mirror from the tree (after changes made around `integrate`).
+    pub fn resync_mirror(&mut self) -> Result<()> {
+        self.mirror = Mirror::from_tree(&self.tree, KeyBox::from_config(&self.cfg))?;
+        Ok(())
     }
 
     pub fn resolution(&self) -> f64 {

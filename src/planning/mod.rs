@@ -1,4 +1,10 @@
-//! Planning: the candidate view space (more in later stages: RSV gain, focus
-//! point, RRT*).
+//! Planning: the candidate view space, rear-side-voxel NBV selection, the
+//! informative focus point and view entropy (ray casting over the map), and
+//! the RRT* sampling baseline.
 
+pub mod focus;
+pub mod nbv;
+pub mod rays;
+pub mod rng;
+pub mod rrt;
 pub mod view_space;

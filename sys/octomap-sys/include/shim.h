@@ -13,6 +13,7 @@ struct RayHit;
 struct Leaf;
 struct ChangedKey;
 struct FrameStats;
+struct KeyValue;
 
 // Subclass so that the shim reaches OctoMap's protected state (change
 // detection set, clamping) without copying the library.
@@ -25,8 +26,11 @@ class Tree : public octomap::OcTree {
                           double max_range, bool lazy_eval, bool discretize);
   // The same updates as insertPointCloud() (one per distinct key, occupied
   // wins), plus rays that only clear space; faster dedup and cache-friendly order.
-  FrameStats integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends,
-                             float ox, float oy, float oz, double max_range, bool lazy_eval, bool discretize);
+  FrameStats integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox, float oy,
+                             float oz, double max_range, bool lazy_eval, bool discretize, bool track);
+  // Leaves written by the last integrate_frame with `track` (key, new log-odds).
+  rust::Slice<const KeyValue> frame_changes() const;
+  void set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds);
 
   NodeInfo search_key(uint16_t x, uint16_t y, uint16_t z, uint32_t depth) const;
   NodeInfo search_coord(double x, double y, double z) const;
@@ -57,6 +61,8 @@ class Tree : public octomap::OcTree {
   std::vector<uint64_t> free_bits_, occ_bits_, hit_end_bits_, free_end_bits_;
   std::vector<uint32_t> block_order_;
   std::vector<Update> updates_;
+  bool track_ = false;
+  std::vector<KeyValue> changes_;
 };
 
 std::unique_ptr<Tree> new_tree(double resolution);

@@ -51,6 +51,13 @@ mod ffi {
         created: bool,
     }
 
+    /// A leaf value written by an update.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct KeyValue {
+        key: Key,
+        log_odds: f32,
+    }
+
     /// Counters of one [`OcTree::integrate_frame`] call.
     #[derive(Debug, Clone, Copy, Default, PartialEq)]
     struct FrameStats {
@@ -104,7 +111,10 @@ mod ffi {
             max_range: f64,
             lazy_eval: bool,
             discretize: bool,
+            track: bool,
         ) -> Result<FrameStats>;
+        fn frame_changes(self: &Tree) -> &[KeyValue];
+        fn set_node_value_key(self: Pin<&mut Tree>, x: u16, y: u16, z: u16, log_odds: f32) -> Result<()>;
 
         fn search_key(self: &Tree, x: u16, y: u16, z: u16, depth: u32) -> Result<NodeInfo>;
         fn search_coord(self: &Tree, x: f64, y: f64, z: f64) -> Result<NodeInfo>;
@@ -157,7 +167,7 @@ mod ffi {
     }
 }
 
-pub use ffi::{ChangedKey, FrameStats, Key, Leaf, NodeInfo, RayHit};
+pub use ffi::{ChangedKey, FrameStats, Key, KeyValue, Leaf, NodeInfo, RayHit};
 
 /// Finest depth of an OctoMap tree.
 pub const TREE_DEPTH: u32 = 16;
@@ -326,9 +336,38 @@ impl OcTree {
         discretize: bool,
     ) -> Result<FrameStats> {
         finite3("sensor origin", origin.map(f64::from))?;
-        Ok(self
-            .pin()
-            .integrate_frame(hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize)?)
+        Ok(self.pin().integrate_frame(
+            hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize, false,
+        )?)
+    }
+
+    /// [`OcTree::integrate_frame`] that also records every leaf it wrote and
+    /// its new log-odds (clamped or early-aborted keys are not written): what a
+    /// mirror of the map needs to stay in step. Read them with [`OcTree::frame_changes`].
+    pub fn integrate_frame_tracked(
+        &mut self,
+        hits: &[f32],
+        free_ends: &[f32],
+        origin: [f32; 3],
+        max_range: f64,
+        lazy_eval: bool,
+        discretize: bool,
+    ) -> Result<FrameStats> {
+        finite3("sensor origin", origin.map(f64::from))?;
+        Ok(self.pin().integrate_frame(
+            hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize, true,
+        )?)
+    }
+
+    /// The leaves written by the last [`OcTree::integrate_frame_tracked`].
+    pub fn frame_changes(&self) -> &[KeyValue] {
+        self.tree().frame_changes()
+    }
+
+    /// OctoMap's `setNodeValue` (log-odds, clamped to the thresholds).
+    pub fn set_node_value(&mut self, key: Key, log_odds: f32) -> Result<()> {
+        self.pin().set_node_value_key(key.x, key.y, key.z, log_odds)?;
+        Ok(())
     }
 
     /// The node at `key` searched down to `depth` (0 = finest).

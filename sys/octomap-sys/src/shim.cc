@@ -230,8 +230,11 @@ void Tree::insert_point_cloud(rust::Slice<const float> xyz, float ox, float oy, 
   insertPointCloud(cloud, octomap::point3d(ox, oy, oz), max_range, lazy_eval, discretize);
 }
 
-FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends,
-                                 float ox, float oy, float oz, double max_range, bool lazy_eval, bool discretize) {
+FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox,
+                                 float oy, float oz, double max_range, bool lazy_eval, bool discretize,
+                                 bool track) {
+  changes_.clear();
+  track_ = track;
   if (hits.size() % 3 != 0 || free_ends.size() % 3 != 0)
     throw std::invalid_argument("point buffer length is not a multiple of 3");
   if (!(max_range > 0.0) || !std::isfinite(max_range))
@@ -454,6 +457,7 @@ bool Tree::update_subtree(octomap::OcTreeNode *node, bool just_created, unsigned
     } else {
       updateNodeLogOdds(node, u.log_odds);
     }
+    if (track_) changes_.push_back(KeyValue{Key{u.key[0], u.key[1], u.key[2]}, node->getLogOdds()});
     return true;
   }
   if (!just_created && !nodeHasChildren(node)) {
@@ -576,6 +580,15 @@ void Tree::changed_keys_into(rust::Vec<ChangedKey> &out) const {
 }
 
 void Tree::update_inner() { updateInnerOccupancy(); }
+
+rust::Slice<const KeyValue> Tree::frame_changes() const {
+  return rust::Slice<const KeyValue>(changes_.data(), changes_.size());
+}
+
+void Tree::set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds) {
+  if (!std::isfinite(log_odds)) throw std::invalid_argument("log-odds value is not finite");
+  setNodeValue(octomap::OcTreeKey(x, y, z), log_odds, false);
+}
 
 std::size_t Tree::num_leaves() const { return getNumLeafNodes(); }
 

@@ -1,0 +1,80 @@
+//! Next-best-view selection by the rear-side-voxel gain (Isler et al. 2016):
+//! a ray scores 1 when the first occupied voxel it reaches within range is
+//! directly preceded by an unknown voxel; a view's gain is its number of such
+//! rays; the NBV is the remaining view of highest gain (lowest id on ties).
+
+use serde::Serialize;
+
+use crate::map::metrics::KeyBox;
+use crate::map::raycast::VoxelQuery;
+use crate::planning::rays::{cast_all, fov_rays, Fov, RayConfig, RayCounters};
+use crate::planning::view_space::View;
+
+/// The rear-side-voxel gain of a view with a camera of FoV hfov x vfov (radians).
+pub fn rsv_gain(
+    map: &impl VoxelQuery,
+    bounds: &KeyBox,
+    resolution: f64,
+    view: &View,
+    fov: Fov,
+    cfg: &RayConfig,
+    counters: &mut RayCounters,
+) -> u32 {
+    let dirs = fov_rays(&view.pose.rotation, fov.h, fov.v, cfg.angular_step_deg.to_radians(), 0.0);
+    cast_all(map, bounds, resolution, &view.pose.position, &dirs, cfg, counters).iter().filter(|r| r.rear_side).count()
+        as u32
+}
+
+/// The candidate views still to visit.
+#[derive(Debug, Clone)]
+pub struct ViewSet {
+    pub views: Vec<View>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct NbvChoice {
+    pub view: usize,
+    pub gain: u32,
+    /// Gains of all remaining views, by view id.
+    pub gains: Vec<(usize, u32)>,
+}
+
+impl ViewSet {
+    pub fn new(views: Vec<View>) -> Self {
+        Self { views }
+    }
+
+    pub fn len(&self) -> usize {
+        self.views.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.views.is_empty()
+    }
+
+    /// Evaluates every remaining view; the NBV is the highest gain, ties to the lowest id.
+    pub fn best(
+        &self,
+        map: &impl VoxelQuery,
+        bounds: &KeyBox,
+        resolution: f64,
+        fov: Fov,
+        cfg: &RayConfig,
+        counters: &mut RayCounters,
+    ) -> Option<NbvChoice> {
+        let gains: Vec<(usize, u32)> =
+            self.views.iter().map(|v| (v.id, rsv_gain(map, bounds, resolution, v, fov, cfg, counters))).collect();
+        let (view, gain) = gains.iter().cloned().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))?;
+        Some(NbvChoice { view, gain, gains })
+    }
+
+    /// Removes a chosen view.
+    pub fn remove(&mut self, id: usize) -> Option<View> {
+        let i = self.views.iter().position(|v| v.id == id)?;
+        Some(self.views.remove(i))
+    }
+
+    pub fn get(&self, id: usize) -> Option<&View> {
+        self.views.iter().find(|v| v.id == id)
+    }
+}
