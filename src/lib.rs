@@ -8,9 +8,11 @@
 pub mod bench;
 pub mod config;
 pub mod control;
+pub mod episode;
 pub mod error;
 pub mod geometry;
 pub mod goto;
+pub mod log;
 pub mod map;
 pub mod motion;
 pub mod planning;
@@ -19,3 +21,9 @@ pub mod scan;
 pub mod sim;
 
 pub use error::{Error, Result};
+
+/// mimalloc replaces malloc for the whole process (its `override` feature):
+/// OctoMap allocates a node per voxel, and glibc's allocator was a tenth of
+/// the integration time.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;

@@ -7,6 +7,10 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use focusnbv::config::{CameraConfig, MapConfig};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use focusnbv::episode::{self, EpisodeConfig, EpisodeOptions, LoadedConfig, Method, Progress};
 use focusnbv::goto::{self, GotoOptions};
 use focusnbv::scan::{self, ScanOptions};
 use focusnbv::sim::objects;
@@ -87,6 +91,39 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Reconstruct an object: NBVs by RSV, motion by the method; writes
+    /// DIR/result.json, steps.csv, map.bt and episode.mcap.
+    Episode {
+        #[arg(long, value_parser = ["wheeled", "legged"])]
+        robot: String,
+        /// Built-in object name or a path to an .obj/.stl mesh.
+        #[arg(long)]
+        object: String,
+        /// focus, no_path, sampling, only_focus or only_visibility.
+        #[arg(long)]
+        method: String,
+        /// Number of NBVs (overrides the configuration's `nbvs`).
+        #[arg(long)]
+        nbvs: Option<usize>,
+        #[arg(long)]
+        seed: Option<u64>,
+        /// free, cluttered or a TOML scene file.
+        #[arg(long, default_value = "free")]
+        scene: String,
+        /// A TOML file with any of the defaults (`focusnbv config` prints them).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Single values, e.g. --set map.resolution_m=0.05 --set controller.lambda=4
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Longest side of an imported mesh, metres.
+        #[arg(long, default_value_t = objects::DEFAULT_MESH_SIZE_M)]
+        mesh_size: f64,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Print the default episode configuration (TOML).
+    Config,
     /// Built-in objects.
     Objects {
         #[command(subcommand)]
@@ -196,6 +233,54 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             );
             println!("wrote {}", out.join("goto.json").display());
         }
+        Command::Config => {
+            let t = toml::to_string_pretty(&EpisodeConfig::default()).context("serialising the defaults")?;
+            print!("{t}");
+        }
+        Command::Episode { robot, object, method, nbvs, seed, scene, config, sets, mesh_size, out } => {
+            let kind = RobotKind::parse(&robot)?;
+            let method = Method::parse(&method)?;
+            let mut sets = sets;
+            if let Some(n) = nbvs {
+                sets.push(format!("nbvs={n}"));
+            }
+            if let Some(s) = seed {
+                sets.push(format!("seed={s}"));
+            }
+            let loaded = LoadedConfig::load(config.as_deref(), &sets)?.for_robot(kind.spec());
+            let opts = EpisodeOptions { robot: kind, object, method, scene, config: loaded.config, mesh_size_m: mesh_size, out: out.clone() };
+            let stop = Arc::new(AtomicBool::new(false));
+            {
+                let stop = stop.clone();
+                // a second Ctrl-C while shutting down is the default action again
+                let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+            }
+            let mut bar = Bar::new();
+            let r = episode::run(&opts, &mut bar, &stop);
+            bar.finish();
+            let r = r.with_context(|| format!("episode stopped; what was done is in {}", out.display()))?;
+            println!();
+            println!("{:>4} {:>6} {:>9} {:>12} {:>9} {:>9} {:>9}  termination", "NBV", "view", "coverage", "entropy", "T_comp s", "T_exec s", "T_nbv s");
+            for s in &r.steps {
+                println!(
+                    "{:>4} {:>6} {:>9.4} {:>12.1} {:>9.3} {:>9.2} {:>9.3}  {}",
+                    s.nbv,
+                    s.view.map(|v| v.to_string()).unwrap_or_else(|| "-".into()),
+                    s.coverage,
+                    s.entropy,
+                    s.t_comp_s,
+                    s.t_exec_s,
+                    s.t_nbv_s,
+                    s.termination.map(|t| format!("{t:?}").to_lowercase()).unwrap_or_default()
+                );
+            }
+            println!(
+                "coverage {:.4}  AUC {:.4}  T_comp {:.2} s  T_exec {:.1} s  wall {:.1} s  real-time factor {:.1}x  contacts {}",
+                r.coverage, r.auc, r.t_comp_s, r.t_exec_s, r.wall_s, r.real_time_factor, r.robot_obstacle_contacts
+            );
+            println!("wrote {}/{{result.json, steps.csv, map.bt, episode.mcap}}", out.display());
+            println!("open the log in Foxglove: {}", out.join("episode.mcap").display());
+        }
         Command::Bench { what, json, frames } => {
             let results = match what {
                 BenchWhat::Perception => focusnbv::bench::perception(frames.max(1))?,
@@ -218,6 +303,40 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The episode's progress bar (hidden when stderr is not a terminal).
+struct Bar(indicatif::ProgressBar);
+
+impl Bar {
+    fn new() -> Self {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{prefix} [{bar:30}] NBV {pos}/{len} {msg} ({elapsed})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        b.set_prefix("episode");
+        Self(b)
+    }
+    fn finish(&self) {
+        self.0.finish();
+    }
+}
+
+impl Progress for Bar {
+    fn start(&mut self, total: usize) {
+        self.0.set_length(total as u64);
+    }
+    fn step(&mut self, done: usize, coverage: f64, sim: f64) {
+        self.0.set_position(done as u64);
+        self.0.set_message(format!("coverage {coverage:.3}, sim {sim:.0} s"));
+    }
+    fn tick(&mut self, sim: f64) {
+        if let Some(m) = self.0.message().split(", sim").next().map(String::from) {
+            self.0.set_message(format!("{m}, sim {sim:.0} s"));
+        }
+    }
 }
 
 fn main() -> ExitCode {

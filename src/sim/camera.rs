@@ -153,6 +153,19 @@ impl DepthCamera {
         Ok(())
     }
 
+    /// An empty image to render into.
+    pub fn placeholder(&self) -> DepthImage {
+        DepthImage {
+            width: 0,
+            height: 0,
+            depth: Vec::new(),
+            pose: CameraPose { position: Point3::origin(), rotation: Default::default() },
+            tan_half_h: 0.0,
+            tan_half_v: 0.0,
+            far_m: 0.0,
+        }
+    }
+
     pub fn render(&mut self, scene: &mut Scene) -> Result<DepthImage> {
         let mut img = DepthImage {
             width: 0,

@@ -1,0 +1,232 @@
+//! Episode configuration: every default of DESIGN.md in one TOML document,
+//! overridable from a file (`--config`) and single values (`--set KEY=VALUE`).
+//! Unknown keys and out-of-range values are errors naming the key.
+
+use std::collections::BTreeSet;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{CameraConfig, MapConfig, ViewSpaceConfig};
+use crate::control::ControllerConfig;
+use crate::error::{Error, Result};
+use crate::motion::MotionLimits;
+use crate::planning::focus::FocusConfig;
+use crate::planning::rays::RayConfig;
+use crate::planning::rrt::RrtConfig;
+use crate::robot::RobotSpec;
+
+/// The sampling baseline's own settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SamplingConfig {
+    /// Simulated-time limit of each intermediate view (s).
+    pub intermediate_time_limit_s: f64,
+}
+
+impl Default for SamplingConfig {
+    fn default() -> Self {
+        Self { intermediate_time_limit_s: 20.0 }
+    }
+}
+
+/// What goes into `episode.mcap`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LogConfig {
+    pub mcap: bool,
+    pub depth_images: bool,
+    pub clouds: bool,
+}
+
+impl Default for LogConfig {
+    fn default() -> Self {
+        Self { mcap: true, depth_images: true, clouds: true }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EpisodeConfig {
+    /// Next-best views per episode.
+    pub nbvs: usize,
+    pub seed: u64,
+    pub camera: CameraConfig,
+    pub map: MapConfig,
+    pub views: ViewSpaceConfig,
+    pub controller: ControllerConfig,
+    pub motion: MotionLimits,
+    pub rays: RayConfig,
+    pub focus: FocusConfig,
+    pub rrt: RrtConfig,
+    pub sampling: SamplingConfig,
+    pub log: LogConfig,
+}
+
+impl Default for EpisodeConfig {
+    fn default() -> Self {
+        Self {
+            nbvs: 10,
+            seed: 0,
+            camera: CameraConfig::default(),
+            map: MapConfig::default(),
+            views: ViewSpaceConfig::default(),
+            controller: ControllerConfig::default(),
+            motion: MotionLimits::default(),
+            rays: RayConfig::default(),
+            focus: FocusConfig::default(),
+            rrt: RrtConfig::default(),
+            sampling: SamplingConfig::default(),
+            log: LogConfig::default(),
+        }
+    }
+}
+
+fn bad(msg: impl Into<String>) -> Error {
+    Error::Input(msg.into())
+}
+
+/// Merges `over` into `base`; every key of `over` must exist in `base`.
+fn merge(base: &mut toml::Table, over: toml::Table, prefix: &str, set: &mut BTreeSet<String>, origin: &str) -> Result<()> {
+    for (k, v) in over {
+        let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+        match (base.get_mut(&k), v) {
+            (None, _) => return Err(bad(format!("{origin}: unknown key '{path}'"))),
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o, &path, set, origin)?,
+            (Some(toml::Value::Table(_)), _) => {
+                return Err(bad(format!("{origin}: '{path}' is a section, expected a table of keys")))
+            }
+            (Some(slot), v) => {
+                *slot = v;
+                set.insert(path);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Parses `KEY=VALUE` (VALUE as TOML; a bare word is a string).
+fn parse_set(s: &str) -> Result<(Vec<String>, toml::Value)> {
+    let (k, v) = s.split_once('=').ok_or_else(|| bad(format!("--set '{s}': expected KEY=VALUE")))?;
+    let k = k.trim();
+    if k.is_empty() {
+        return Err(bad(format!("--set '{s}': empty key")));
+    }
+    let v = v.trim();
+    let value = match toml::from_str::<toml::Table>(&format!("v = {v}")) {
+        Ok(mut t) => t.remove("v").unwrap_or(toml::Value::String(v.into())),
+        Err(_) => toml::Value::String(v.into()),
+    };
+    Ok((k.split('.').map(String::from).collect(), value))
+}
+
+/// An episode configuration and the keys the user set (file or `--set`).
+#[derive(Debug, Clone)]
+pub struct LoadedConfig {
+    pub config: EpisodeConfig,
+    pub user_keys: BTreeSet<String>,
+}
+
+impl LoadedConfig {
+    /// Defaults, then the file, then each `--set`, validated.
+    pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Self> {
+        let mut table = toml::Table::try_from(EpisodeConfig::default()).map_err(|e| Error::Runtime(e.to_string()))?;
+        let mut user = BTreeSet::new();
+        if let Some(path) = file {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| Error::input_file(path, format!("cannot read the configuration: {e}")))?;
+            let over: toml::Table =
+                toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid TOML: {e}")))?;
+            merge(&mut table, over, "", &mut user, &path.display().to_string())?;
+            // types and ranges of the file's values, with line and column
+            if let Err(e) = toml::from_str::<EpisodeConfig>(&text) {
+                return Err(Error::input_file(path, e.to_string()));
+            }
+        }
+        for s in sets {
+            let (path, value) = parse_set(s)?;
+            let mut over = toml::Table::new();
+            let mut cur = &mut over;
+            for (i, p) in path.iter().enumerate() {
+                if i + 1 == path.len() {
+                    cur.insert(p.clone(), value.clone());
+                } else {
+                    cur = cur
+                        .entry(p.clone())
+                        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                        .as_table_mut()
+                        .ok_or_else(|| bad(format!("--set {s}: bad key")))?;
+                }
+            }
+            merge(&mut table, over, "", &mut user, "--set")?;
+            if let Err(e) = EpisodeConfig::deserialize(toml::Value::Table(table.clone())) {
+                return Err(bad(format!("--set {s}: {}", e.message())));
+            }
+        }
+        let config: EpisodeConfig = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| bad(format!("configuration: {}", e.message())))?;
+        config.validate()?;
+        Ok(Self { config, user_keys: user })
+    }
+
+    /// Robot-specific defaults for what the user did not set: view height,
+    /// RRT height band, circulation.
+    pub fn for_robot(mut self, spec: &RobotSpec) -> Self {
+        let c = &mut self.config;
+        if !self.user_keys.contains("views.height_m") {
+            c.views.height_m = spec.view_height_m;
+        }
+        if !self.user_keys.contains("rrt.z_min_m") {
+            c.rrt.z_min_m = c.views.height_m - 0.2;
+        }
+        if !self.user_keys.contains("rrt.z_max_m") {
+            c.rrt.z_max_m = c.views.height_m + 0.25;
+        }
+        if !self.user_keys.contains("controller.constraints.circulation") {
+            c.controller.constraints.circulation = spec.circulation;
+        }
+        self
+    }
+}
+
+impl EpisodeConfig {
+    pub fn validate(&self) -> Result<()> {
+        if self.nbvs == 0 || self.nbvs > 1000 {
+            return Err(bad(format!("nbvs = {}: expected 1..1000", self.nbvs)));
+        }
+        self.camera.validate()?;
+        self.map.validate()?;
+        self.views.validate()?;
+        self.controller.validate()?;
+        self.motion.validate()?;
+        let r = &self.rays;
+        if !(r.angular_step_deg > 0.1 && r.angular_step_deg <= 45.0) {
+            return Err(bad(format!("rays.angular_step_deg = {}: expected 0.1..45", r.angular_step_deg)));
+        }
+        if !(r.max_range_m > 0.0 && r.max_range_m <= 50.0) {
+            return Err(bad(format!("rays.max_range_m = {}: expected 0..50 m", r.max_range_m)));
+        }
+        let f = &self.focus;
+        for (k, v, lo, hi) in [
+            ("focus.expanded_hfov_deg", f.expanded_hfov_deg, 1.0, 179.0),
+            ("focus.expanded_vfov_deg", f.expanded_vfov_deg, 1.0, 179.0),
+            ("focus.focus_distance_m", f.focus_distance_m, 0.01, 50.0),
+            ("focus.update_distance_m", f.update_distance_m, 0.0, 100.0),
+            ("focus.skip_lowest_deg", f.skip_lowest_deg, 0.0, 90.0),
+            ("sampling.intermediate_time_limit_s", self.sampling.intermediate_time_limit_s, 0.1, 1e6),
+        ] {
+            if !(v >= lo && v <= hi) {
+                return Err(bad(format!("{k} = {v}: expected {lo}..{hi}")));
+            }
+        }
+        let g = &self.rrt;
+        if !(g.step_m > 0.0 && g.max_iterations > 0 && g.views_per_node > 0 && g.z_min_m < g.z_max_m) {
+            return Err(bad("rrt: step_m, max_iterations and views_per_node must be > 0 and z_min_m < z_max_m"));
+        }
+        if !(g.sample_radius_min_m >= 0.0 && g.sample_radius_min_m < g.sample_radius_max_m) {
+            return Err(bad("rrt: expected 0 <= sample_radius_min_m < sample_radius_max_m"));
+        }
+        Ok(())
+    }
+}

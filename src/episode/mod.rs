@@ -1,0 +1,631 @@
+//! One episode: one robot reconstructs one object with one method. After the
+//! initial view (step 0), each step selects the NBV by RSV from the remaining
+//! views and moves there by the method, integrating depth all along; metrics
+//! after every step. Writes `result.json` (atomically, after every step),
+//! `steps.csv`, `map.bt` and `episode.mcap` into the output folder.
+
+pub mod config;
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use nalgebra::{Point3, Vector3};
+use serde::Serialize;
+
+use crate::control::{Controller, Task};
+use crate::error::{Error, Result};
+use crate::geometry::{CameraPose, Solid};
+use crate::log::{EpisodeLog, LinkShape};
+use crate::map::ground_truth::GroundTruth;
+use crate::map::metrics::{self, KeyBox, Metrics};
+use crate::map::Map;
+use crate::motion::{self, MotionLimits, MotionStats, Termination, Watch};
+use crate::planning::focus::{focus_point, view_entropy, FocusTracker};
+use crate::planning::nbv::ViewSet;
+use crate::planning::rays::{Fov, RayCounters};
+use crate::planning::rng::Rng;
+use crate::planning::rrt::{intermediate_nodes, plan, sample_views, FreeSpace};
+use crate::planning::view_space;
+use crate::robot::Robot;
+use crate::scan::write_atomic;
+use crate::sim::camera::{depth_to_cloud, Cloud, DepthCamera, DepthImage};
+use crate::sim::objects;
+use crate::sim::scene::{load_obstacles, RobotKind, Scene, SceneSpec};
+pub use config::{EpisodeConfig, LoadedConfig};
+
+/// How the robot moves between NBVs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Focus point recomputed every metre, kept in view by the soft visibility constraint.
+    Focus,
+    /// The same controller, no visibility constraint.
+    NoPath,
+    /// RRT* path, sampled views around its nodes, best by ENT, visited in turn.
+    Sampling,
+    /// Ablation 1: focus points computed, no visibility constraint.
+    OnlyFocus,
+    /// Ablation 2: visibility constraint on the search-space centre.
+    OnlyVisibility,
+}
+
+impl Method {
+    pub const ALL: [Method; 5] = [Method::Focus, Method::NoPath, Method::Sampling, Method::OnlyFocus, Method::OnlyVisibility];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Focus => "focus",
+            Method::NoPath => "no_path",
+            Method::Sampling => "sampling",
+            Method::OnlyFocus => "only_focus",
+            Method::OnlyVisibility => "only_visibility",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<Self> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| Error::Input(format!("unknown method '{s}': expected focus, no_path, sampling, only_focus or only_visibility")))
+    }
+
+    fn computes_focus(&self) -> bool {
+        matches!(self, Method::Focus | Method::OnlyFocus)
+    }
+
+    fn uses_visibility(&self) -> bool {
+        matches!(self, Method::Focus | Method::OnlyVisibility)
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct EpisodeOptions {
+    pub robot: RobotKind,
+    pub object: String,
+    pub method: Method,
+    /// free, cluttered or a TOML scene file.
+    pub scene: String,
+    pub config: EpisodeConfig,
+    pub mesh_size_m: f64,
+    pub out: PathBuf,
+}
+
+/// One row of the results: step 0 is the initial view.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepRecord {
+    pub nbv: usize,
+    /// Candidate view id (none for step 0).
+    pub view: Option<usize>,
+    pub gain: Option<u32>,
+    pub coverage: f64,
+    pub entropy: f64,
+    pub covered_volume_m3: f64,
+    pub occupied: u64,
+    pub free: u64,
+    pub unknown: u64,
+    pub t_comp_s: f64,
+    pub t_exec_s: f64,
+    pub t_nbv_s: f64,
+    pub focus_points: u32,
+    pub views_evaluated: u32,
+    pub termination: Option<Termination>,
+    pub camera_travel_m: f64,
+    pub base_travel_m: f64,
+    pub frames: u32,
+    pub rays_cast: u64,
+    pub voxels_visited: u64,
+    pub qp_failures: usize,
+    pub robot_obstacle_contacts: usize,
+}
+
+/// Wall time by stage (seconds), for the speed report.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct WallBreakdown {
+    pub render_s: f64,
+    pub integrate_s: f64,
+    pub plan_s: f64,
+    pub nbv_s: f64,
+    pub metrics_s: f64,
+    pub control_s: f64,
+    pub physics_and_rest_s: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct EpisodeResult {
+    pub robot: &'static str,
+    pub object: String,
+    pub method: Method,
+    pub seed: u64,
+    pub scene: String,
+    pub config: EpisodeConfig,
+    pub steps: Vec<StepRecord>,
+    pub coverage: f64,
+    pub auc: f64,
+    pub entropy: f64,
+    pub t_comp_s: f64,
+    pub t_exec_s: f64,
+    pub t_nbv_s: f64,
+    pub t_total_s: f64,
+    pub wall_s: f64,
+    pub real_time_factor: f64,
+    pub min_obstacle_distance_m: f64,
+    pub robot_obstacle_contacts: usize,
+    pub contact_pairs: Vec<String>,
+    pub ground_truth_voxels: usize,
+    pub wall_breakdown: WallBreakdown,
+    pub complete: bool,
+}
+
+/// AUC: trapezoid of coverage over NBV steps 0..N, divided by N.
+pub fn auc(coverage: &[f64]) -> f64 {
+    if coverage.len() < 2 {
+        return 0.0;
+    }
+    let n = (coverage.len() - 1) as f64;
+    coverage.windows(2).map(|w| (w[0] + w[1]) / 2.0).sum::<f64>() / n
+}
+
+/// Progress reporting (a bar on a terminal; nothing in tests).
+pub trait Progress {
+    fn start(&mut self, _total: usize) {}
+    fn step(&mut self, _done: usize, _coverage: f64, _sim_time_s: f64) {}
+    fn tick(&mut self, _sim_time_s: f64) {}
+}
+
+/// No progress output.
+pub struct Quiet;
+impl Progress for Quiet {}
+
+/// Everything the sensing side keeps between frames.
+struct Sensing {
+    camera: DepthCamera,
+    img: DepthImage,
+    cloud: Cloud,
+    last_t: f64,
+    period: f64,
+    frames: u32,
+    render_s: f64,
+    integrate_s: f64,
+    log_depth: bool,
+    log_cloud: bool,
+}
+
+impl Sensing {
+    fn sense(&mut self, scene: &mut Scene, robot: &Robot, map: &mut Map, log: Option<&EpisodeLog>, t: f64) -> Result<()> {
+        let t0 = Instant::now();
+        self.camera.render_into(scene, &mut self.img)?;
+        self.render_s += t0.elapsed().as_secs_f64();
+        let t1 = Instant::now();
+        depth_to_cloud(&self.img, map.max_range_m, self.camera.config().floor_z_m, &mut self.cloud);
+        map.integrate(&self.cloud)?;
+        self.integrate_s += t1.elapsed().as_secs_f64();
+        self.frames += 1;
+        self.last_t = t;
+        if let Some(log) = log {
+            let q = robot.q(scene);
+            log.transforms(t, [q[0], q[1], q[2]], &self.img.pose);
+            log.robot(t, &robot_links(scene));
+            if self.log_depth {
+                log.depth(t, self.img.width, self.img.height, &self.img.depth);
+            }
+            if self.log_cloud {
+                log.cloud(t, &self.cloud.hits);
+            }
+            let c = self.camera.config();
+            log.frustum(t, &self.img.pose, c.hfov_deg().to_radians(), c.vfov_deg.to_radians(), 0.5);
+        }
+        Ok(())
+    }
+}
+
+/// The robot's geoms (group 2) as primitives in the world frame.
+fn robot_links(scene: &Scene) -> Vec<(Point3<f64>, nalgebra::UnitQuaternion<f64>, LinkShape)> {
+    let m = &*scene.model;
+    let n = m.ffi().ngeom as usize;
+    let groups = m.geom_group();
+    let types = m.geom_type();
+    let sizes = m.geom_size();
+    let pos = scene.data.geom_xpos();
+    let mat = scene.data.geom_xmat();
+    let mut out = vec![];
+    for g in 0..n {
+        if groups[g] as usize != crate::sim::scene::ROBOT_GEOM_GROUP {
+            continue;
+        }
+        let s = sizes[g];
+        let shape = match types[g] as i32 {
+            6 => LinkShape::Box { half: Vector3::new(s[0], s[1], s[2]) },
+            5 => LinkShape::Cylinder { radius: s[0], half_length: s[1] },
+            3 => LinkShape::Cylinder { radius: s[0], half_length: s[1] + s[0] },
+            2 => LinkShape::Sphere { radius: s[0] },
+            _ => continue,
+        };
+        let p = pos[g];
+        out.push((Point3::new(p[0], p[1], p[2]), crate::geometry::rotation_from_mujoco(&mat[g]), shape));
+    }
+    out
+}
+
+fn csv_header() -> &'static str {
+    "nbv,view,gain,coverage,entropy,covered_volume_m3,occupied,free,unknown,t_comp_s,t_exec_s,t_nbv_s,focus_points,views_evaluated,termination,camera_travel_m,base_travel_m,frames,rays_cast,voxels_visited,qp_failures,robot_obstacle_contacts\n"
+}
+
+fn csv_row(s: &StepRecord) -> String {
+    let opt = |v: Option<String>| v.unwrap_or_default();
+    format!(
+        "{},{},{},{:.6},{:.3},{:.6},{},{},{},{:.6},{:.3},{:.6},{},{},{},{:.4},{:.4},{},{},{},{},{}\n",
+        s.nbv,
+        opt(s.view.map(|v| v.to_string())),
+        opt(s.gain.map(|v| v.to_string())),
+        s.coverage,
+        s.entropy,
+        s.covered_volume_m3,
+        s.occupied,
+        s.free,
+        s.unknown,
+        s.t_comp_s,
+        s.t_exec_s,
+        s.t_nbv_s,
+        s.focus_points,
+        s.views_evaluated,
+        opt(s.termination.map(|t| serde_json::to_value(t).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())),
+        s.camera_travel_m,
+        s.base_travel_m,
+        s.frames,
+        s.rays_cast,
+        s.voxels_visited,
+        s.qp_failures,
+        s.robot_obstacle_contacts,
+    )
+}
+
+/// What one NBV segment measured.
+#[derive(Debug, Default)]
+struct Segment {
+    t_comp: f64,
+    t_exec: f64,
+    focus_points: u32,
+    views_evaluated: u32,
+    termination: Option<Termination>,
+    camera_travel: f64,
+    base_travel: f64,
+    qp_failures: usize,
+    contacts: usize,
+    min_distance: f64,
+    control_s: f64,
+}
+
+impl Segment {
+    fn add_motion(&mut self, s: &MotionStats) {
+        self.t_exec += s.sim_time_s;
+        self.termination = Some(s.termination);
+        self.camera_travel += s.camera_travel_m;
+        self.base_travel += s.base_travel_m;
+        self.qp_failures += s.qp_failures;
+        self.contacts += s.robot_obstacle_contacts;
+        self.min_distance = self.min_distance.min(s.min_obstacle_distance_m);
+    }
+}
+
+/// Runs an episode. `stop` ends it early (Ctrl-C): what was done stays written.
+pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool) -> Result<EpisodeResult> {
+    let cfg = &opts.config;
+    cfg.validate()?;
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let wall0 = Instant::now();
+    let object = objects::resolve(&opts.object, opts.mesh_size_m)?;
+    let obstacles = load_obstacles(&opts.scene)?;
+    let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
+    let spec = SceneSpec { object: &object, robot: Some(opts.robot), obstacles: obstacles.clone(), camera: cfg.camera, scan_rig: false };
+    let mut scene = Scene::build(&spec)?;
+    let robot = Robot::resolve(&scene, opts.robot)?;
+    robot.set_home(&mut scene);
+    let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
+    let mut map = Map::new(&cfg.map, &cfg.camera)?;
+    let gt = GroundTruth::compute(&object, cfg.map.resolution_m, cfg.map.gt_z_min_m);
+    let kb = KeyBox::from_config(&cfg.map);
+    let res = cfg.map.resolution_m;
+    let fov = Fov { h: cfg.camera.hfov_deg().to_radians(), v: cfg.camera.vfov_deg.to_radians() };
+    let mut views = ViewSet::new(view_space::generate(&cfg.views));
+    let mut ccfg = cfg.controller;
+    ccfg.constraints.visibility = ccfg.constraints.visibility && opts.method.uses_visibility();
+    let controller = Controller::new(ccfg, solids.clone(), fov.h, fov.v, robot.arm_limits.clone())?;
+    let watch = Watch::new(&scene, obstacles.len());
+    let mut log = if cfg.log.mcap { Some(EpisodeLog::create(&out.join("episode.mcap"))?) } else { None };
+    let mut img = camera.placeholder();
+    img.depth.clear();
+    let mut sensing = Sensing {
+        camera,
+        img,
+        cloud: Cloud::default(),
+        last_t: f64::NEG_INFINITY,
+        period: cfg.camera.integration_period_s,
+        frames: 0,
+        render_s: 0.0,
+        integrate_s: 0.0,
+        log_depth: cfg.log.depth_images,
+        log_cloud: cfg.log.clouds,
+    };
+    let mut result = EpisodeResult {
+        robot: opts.robot.name(),
+        object: object.name.clone(),
+        method: opts.method,
+        seed: cfg.seed,
+        scene: opts.scene.clone(),
+        config: cfg.clone(),
+        steps: vec![],
+        coverage: 0.0,
+        auc: 0.0,
+        entropy: 0.0,
+        t_comp_s: 0.0,
+        t_exec_s: 0.0,
+        t_nbv_s: 0.0,
+        t_total_s: 0.0,
+        wall_s: 0.0,
+        real_time_factor: 0.0,
+        min_obstacle_distance_m: 2.0,
+        robot_obstacle_contacts: 0,
+        contact_pairs: vec![],
+        ground_truth_voxels: gt.len(),
+        wall_breakdown: WallBreakdown::default(),
+        complete: false,
+    };
+    let mut csv = std::fs::File::create(out.join("steps.csv")).map_err(|e| Error::io(out.join("steps.csv"), e))?;
+    csv.write_all(csv_header().as_bytes()).map_err(|e| Error::io(out.join("steps.csv"), e))?;
+    let mut breakdown = WallBreakdown::default();
+    let mut counters = RayCounters::default();
+
+    let outcome = (|| -> Result<()> {
+        progress.start(cfg.nbvs);
+        // step 0: the initial view
+        sensing.sense(&mut scene, &robot, &mut map, log.as_ref(), 0.0)?;
+        let mut record = |result: &mut EpisodeResult, rec: StepRecord, m: &Metrics, log: Option<&EpisodeLog>, t: f64| -> Result<()> {
+            let _ = m;
+            csv.write_all(csv_row(&rec).as_bytes()).and_then(|_| csv.flush()).map_err(|e| Error::io(out.join("steps.csv"), e))?;
+            if let Some(log) = log {
+                log.metrics(t, &serde_json::to_value(&rec).unwrap_or_default());
+            }
+            result.steps.push(rec);
+            let cov: Vec<f64> = result.steps.iter().map(|s| s.coverage).collect();
+            result.coverage = *cov.last().unwrap_or(&0.0);
+            result.auc = auc(&cov);
+            result.entropy = result.steps.last().map_or(0.0, |s| s.entropy);
+            result.t_comp_s = result.steps.iter().map(|s| s.t_comp_s).sum();
+            result.t_exec_s = result.steps.iter().map(|s| s.t_exec_s).sum();
+            result.t_nbv_s = result.steps.iter().map(|s| s.t_nbv_s).sum();
+            result.t_total_s = result.t_comp_s + result.t_exec_s;
+            result.wall_s = wall0.elapsed().as_secs_f64();
+            result.real_time_factor = result.t_exec_s / result.wall_s.max(1e-9);
+            let json = serde_json::to_vec_pretty(result).map_err(|e| Error::Runtime(e.to_string()))?;
+            write_atomic(&out.join("result.json"), &json)
+        };
+        let t0 = Instant::now();
+        let m0 = metrics::compute(&map.tree, &cfg.map, &gt)?;
+        breakdown.metrics_s += t0.elapsed().as_secs_f64();
+        let rec0 = step_record(0, None, None, &m0, &Segment::default(), 0.0, sensing.frames, &RayCounters::default());
+        record(&mut result, rec0, &m0, log.as_ref(), 0.0)?;
+        progress.step(0, m0.coverage, 0.0);
+
+        let mut tracker = FocusTracker::default();
+        for k in 1..=cfg.nbvs {
+            if stop.load(Ordering::Relaxed) {
+                return Err(Error::Runtime("interrupted".into()));
+            }
+            let frames_before = sensing.frames;
+            let mut step_counters = RayCounters::default();
+            let t = Instant::now();
+            let Some(choice) = views.best(&map.mirror, &kb, res, fov, &cfg.rays, &mut step_counters) else { break };
+            let t_nbv = t.elapsed().as_secs_f64();
+            breakdown.nbv_s += t_nbv;
+            let view = views.remove(choice.view).ok_or_else(|| Error::Runtime("chosen view vanished".into()))?;
+            let sim_t = scene.data.time();
+            if let Some(log) = &log {
+                let remaining: Vec<CameraPose> = views.views.iter().map(|v| v.pose).collect();
+                log.views(sim_t, Some(&view.pose), &remaining);
+            }
+            let mut seg = Segment { min_distance: 2.0, ..Default::default() };
+            let target = Task { position: view.pose.position, direction: view.pose.optical_axis(), focus: None };
+            let mut drive_to = |scene: &mut Scene,
+                                 sensing: &mut Sensing,
+                                 map: &mut Map,
+                                 seg: &mut Segment,
+                                 tracker: &mut FocusTracker,
+                                 counters: &mut RayCounters,
+                                 mut task: Task,
+                                 limits: &MotionLimits|
+             -> Result<MotionStats> {
+                // the task's focus point for this method, at the start
+                match opts.method {
+                    Method::OnlyVisibility => task.focus = Some(Point3::new(0.0, 0.0, cfg.views.height_m)),
+                    m if m.computes_focus() => {
+                        let cam = robot.camera_pose(scene).position;
+                        if tracker.due(&cam, &cfg.focus) || tracker.current.is_none() {
+                            let t = Instant::now();
+                            let f = focus_point(&map.mirror, &kb, res, &cam, &cfg.focus, &cfg.rays, counters);
+                            seg.t_comp += t.elapsed().as_secs_f64();
+                            tracker.set(f);
+                            seg.focus_points += 1;
+                            if let Some(log) = &log {
+                                log.focus(scene.data.time(), &f.point);
+                            }
+                        }
+                        if m == Method::Focus {
+                            task.focus = tracker.current.map(|f| f.point);
+                        }
+                    }
+                    _ => {}
+                }
+                let t_ctrl = std::cell::Cell::new(0.0);
+                let stats = motion::drive(scene, &robot, &controller, &mut task, limits, &watch, |scene, task, rec| {
+                    t_ctrl.set(t_ctrl.get() + rec.output.solve_s);
+                    if stop.load(Ordering::Relaxed) {
+                        return Err(Error::Runtime("interrupted".into()));
+                    }
+                    let now = scene.data.time();
+                    if now - sensing.last_t >= sensing.period - 1e-9 {
+                        sensing.sense(scene, &robot, map, log.as_ref(), now)?;
+                        progress.tick(now);
+                    }
+                    if opts.method.computes_focus() && tracker.due(&rec.camera, &cfg.focus) {
+                        let t = Instant::now();
+                        let f = focus_point(&map.mirror, &kb, res, &rec.camera, &cfg.focus, &cfg.rays, counters);
+                        seg.t_comp += t.elapsed().as_secs_f64();
+                        tracker.set(f);
+                        seg.focus_points += 1;
+                        if opts.method == Method::Focus {
+                            task.focus = Some(f.point);
+                        }
+                        if let Some(log) = &log {
+                            log.focus(now, &f.point);
+                        }
+                    }
+                    Ok(())
+                })?;
+                seg.control_s += t_ctrl.get();
+                seg.add_motion(&stats);
+                Ok(stats)
+            };
+            if opts.method == Method::Sampling {
+                let t = Instant::now();
+                let start = robot.camera_pose(&scene).position;
+                let mut rcfg = cfg.rrt;
+                rcfg.forbidden_radius_m = cfg.controller.forbidden_radius_m;
+                rcfg.clearance_m = robot.spec.ee_sphere.radius;
+                let space = FreeSpace { obstacles: &solids, cfg: rcfg };
+                let mut rng = Rng::new(cfg.seed.wrapping_mul(1_000_003).wrapping_add(k as u64));
+                let tree = plan(&start, &view.pose.position, &space, &mut rng);
+                let nodes = intermediate_nodes(&tree.path, &rcfg);
+                seg.t_comp += t.elapsed().as_secs_f64();
+                breakdown.plan_s += t.elapsed().as_secs_f64();
+                if let Some(log) = &log {
+                    log.rrt(scene.data.time(), &tree.nodes, &tree.parents, &tree.path);
+                }
+                let inter = MotionLimits { time_limit_s: cfg.sampling.intermediate_time_limit_s, ..cfg.motion };
+                for node in &nodes {
+                    let t = Instant::now();
+                    let candidates = sample_views(node, &space, &mut rng);
+                    let mut best: Option<(f64, CameraPose)> = None;
+                    for c in &candidates {
+                        let e = view_entropy(&map.mirror, &kb, res, c, fov, &cfg.rays, &mut step_counters);
+                        if best.is_none_or(|b| e > b.0) {
+                            best = Some((e, *c));
+                        }
+                    }
+                    seg.views_evaluated += candidates.len() as u32;
+                    seg.t_comp += t.elapsed().as_secs_f64();
+                    breakdown.plan_s += t.elapsed().as_secs_f64();
+                    if let Some((_, pose)) = best {
+                        let task = Task { position: pose.position, direction: pose.optical_axis(), focus: None };
+                        drive_to(&mut scene, &mut sensing, &mut map, &mut seg, &mut tracker, &mut step_counters, task, &inter)?;
+                    }
+                }
+            }
+            let t_plan0 = seg.t_comp;
+            drive_to(&mut scene, &mut sensing, &mut map, &mut seg, &mut tracker, &mut step_counters, target, &cfg.motion)?;
+            if opts.method.computes_focus() {
+                breakdown.plan_s += seg.t_comp - t_plan0;
+            }
+            breakdown.control_s += seg.control_s;
+            let t = Instant::now();
+            let m = metrics::compute(&map.tree, &cfg.map, &gt)?;
+            breakdown.metrics_s += t.elapsed().as_secs_f64();
+            counters.add(&step_counters);
+            result.robot_obstacle_contacts += seg.contacts;
+            result.min_obstacle_distance_m = result.min_obstacle_distance_m.min(seg.min_distance);
+            let now = scene.data.time();
+            if let Some(log) = &log {
+                log.occupied(now, &occupied_centres(&map, &kb), res);
+            }
+            let rec = step_record(k, Some(view.id), Some(choice.gain), &m, &seg, t_nbv, sensing.frames - frames_before, &step_counters);
+            record(&mut result, rec, &m, log.as_ref(), now)?;
+            progress.step(k, m.coverage, now);
+        }
+        Ok(())
+    })();
+
+    // whatever happened, keep what was done readable
+    breakdown.render_s = sensing.render_s;
+    breakdown.integrate_s = sensing.integrate_s;
+    result.wall_s = wall0.elapsed().as_secs_f64();
+    breakdown.physics_and_rest_s = (result.wall_s
+        - breakdown.render_s
+        - breakdown.integrate_s
+        - breakdown.plan_s
+        - breakdown.nbv_s
+        - breakdown.metrics_s
+        - breakdown.control_s)
+        .max(0.0);
+    result.wall_breakdown = breakdown;
+    let map_written = map.tree.write_binary(&out.join("map.bt"));
+    if let Some(l) = log.as_mut() {
+        l.close()?;
+    }
+    result.complete = outcome.is_ok() && result.steps.len() == cfg.nbvs + 1;
+    let json = serde_json::to_vec_pretty(&result).map_err(|e| Error::Runtime(e.to_string()))?;
+    write_atomic(&out.join("result.json"), &json)?;
+    outcome?;
+    map_written?;
+    Ok(result)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn step_record(
+    nbv: usize,
+    view: Option<usize>,
+    gain: Option<u32>,
+    m: &Metrics,
+    seg: &Segment,
+    t_nbv: f64,
+    frames: u32,
+    counters: &RayCounters,
+) -> StepRecord {
+    StepRecord {
+        nbv,
+        view,
+        gain,
+        coverage: m.coverage,
+        entropy: m.entropy,
+        covered_volume_m3: m.covered_volume_m3,
+        occupied: m.occupied,
+        free: m.free,
+        unknown: m.unknown,
+        t_comp_s: seg.t_comp,
+        t_exec_s: seg.t_exec,
+        t_nbv_s: t_nbv,
+        focus_points: seg.focus_points,
+        views_evaluated: seg.views_evaluated,
+        termination: seg.termination,
+        camera_travel_m: seg.camera_travel,
+        base_travel_m: seg.base_travel,
+        frames,
+        rays_cast: counters.rays_cast,
+        voxels_visited: counters.voxels_visited,
+        qp_failures: seg.qp_failures,
+        robot_obstacle_contacts: seg.contacts,
+    }
+}
+
+/// Centres of the occupied voxels in the box (for the log).
+fn occupied_centres(map: &Map, kb: &KeyBox) -> Vec<Point3<f64>> {
+    let (lo, hi) = kb.coord_bounds(map.resolution());
+    let mut leaves = vec![];
+    if map.tree.leaves_in_box(lo, hi, &mut leaves).is_err() {
+        return vec![];
+    }
+    leaves
+        .iter()
+        .filter(|l| l.log_odds >= 0.0 && l.depth == octomap_sys::TREE_DEPTH)
+        .map(|l| {
+            let c = map.tree.key_to_coord(l.key);
+            Point3::new(c[0], c[1], c[2])
+        })
+        .collect()
+}
+
+/// Path helper for callers.
+pub fn result_path(out: &Path) -> PathBuf {
+    out.join("result.json")
+}

@@ -1,0 +1,190 @@
+//! Episodes end to end: the five methods, determinism, interruption, bad
+//! input, and the MCAP log read back. Small settings: 3 NBVs, a coarse map,
+//! a small depth image.
+
+use std::path::Path;
+use std::process::Command;
+use std::sync::atomic::AtomicBool;
+
+use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method, Quiet};
+use focusnbv::sim::scene::RobotKind;
+
+const SMALL: [&str; 5] =
+    ["map.resolution_m=0.06", "camera.width=96", "camera.height=74", "views.positions=20", "motion.time_limit_s=60"];
+
+/// The table: its parts are thick enough that later rays do not free the
+/// voxels earlier views occupied (with thin parts OctoMap's misses can lower
+/// coverage between steps, as they do for the barrier with sampling).
+fn small(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool) -> EpisodeResult {
+    let mut sets: Vec<String> = SMALL.iter().map(|s| s.to_string()).collect();
+    sets.push(format!("nbvs={nbvs}"));
+    sets.push(format!("log.mcap={mcap}"));
+    let cfg = LoadedConfig::load(None, &sets).unwrap().for_robot(kind.spec()).config;
+    let opts = EpisodeOptions {
+        robot: kind,
+        object: "table".into(),
+        method,
+        scene: "free".into(),
+        config: cfg,
+        mesh_size_m: 3.0,
+        out: out.to_path_buf(),
+    };
+    episode::run(&opts, &mut Quiet, &AtomicBool::new(false)).unwrap()
+}
+
+fn check_steps(r: &EpisodeResult, nbvs: usize) {
+    assert!(r.complete);
+    assert_eq!(r.steps.len(), nbvs + 1);
+    for w in r.steps.windows(2) {
+        // OctoMap's misses can free a voxel that straddles a surface when a
+        // later ray grazes it: allow the paper's 1 % (its ROPE for coverage)
+        assert!(w[1].coverage >= w[0].coverage - 0.01, "{:?}: coverage fell {} -> {}", r.method, w[0].coverage, w[1].coverage);
+        assert!(w[1].entropy <= w[0].entropy + 1e-6, "{:?}: entropy rose", r.method);
+    }
+    for s in &r.steps[1..] {
+        assert!(s.t_comp_s.is_finite() && s.t_exec_s.is_finite() && s.t_exec_s > 0.0 && s.t_nbv_s.is_finite());
+        assert!(s.view.is_some() && s.termination.is_some());
+    }
+    assert_eq!(r.robot_obstacle_contacts, 0);
+    assert!(r.coverage > r.steps[0].coverage);
+    assert!(r.auc > 0.0 && r.auc <= 1.0);
+}
+
+#[test]
+fn the_five_methods_complete_short_episodes() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut comp = std::collections::BTreeMap::new();
+    for m in Method::ALL {
+        let r = small(RobotKind::Wheeled, m, 3, &dir.path().join(m.name()), false);
+        check_steps(&r, 3);
+        comp.insert(m.name(), (r.t_comp_s, r.steps.iter().map(|s| s.views_evaluated).sum::<u32>(), r.steps.iter().map(|s| s.focus_points).sum::<u32>()));
+        for f in ["result.json", "steps.csv", "map.bt"] {
+            assert!(dir.path().join(m.name()).join(f).exists(), "{f}");
+        }
+    }
+    assert_eq!(comp["no_path"].0, 0.0, "no_path computes nothing");
+    assert_eq!(comp["only_visibility"].0, 0.0);
+    assert!(comp["focus"].2 > 0 && comp["only_focus"].2 > 0, "focus points computed");
+    assert!(comp["sampling"].1 > 0, "sampling evaluated views");
+    assert!(comp["sampling"].0 > comp["focus"].0, "T_comp: sampling {} vs focus {}", comp["sampling"].0, comp["focus"].0);
+}
+
+#[test]
+fn the_legged_robot_completes_a_short_focus_episode() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = small(RobotKind::Legged, Method::Focus, 2, dir.path(), false);
+    check_steps(&r, 2);
+    assert_eq!(r.robot, "legged");
+}
+
+#[test]
+fn the_same_seed_gives_the_same_metrics_and_the_log_reads_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = small(RobotKind::Wheeled, Method::Focus, 2, &dir.path().join("a"), true);
+    let b = small(RobotKind::Wheeled, Method::Focus, 2, &dir.path().join("b"), false);
+    let key = |r: &EpisodeResult| -> Vec<(Option<usize>, u64, u64, String, String)> {
+        r.steps.iter().map(|s| (s.view, s.occupied, s.free, format!("{:.9}", s.coverage), format!("{:.3} {:.6}", s.entropy, s.t_exec_s))).collect()
+    };
+    assert_eq!(key(&a), key(&b));
+    // the MCAP log: Foxglove schemas and messages on every topic
+    let bytes = std::fs::read(dir.path().join("a/episode.mcap")).unwrap();
+    let mut counts = std::collections::BTreeMap::<String, (String, usize)>::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        let schema = m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default();
+        counts.entry(m.channel.topic.clone()).or_insert((schema, 0)).1 += 1;
+    }
+    let frames: u32 = a.steps.iter().map(|s| s.frames).sum();
+    use focusnbv::log::topics::*;
+    for (topic, schema, n) in [
+        (TF, "foxglove.FrameTransforms", frames as usize),
+        (ROBOT, "foxglove.SceneUpdate", frames as usize),
+        (DEPTH, "foxglove.RawImage", frames as usize),
+        (CLOUD, "foxglove.PointCloud", frames as usize),
+        (FRUSTUM, "foxglove.SceneUpdate", frames as usize),
+        (OCCUPIED, "foxglove.SceneUpdate", 2),
+        (VIEWS, "foxglove.SceneUpdate", 2),
+        (METRICS, "focusnbv.Metrics", 3),
+    ] {
+        let got = counts.get(topic).unwrap_or_else(|| panic!("no {topic} in {counts:?}"));
+        assert_eq!(got.0, schema, "{topic}");
+        assert_eq!(got.1, n, "{topic} messages");
+    }
+    assert!(counts[FOCUS].1 >= 2, "focus points logged");
+}
+
+fn focusnbv(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_names_the_problem() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let base = ["episode", "--robot", "wheeled", "--out", out];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        focusnbv(&a)
+    };
+    let (c, e) = run(&["--object", "chair", "--method", "teleport"]);
+    assert!(c == 2 && e.contains("teleport"), "{c} {e}");
+    let (c, e) = run(&["--object", "sofa", "--method", "focus"]);
+    assert!(c == 2 && e.contains("sofa"), "{c} {e}");
+    let (c, e) = run(&["--object", "chair", "--method", "focus", "--set", "controller.lamda=3"]);
+    assert!(c == 2 && e.contains("controller.lamda"), "{c} {e}");
+    let (c, e) = run(&["--object", "chair", "--method", "focus", "--set", "map.resolution_m=fine"]);
+    assert!(c == 2 && e.contains("resolution_m"), "{c} {e}");
+    let (c, e) = run(&["--object", "chair", "--method", "focus", "--set", "map.resolution_m=-1"]);
+    assert!(c == 2 && e.contains("map.resolution_m"), "{c} {e}");
+    let (c, e) = run(&["--object", "chair", "--method", "focus", "--set", "nbvs"]);
+    assert!(c == 2 && e.contains("KEY=VALUE"), "{c} {e}");
+    let (c, e) = run(&["--object", "chair", "--method", "focus", "--config", "/nonexistent/run.toml"]);
+    assert!(c == 2 && e.contains("/nonexistent/run.toml"), "{c} {e}");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[controller]\nlambda = 5\nspeed = 3\n").unwrap();
+    let (c, e) = run(&["--object", "chair", "--method", "focus", "--config", bad.to_str().unwrap()]);
+    assert!(c == 2 && e.contains("controller.speed"), "{c} {e}");
+}
+
+#[test]
+fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("killed");
+    let mut args = vec!["episode", "--robot", "wheeled", "--object", "barrier", "--method", "no_path", "--nbvs", "6"];
+    let sets: Vec<String> = SMALL.iter().map(|s| s.to_string()).collect();
+    for s in &sets {
+        args.push("--set");
+        args.push(s);
+    }
+    let out_s = out.to_str().unwrap().to_string();
+    args.push("--out");
+    args.push(&out_s);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(&args).spawn().unwrap();
+    let path = out.join("result.json");
+    let t0 = std::time::Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            let v: serde_json::Value = serde_json::from_str(&text).expect("result.json is always valid JSON");
+            if v["steps"].as_array().map_or(0, |s| s.len()) >= 3 {
+                break;
+            }
+        }
+        assert!(t0.elapsed().as_secs() < 300, "no second NBV in 300 s");
+        assert!(child.try_wait().unwrap().is_none(), "the episode ended before it was killed");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let steps = v["steps"].as_array().unwrap();
+    assert!(steps.len() >= 3 && steps.len() < 7);
+    assert_eq!(v["complete"], false);
+    for (i, s) in steps.iter().enumerate() {
+        assert_eq!(s["nbv"].as_u64().unwrap() as usize, i);
+        assert!(s["coverage"].as_f64().is_some());
+    }
+    let csv = std::fs::read_to_string(out.join("steps.csv")).unwrap();
+    assert!(csv.lines().count() > steps.len(), "steps.csv has the header and every finished step");
+}
