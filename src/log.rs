@@ -202,7 +202,8 @@ impl EpisodeLog {
         for v in xyz {
             data.extend_from_slice(&v.to_le_bytes());
         }
-        let f = |name: &str, offset: u32| PackedElementField { name: name.into(), offset, r#type: 7 /* FLOAT32 */ };
+        let f =
+            |name: &str, offset: u32| PackedElementField { name: name.into(), offset, r#type: 7 /* FLOAT32 */ };
         self.cloud.log_with_time(
             &PointCloud {
                 timestamp: Some(ts(t)),
@@ -267,7 +268,8 @@ impl EpisodeLog {
     /// The camera frustum (four edges to `range`) in the world frame.
     pub fn frustum(&self, t: f64, cam: &CameraPose, hfov: f64, vfov: f64, range: f64) {
         let (x, y) = ((hfov / 2.0).tan() * range, (vfov / 2.0).tan() * range);
-        let corners = [(-x, y), (x, y), (x, -y), (-x, -y)].map(|(a, b)| cam.position + cam.rotation * Vector3::new(a, b, -range));
+        let corners =
+            [(-x, y), (x, y), (x, -y), (-x, -y)].map(|(a, b)| cam.position + cam.rotation * Vector3::new(a, b, -range));
         let o = cam.position;
         let mut pts = vec![];
         for i in 0..4 {

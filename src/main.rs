@@ -248,7 +248,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 sets.push(format!("seed={s}"));
             }
             let loaded = LoadedConfig::load(config.as_deref(), &sets)?.for_robot(kind.spec());
-            let opts = EpisodeOptions { robot: kind, object, method, scene, config: loaded.config, mesh_size_m: mesh_size, out: out.clone() };
+            let opts = EpisodeOptions {
+                robot: kind,
+                object,
+                method,
+                scene,
+                config: loaded.config,
+                mesh_size_m: mesh_size,
+                out: out.clone(),
+            };
             let stop = Arc::new(AtomicBool::new(false));
             {
                 let stop = stop.clone();
@@ -260,7 +268,10 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             bar.finish();
             let r = r.with_context(|| format!("episode stopped; what was done is in {}", out.display()))?;
             println!();
-            println!("{:>4} {:>6} {:>9} {:>12} {:>9} {:>9} {:>9}  termination", "NBV", "view", "coverage", "entropy", "T_comp s", "T_exec s", "T_nbv s");
+            println!(
+                "{:>4} {:>6} {:>9} {:>12} {:>9} {:>9} {:>9}  termination",
+                "NBV", "view", "coverage", "entropy", "T_comp s", "T_exec s", "T_nbv s"
+            );
             for s in &r.steps {
                 println!(
                     "{:>4} {:>6} {:>9.4} {:>12.1} {:>9.3} {:>9.2} {:>9.3}  {}",

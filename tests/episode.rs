@@ -38,7 +38,13 @@ fn check_steps(r: &EpisodeResult, nbvs: usize) {
     for w in r.steps.windows(2) {
         // OctoMap's misses can free a voxel that straddles a surface when a
         // later ray grazes it: allow the paper's 1 % (its ROPE for coverage)
-        assert!(w[1].coverage >= w[0].coverage - 0.01, "{:?}: coverage fell {} -> {}", r.method, w[0].coverage, w[1].coverage);
+        assert!(
+            w[1].coverage >= w[0].coverage - 0.01,
+            "{:?}: coverage fell {} -> {}",
+            r.method,
+            w[0].coverage,
+            w[1].coverage
+        );
         assert!(w[1].entropy <= w[0].entropy + 1e-6, "{:?}: entropy rose", r.method);
     }
     for s in &r.steps[1..] {
@@ -57,7 +63,14 @@ fn the_five_methods_complete_short_episodes() {
     for m in Method::ALL {
         let r = small(RobotKind::Wheeled, m, 3, &dir.path().join(m.name()), false);
         check_steps(&r, 3);
-        comp.insert(m.name(), (r.t_comp_s, r.steps.iter().map(|s| s.views_evaluated).sum::<u32>(), r.steps.iter().map(|s| s.focus_points).sum::<u32>()));
+        comp.insert(
+            m.name(),
+            (
+                r.t_comp_s,
+                r.steps.iter().map(|s| s.views_evaluated).sum::<u32>(),
+                r.steps.iter().map(|s| s.focus_points).sum::<u32>(),
+            ),
+        );
         for f in ["result.json", "steps.csv", "map.bt"] {
             assert!(dir.path().join(m.name()).join(f).exists(), "{f}");
         }
@@ -66,7 +79,12 @@ fn the_five_methods_complete_short_episodes() {
     assert_eq!(comp["only_visibility"].0, 0.0);
     assert!(comp["focus"].2 > 0 && comp["only_focus"].2 > 0, "focus points computed");
     assert!(comp["sampling"].1 > 0, "sampling evaluated views");
-    assert!(comp["sampling"].0 > comp["focus"].0, "T_comp: sampling {} vs focus {}", comp["sampling"].0, comp["focus"].0);
+    assert!(
+        comp["sampling"].0 > comp["focus"].0,
+        "T_comp: sampling {} vs focus {}",
+        comp["sampling"].0,
+        comp["focus"].0
+    );
 }
 
 #[test]
@@ -83,7 +101,18 @@ fn the_same_seed_gives_the_same_metrics_and_the_log_reads_back() {
     let a = small(RobotKind::Wheeled, Method::Focus, 2, &dir.path().join("a"), true);
     let b = small(RobotKind::Wheeled, Method::Focus, 2, &dir.path().join("b"), false);
     let key = |r: &EpisodeResult| -> Vec<(Option<usize>, u64, u64, String, String)> {
-        r.steps.iter().map(|s| (s.view, s.occupied, s.free, format!("{:.9}", s.coverage), format!("{:.3} {:.6}", s.entropy, s.t_exec_s))).collect()
+        r.steps
+            .iter()
+            .map(|s| {
+                (
+                    s.view,
+                    s.occupied,
+                    s.free,
+                    format!("{:.9}", s.coverage),
+                    format!("{:.3} {:.6}", s.entropy, s.t_exec_s),
+                )
+            })
+            .collect()
     };
     assert_eq!(key(&a), key(&b));
     // the MCAP log: Foxglove schemas and messages on every topic

@@ -61,6 +61,9 @@ pub struct EpisodeConfig {
     pub rrt: RrtConfig,
     pub sampling: SamplingConfig,
     pub log: LogConfig,
+    /// Trace frames on this thread while a second one updates the map (the
+    /// results are the same either way).
+    pub threaded_integration: bool,
 }
 
 impl Default for EpisodeConfig {
@@ -78,6 +81,7 @@ impl Default for EpisodeConfig {
             rrt: RrtConfig::default(),
             sampling: SamplingConfig::default(),
             log: LogConfig::default(),
+            threaded_integration: true,
         }
     }
 }
@@ -87,7 +91,13 @@ fn bad(msg: impl Into<String>) -> Error {
 }
 
 /// Merges `over` into `base`; every key of `over` must exist in `base`.
-fn merge(base: &mut toml::Table, over: toml::Table, prefix: &str, set: &mut BTreeSet<String>, origin: &str) -> Result<()> {
+fn merge(
+    base: &mut toml::Table,
+    over: toml::Table,
+    prefix: &str,
+    set: &mut BTreeSet<String>,
+    origin: &str,
+) -> Result<()> {
     for (k, v) in over {
         let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
         match (base.get_mut(&k), v) {

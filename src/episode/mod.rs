@@ -20,6 +20,7 @@ use crate::geometry::{CameraPose, Solid};
 use crate::log::{EpisodeLog, LinkShape};
 use crate::map::ground_truth::GroundTruth;
 use crate::map::metrics::{self, KeyBox, Metrics};
+use crate::map::pipeline::PipelinedMap;
 use crate::map::Map;
 use crate::motion::{self, MotionLimits, MotionStats, Termination, Watch};
 use crate::planning::focus::{focus_point, view_entropy, FocusTracker};
@@ -52,7 +53,8 @@ pub enum Method {
 }
 
 impl Method {
-    pub const ALL: [Method; 5] = [Method::Focus, Method::NoPath, Method::Sampling, Method::OnlyFocus, Method::OnlyVisibility];
+    pub const ALL: [Method; 5] =
+        [Method::Focus, Method::NoPath, Method::Sampling, Method::OnlyFocus, Method::OnlyVisibility];
 
     pub fn name(&self) -> &'static str {
         match self {
@@ -65,10 +67,11 @@ impl Method {
     }
 
     pub fn parse(s: &str) -> Result<Self> {
-        Method::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| Error::Input(format!("unknown method '{s}': expected focus, no_path, sampling, only_focus or only_visibility")))
+        Method::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            Error::Input(format!(
+                "unknown method '{s}': expected focus, no_path, sampling, only_focus or only_visibility"
+            ))
+        })
     }
 
     fn computes_focus(&self) -> bool {
@@ -193,12 +196,20 @@ struct Sensing {
 }
 
 impl Sensing {
-    fn sense(&mut self, scene: &mut Scene, robot: &Robot, map: &mut Map, log: Option<&EpisodeLog>, t: f64) -> Result<()> {
+    fn sense(
+        &mut self,
+        scene: &mut Scene,
+        robot: &Robot,
+        map: &mut PipelinedMap,
+        log: Option<&EpisodeLog>,
+        t: f64,
+    ) -> Result<()> {
         let t0 = Instant::now();
         self.camera.render_into(scene, &mut self.img)?;
         self.render_s += t0.elapsed().as_secs_f64();
         let t1 = Instant::now();
-        depth_to_cloud(&self.img, map.max_range_m, self.camera.config().floor_z_m, &mut self.cloud);
+        let c = *self.camera.config();
+        depth_to_cloud(&self.img, c.max_range_m, c.floor_z_m, &mut self.cloud);
         map.integrate(&self.cloud)?;
         self.integrate_s += t1.elapsed().as_secs_f64();
         self.frames += 1;
@@ -270,7 +281,9 @@ fn csv_row(s: &StepRecord) -> String {
         s.t_nbv_s,
         s.focus_points,
         s.views_evaluated,
-        opt(s.termination.map(|t| serde_json::to_value(t).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())),
+        opt(s
+            .termination
+            .map(|t| serde_json::to_value(t).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())),
         s.camera_travel_m,
         s.base_travel_m,
         s.frames,
@@ -319,12 +332,18 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
     let object = objects::resolve(&opts.object, opts.mesh_size_m)?;
     let obstacles = load_obstacles(&opts.scene)?;
     let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
-    let spec = SceneSpec { object: &object, robot: Some(opts.robot), obstacles: obstacles.clone(), camera: cfg.camera, scan_rig: false };
+    let spec = SceneSpec {
+        object: &object,
+        robot: Some(opts.robot),
+        obstacles: obstacles.clone(),
+        camera: cfg.camera,
+        scan_rig: false,
+    };
     let mut scene = Scene::build(&spec)?;
     let robot = Robot::resolve(&scene, opts.robot)?;
     robot.set_home(&mut scene);
     let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
-    let mut map = Map::new(&cfg.map, &cfg.camera)?;
+    let mut map = PipelinedMap::new(Map::new(&cfg.map, &cfg.camera)?, cfg.threaded_integration)?;
     let gt = GroundTruth::compute(&object, cfg.map.resolution_m, cfg.map.gt_z_min_m);
     let kb = KeyBox::from_config(&cfg.map);
     let res = cfg.map.resolution_m;
@@ -382,9 +401,16 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         progress.start(cfg.nbvs);
         // step 0: the initial view
         sensing.sense(&mut scene, &robot, &mut map, log.as_ref(), 0.0)?;
-        let mut record = |result: &mut EpisodeResult, rec: StepRecord, m: &Metrics, log: Option<&EpisodeLog>, t: f64| -> Result<()> {
+        let mut record = |result: &mut EpisodeResult,
+                          rec: StepRecord,
+                          m: &Metrics,
+                          log: Option<&EpisodeLog>,
+                          t: f64|
+         -> Result<()> {
             let _ = m;
-            csv.write_all(csv_row(&rec).as_bytes()).and_then(|_| csv.flush()).map_err(|e| Error::io(out.join("steps.csv"), e))?;
+            csv.write_all(csv_row(&rec).as_bytes())
+                .and_then(|_| csv.flush())
+                .map_err(|e| Error::io(out.join("steps.csv"), e))?;
             if let Some(log) = log {
                 log.metrics(t, &serde_json::to_value(&rec).unwrap_or_default());
             }
@@ -403,7 +429,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             write_atomic(&out.join("result.json"), &json)
         };
         let t0 = Instant::now();
-        let m0 = metrics::compute(&map.tree, &cfg.map, &gt)?;
+        let m0 = metrics::compute(&map.map()?.tree, &cfg.map, &gt)?;
         breakdown.metrics_s += t0.elapsed().as_secs_f64();
         let rec0 = step_record(0, None, None, &m0, &Segment::default(), 0.0, sensing.frames, &RayCounters::default());
         record(&mut result, rec0, &m0, log.as_ref(), 0.0)?;
@@ -417,7 +443,8 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             let frames_before = sensing.frames;
             let mut step_counters = RayCounters::default();
             let t = Instant::now();
-            let Some(choice) = views.best(&map.mirror, &kb, res, fov, &cfg.rays, &mut step_counters) else { break };
+            let choice = views.best(&map.map()?.mirror, &kb, res, fov, &cfg.rays, &mut step_counters);
+            let Some(choice) = choice else { break };
             let t_nbv = t.elapsed().as_secs_f64();
             breakdown.nbv_s += t_nbv;
             let view = views.remove(choice.view).ok_or_else(|| Error::Runtime("chosen view vanished".into()))?;
@@ -429,13 +456,13 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             let mut seg = Segment { min_distance: 2.0, ..Default::default() };
             let target = Task { position: view.pose.position, direction: view.pose.optical_axis(), focus: None };
             let mut drive_to = |scene: &mut Scene,
-                                 sensing: &mut Sensing,
-                                 map: &mut Map,
-                                 seg: &mut Segment,
-                                 tracker: &mut FocusTracker,
-                                 counters: &mut RayCounters,
-                                 mut task: Task,
-                                 limits: &MotionLimits|
+                                sensing: &mut Sensing,
+                                map: &mut PipelinedMap,
+                                seg: &mut Segment,
+                                tracker: &mut FocusTracker,
+                                counters: &mut RayCounters,
+                                mut task: Task,
+                                limits: &MotionLimits|
              -> Result<MotionStats> {
                 // the task's focus point for this method, at the start
                 match opts.method {
@@ -443,8 +470,10 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                     m if m.computes_focus() => {
                         let cam = robot.camera_pose(scene).position;
                         if tracker.due(&cam, &cfg.focus) || tracker.current.is_none() {
+                            let m = map.map()?;
                             let t = Instant::now();
-                            let f = focus_point(&map.mirror, &kb, res, &cam, &cfg.focus, &cfg.rays, counters);
+                            let f = focus_point(&m.mirror, &kb, res, &cam, &cfg.focus, &cfg.rays, counters);
+                            drop(m);
                             seg.t_comp += t.elapsed().as_secs_f64();
                             tracker.set(f);
                             seg.focus_points += 1;
@@ -459,31 +488,34 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                     _ => {}
                 }
                 let t_ctrl = std::cell::Cell::new(0.0);
-                let stats = motion::drive(scene, &robot, &controller, &mut task, limits, &watch, |scene, task, rec| {
-                    t_ctrl.set(t_ctrl.get() + rec.output.solve_s);
-                    if stop.load(Ordering::Relaxed) {
-                        return Err(Error::Runtime("interrupted".into()));
-                    }
-                    let now = scene.data.time();
-                    if now - sensing.last_t >= sensing.period - 1e-9 {
-                        sensing.sense(scene, &robot, map, log.as_ref(), now)?;
-                        progress.tick(now);
-                    }
-                    if opts.method.computes_focus() && tracker.due(&rec.camera, &cfg.focus) {
-                        let t = Instant::now();
-                        let f = focus_point(&map.mirror, &kb, res, &rec.camera, &cfg.focus, &cfg.rays, counters);
-                        seg.t_comp += t.elapsed().as_secs_f64();
-                        tracker.set(f);
-                        seg.focus_points += 1;
-                        if opts.method == Method::Focus {
-                            task.focus = Some(f.point);
+                let stats =
+                    motion::drive(scene, &robot, &controller, &mut task, limits, &watch, |scene, task, rec| {
+                        t_ctrl.set(t_ctrl.get() + rec.output.solve_s);
+                        if stop.load(Ordering::Relaxed) {
+                            return Err(Error::Runtime("interrupted".into()));
                         }
-                        if let Some(log) = &log {
-                            log.focus(now, &f.point);
+                        let now = scene.data.time();
+                        if now - sensing.last_t >= sensing.period - 1e-9 {
+                            sensing.sense(scene, &robot, map, log.as_ref(), now)?;
+                            progress.tick(now);
                         }
-                    }
-                    Ok(())
-                })?;
+                        if opts.method.computes_focus() && tracker.due(&rec.camera, &cfg.focus) {
+                            let m = map.map()?;
+                            let t = Instant::now();
+                            let f = focus_point(&m.mirror, &kb, res, &rec.camera, &cfg.focus, &cfg.rays, counters);
+                            drop(m);
+                            seg.t_comp += t.elapsed().as_secs_f64();
+                            tracker.set(f);
+                            seg.focus_points += 1;
+                            if opts.method == Method::Focus {
+                                task.focus = Some(f.point);
+                            }
+                            if let Some(log) = &log {
+                                log.focus(now, &f.point);
+                            }
+                        }
+                        Ok(())
+                    })?;
                 seg.control_s += t_ctrl.get();
                 seg.add_motion(&stats);
                 Ok(stats)
@@ -505,41 +537,70 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                 }
                 let inter = MotionLimits { time_limit_s: cfg.sampling.intermediate_time_limit_s, ..cfg.motion };
                 for node in &nodes {
+                    let m = map.map()?;
                     let t = Instant::now();
                     let candidates = sample_views(node, &space, &mut rng);
                     let mut best: Option<(f64, CameraPose)> = None;
                     for c in &candidates {
-                        let e = view_entropy(&map.mirror, &kb, res, c, fov, &cfg.rays, &mut step_counters);
+                        let e = view_entropy(&m.mirror, &kb, res, c, fov, &cfg.rays, &mut step_counters);
                         if best.is_none_or(|b| e > b.0) {
                             best = Some((e, *c));
                         }
                     }
+                    drop(m);
                     seg.views_evaluated += candidates.len() as u32;
                     seg.t_comp += t.elapsed().as_secs_f64();
                     breakdown.plan_s += t.elapsed().as_secs_f64();
                     if let Some((_, pose)) = best {
                         let task = Task { position: pose.position, direction: pose.optical_axis(), focus: None };
-                        drive_to(&mut scene, &mut sensing, &mut map, &mut seg, &mut tracker, &mut step_counters, task, &inter)?;
+                        drive_to(
+                            &mut scene,
+                            &mut sensing,
+                            &mut map,
+                            &mut seg,
+                            &mut tracker,
+                            &mut step_counters,
+                            task,
+                            &inter,
+                        )?;
                     }
                 }
             }
             let t_plan0 = seg.t_comp;
-            drive_to(&mut scene, &mut sensing, &mut map, &mut seg, &mut tracker, &mut step_counters, target, &cfg.motion)?;
+            drive_to(
+                &mut scene,
+                &mut sensing,
+                &mut map,
+                &mut seg,
+                &mut tracker,
+                &mut step_counters,
+                target,
+                &cfg.motion,
+            )?;
             if opts.method.computes_focus() {
                 breakdown.plan_s += seg.t_comp - t_plan0;
             }
             breakdown.control_s += seg.control_s;
             let t = Instant::now();
-            let m = metrics::compute(&map.tree, &cfg.map, &gt)?;
+            let m = metrics::compute(&map.map()?.tree, &cfg.map, &gt)?;
             breakdown.metrics_s += t.elapsed().as_secs_f64();
             counters.add(&step_counters);
             result.robot_obstacle_contacts += seg.contacts;
             result.min_obstacle_distance_m = result.min_obstacle_distance_m.min(seg.min_distance);
             let now = scene.data.time();
             if let Some(log) = &log {
-                log.occupied(now, &occupied_centres(&map, &kb), res);
+                log.occupied(now, &occupied_centres(&*map.map()?, &kb), res);
             }
-            let rec = step_record(k, Some(view.id), Some(choice.gain), &m, &seg, t_nbv, sensing.frames - frames_before, &step_counters);
+            let rec = step_record(
+                k,
+                Some(view.id),
+                Some(choice.gain),
+                &m,
+                &seg,
+                t_nbv,
+                sensing.frames - frames_before,
+                &step_counters,
+            );
             record(&mut result, rec, &m, log.as_ref(), now)?;
             progress.step(k, m.coverage, now);
         }
@@ -559,7 +620,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         - breakdown.control_s)
         .max(0.0);
     result.wall_breakdown = breakdown;
-    let map_written = map.tree.write_binary(&out.join("map.bt"));
+    let map_written = map.map().and_then(|mut m| Ok(m.tree.write_binary(&out.join("map.bt"))?));
     if let Some(l) = log.as_mut() {
         l.close()?;
     }

@@ -4,6 +4,7 @@
 pub mod ground_truth;
 pub mod metrics;
 pub mod mirror;
+pub mod pipeline;
 pub mod raycast;
 
 pub use octomap_sys::{FrameStats, Key, OcTree};
@@ -68,6 +69,13 @@ impl Map {
             false,
             self.discretize,
         )?;
+        self.mirror.apply(self.tree.frame_changes());
+        Ok(st)
+    }
+
+    /// Applies a traced frame (see [`pipeline`]) to the tree and the mirror.
+    pub fn apply_batch(&mut self, batch: &octomap_sys::UpdateBatch) -> Result<FrameStats> {
+        let st = self.tree.apply_batch(batch, true)?;
         self.mirror.apply(self.tree.frame_changes());
         Ok(st)
     }

@@ -15,6 +15,39 @@ struct ChangedKey;
 struct FrameStats;
 struct KeyValue;
 
+// One voxel update of a frame: the key and the log-odds to add.
+struct Update {
+  octomap::OcTreeKey key;
+  float log_odds;
+};
+
+// A frame's updates in octree depth-first order, ready for Tree::apply_batch.
+struct UpdateBatch {
+  std::vector<Update> updates;
+};
+
+// Traces a frame's rays into its distinct voxel updates (one per key, occupied
+// wins, as insertPointCloud); needs no tree, so it can run beside one that is
+// being updated.
+class Tracer {
+ public:
+  explicit Tracer(double resolution);
+  FrameStats trace(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox, float oy, float oz,
+                   double max_range, bool discretize, float hit, float miss);
+  std::unique_ptr<UpdateBatch> take_batch();
+  // Hands an applied batch's buffer back for reuse.
+  void recycle(std::unique_ptr<UpdateBatch> batch);
+
+ private:
+  friend class Tree;
+  octomap::OcTree keys_;  // empty: key conversions at this resolution
+  std::vector<uint64_t> free_bits_, occ_bits_, hit_end_bits_, free_end_bits_;
+  std::vector<uint32_t> block_order_;
+  std::vector<Update> updates_, spare_;
+};
+
+std::unique_ptr<Tracer> new_tracer(double resolution);
+
 // Subclass so that the shim reaches OctoMap's protected state (change
 // detection set, clamping) without copying the library.
 class Tree : public octomap::OcTree {
@@ -28,6 +61,8 @@ class Tree : public octomap::OcTree {
   // wins), plus rays that only clear space; faster dedup and cache-friendly order.
   FrameStats integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox, float oy,
                              float oz, double max_range, bool lazy_eval, bool discretize, bool track);
+  // Applies a traced frame (the updates integrate_frame would make).
+  FrameStats apply_batch(const UpdateBatch &batch, bool lazy_eval, bool track);
   // Leaves written by the last integrate_frame with `track` (key, new log-odds).
   rust::Slice<const KeyValue> frame_changes() const;
   void set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds);
@@ -49,18 +84,12 @@ class Tree : public octomap::OcTree {
   std::size_t num_leaves() const;
 
  private:
-  struct Update {
-    octomap::OcTreeKey key;
-    float log_odds;
-  };
-  void apply_updates(bool lazy_eval);
+  FrameStats apply_updates(const std::vector<Update> &updates, bool lazy_eval, bool track);
   bool update_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const Update *b,
                       const Update *e, bool lazy_eval);
 
   mutable octomap::KeyRay keyray_;  // 100k keys: allocate once, reuse
-  std::vector<uint64_t> free_bits_, occ_bits_, hit_end_bits_, free_end_bits_;
-  std::vector<uint32_t> block_order_;
-  std::vector<Update> updates_;
+  Tracer tracer_;
   bool track_ = false;
   std::vector<KeyValue> changes_;
 };

@@ -90,6 +90,8 @@ mod ffi {
         fn getClampingThresMin(self: &Tree) -> f64;
         fn getClampingThresMax(self: &Tree) -> f64;
         fn getOccupancyThres(self: &Tree) -> f64;
+        fn getProbHitLog(self: &Tree) -> f32;
+        fn getProbMissLog(self: &Tree) -> f32;
 
         fn insert_point_cloud(
             self: Pin<&mut Tree>,
@@ -114,6 +116,26 @@ mod ffi {
             track: bool,
         ) -> Result<FrameStats>;
         fn frame_changes(self: &Tree) -> &[KeyValue];
+
+        type Tracer;
+        type UpdateBatch;
+        fn new_tracer(resolution: f64) -> Result<UniquePtr<Tracer>>;
+        #[allow(clippy::too_many_arguments)]
+        fn trace(
+            self: Pin<&mut Tracer>,
+            hits: &[f32],
+            free_ends: &[f32],
+            ox: f32,
+            oy: f32,
+            oz: f32,
+            max_range: f64,
+            discretize: bool,
+            hit: f32,
+            miss: f32,
+        ) -> Result<FrameStats>;
+        fn take_batch(self: Pin<&mut Tracer>) -> UniquePtr<UpdateBatch>;
+        fn recycle(self: Pin<&mut Tracer>, batch: UniquePtr<UpdateBatch>);
+        fn apply_batch(self: Pin<&mut Tree>, batch: &UpdateBatch, lazy_eval: bool, track: bool) -> Result<FrameStats>;
         fn set_node_value_key(self: Pin<&mut Tree>, x: u16, y: u16, z: u16, log_odds: f32) -> Result<()>;
 
         fn search_key(self: &Tree, x: u16, y: u16, z: u16, depth: u32) -> Result<NodeInfo>;
@@ -168,6 +190,53 @@ mod ffi {
 }
 
 pub use ffi::{ChangedKey, FrameStats, Key, KeyValue, Leaf, NodeInfo, RayHit};
+
+// SAFETY: a tree, a tracer and a batch own their memory and have no thread
+// affinity; each is used from one thread at a time (`&mut` for changes).
+unsafe impl Send for ffi::Tree {}
+unsafe impl Send for ffi::Tracer {}
+unsafe impl Send for ffi::UpdateBatch {}
+
+/// Traces frames into voxel updates without a tree (see [`OcTree::apply_batch`]),
+/// so that tracing the next frame can run beside updating the tree.
+pub struct Tracer {
+    inner: cxx::UniquePtr<ffi::Tracer>,
+}
+
+/// A traced frame: its distinct voxel updates in octree order.
+pub struct UpdateBatch {
+    inner: cxx::UniquePtr<ffi::UpdateBatch>,
+}
+
+impl Tracer {
+    pub fn new(resolution: f64) -> Result<Self> {
+        Ok(Self { inner: ffi::new_tracer(resolution)? })
+    }
+
+    /// The updates [`OcTree::integrate_frame`] would make for this frame, with
+    /// the hit and miss log-odds of `tree` ([`OcTree::hit_miss_log_odds`]).
+    pub fn trace(
+        &mut self,
+        hits: &[f32],
+        free_ends: &[f32],
+        origin: [f32; 3],
+        max_range: f64,
+        discretize: bool,
+        hit_miss: (f32, f32),
+    ) -> Result<(FrameStats, UpdateBatch)> {
+        finite3("sensor origin", origin.map(f64::from))?;
+        let st = self
+            .inner
+            .pin_mut()
+            .trace(hits, free_ends, origin[0], origin[1], origin[2], max_range, discretize, hit_miss.0, hit_miss.1)?;
+        Ok((st, UpdateBatch { inner: self.inner.pin_mut().take_batch() }))
+    }
+
+    /// Gives an applied batch's buffer back, so the next frames allocate nothing.
+    pub fn recycle(&mut self, batch: UpdateBatch) {
+        self.inner.pin_mut().recycle(batch.inner);
+    }
+}
 
 /// Finest depth of an OctoMap tree.
 pub const TREE_DEPTH: u32 = 16;
@@ -362,6 +431,17 @@ impl OcTree {
     /// The leaves written by the last [`OcTree::integrate_frame_tracked`].
     pub fn frame_changes(&self) -> &[KeyValue] {
         self.tree().frame_changes()
+    }
+
+    /// The tree's hit and miss log-odds, as its updates use them.
+    pub fn hit_miss_log_odds(&self) -> (f32, f32) {
+        (self.tree().getProbHitLog(), self.tree().getProbMissLog())
+    }
+
+    /// Applies a traced frame: the same tree as [`OcTree::integrate_frame`] of
+    /// that frame. With `track`, the written leaves are in [`OcTree::frame_changes`].
+    pub fn apply_batch(&mut self, batch: &UpdateBatch, track: bool) -> Result<FrameStats> {
+        Ok(self.pin().apply_batch(&batch.inner, false, track)?)
     }
 
     /// OctoMap's `setNodeValue` (log-odds, clamped to the thresholds).

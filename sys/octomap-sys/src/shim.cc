@@ -181,7 +181,14 @@ bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, co
 
 }  // namespace
 
-Tree::Tree(double resolution) : octomap::OcTree(resolution), keyray_() {}
+Tree::Tree(double resolution) : octomap::OcTree(resolution), keyray_(), tracer_(resolution) {}
+
+Tracer::Tracer(double resolution) : keys_(resolution) {}
+
+std::unique_ptr<Tracer> new_tracer(double resolution) {
+  if (!std::isfinite(resolution) || resolution <= 0.0) throw std::invalid_argument("resolution must be > 0");
+  return std::make_unique<Tracer>(resolution);
+}
 
 std::unique_ptr<Tree> new_tree(double resolution) {
   if (!std::isfinite(resolution) || resolution <= 0.0) {
@@ -230,11 +237,8 @@ void Tree::insert_point_cloud(rust::Slice<const float> xyz, float ox, float oy, 
   insertPointCloud(cloud, octomap::point3d(ox, oy, oz), max_range, lazy_eval, discretize);
 }
 
-FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox,
-                                 float oy, float oz, double max_range, bool lazy_eval, bool discretize,
-                                 bool track) {
-  changes_.clear();
-  track_ = track;
+FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox, float oy,
+                         float oz, double max_range, bool discretize, float hit, float miss) {
   if (hits.size() % 3 != 0 || free_ends.size() % 3 != 0)
     throw std::invalid_argument("point buffer length is not a multiple of 3");
   if (!(max_range > 0.0) || !std::isfinite(max_range))
@@ -243,7 +247,7 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
   check_finite(oy, "origin y");
   check_finite(oz, "origin z");
   const octomap::point3d origin(ox, oy, oz);
-  const octomap::OcTreeKey ko = checked_key(*this, origin);
+  const octomap::OcTreeKey ko = checked_key(keys_, origin);
 
   // Ray ends as computeUpdate makes them: beyond max range, clipped to it.
   auto ray_end = [&](const octomap::point3d &p, bool &in_range) {
@@ -266,7 +270,7 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
     for (size_t i = 0; i < pts.size(); i += 3) {
       bool in_range;
       octomap::OcTreeKey k;
-      if (!coordToKeyChecked(ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), k)) continue;
+      if (!keys_.coordToKeyChecked(ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), k)) continue;
       for (int a = 0; a < 3; ++a) {
         lo[a] = std::min(lo[a], int32_t(k[a]));
         hi[a] = std::max(hi[a], int32_t(k[a]));
@@ -317,7 +321,7 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
     for (auto pts : {hits, free_ends}) {
       for (size_t i = 0; i < pts.size(); i += 3) {
         bool in_range;
-        trace_ray_keys(*this, origin, ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), visit);
+        trace_ray_keys(keys_, origin, ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), visit);
       }
     }
     if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
@@ -325,7 +329,7 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
     for (size_t i = 0; i < hits.size(); i += 3) {
       const octomap::point3d p(hits[i], hits[i + 1], hits[i + 2]);
       octomap::OcTreeKey k;
-      if ((p - origin).norm() <= max_range && coordToKeyChecked(p, k)) set_bit(occ_bits_, k);
+      if ((p - origin).norm() <= max_range && keys_.coordToKeyChecked(p, k)) set_bit(occ_bits_, k);
     }
   } else {
     // computeDiscreteUpdate: one ray per distinct end voxel, to its centre.
@@ -341,7 +345,7 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
         bool in_range;
         const octomap::point3d e = ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range);
         octomap::OcTreeKey k;
-        if (!coordToKeyChecked(e, k)) continue;
+        if (!keys_.coordToKeyChecked(e, k)) continue;
         set_bit(are_hits && in_range ? hit_end_bits_ : free_end_bits_, k);
       }
     }
@@ -363,14 +367,14 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
     };
     each_key(hit_end_bits_, [&](const octomap::OcTreeKey &k) {
       bool in_range;
-      const octomap::point3d c = keyToCoord(k);
-      trace_ray_keys(*this, origin, ray_end(c, in_range), visit);
+      const octomap::point3d c = keys_.keyToCoord(k);
+      trace_ray_keys(keys_, origin, ray_end(c, in_range), visit);
       octomap::OcTreeKey kc;
-      if (in_range && coordToKeyChecked(c, kc)) set_bit(occ_bits_, kc);
+      if (in_range && keys_.coordToKeyChecked(c, kc)) set_bit(occ_bits_, kc);
     });
     each_key(free_end_bits_, [&](const octomap::OcTreeKey &k) {
       bool in_range;
-      trace_ray_keys(*this, origin, ray_end(keyToCoord(k), in_range), visit);
+      trace_ray_keys(keys_, origin, ray_end(keys_.keyToCoord(k), in_range), visit);
     });
     if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
   }
@@ -381,7 +385,6 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
   const auto t1 = clock::now();
   grid.block_order(block_order_);
   updates_.clear();
-  const float hit = prob_hit_log, miss = prob_miss_log;
   const MortonTables &mt = morton_tables();
   for (uint32_t blk : block_order_) {
     const size_t w0 = size_t(blk) * 64;
@@ -408,24 +411,52 @@ FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<cons
       }
     }
   }
-  const auto t2 = clock::now();
-  apply_updates(lazy_eval);
-  const auto t3 = clock::now();
-  st.trace_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-  st.update_us = std::chrono::duration<double, std::micro>(t3 - t1).count();
-  (void)t2;
+  (void)t1;
+  st.trace_us = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
   return st;
 }
 
-void Tree::apply_updates(bool lazy_eval) {
-  if (updates_.empty()) return;
+std::unique_ptr<UpdateBatch> Tracer::take_batch() {
+  auto b = std::make_unique<UpdateBatch>();
+  b->updates.swap(updates_);
+  // start the next frame with a used buffer: no reallocation, no fresh pages
+  updates_.swap(spare_);
+  updates_.clear();
+  return b;
+}
+
+void Tracer::recycle(std::unique_ptr<UpdateBatch> batch) {
+  if (batch && batch->updates.capacity() > spare_.capacity()) spare_.swap(batch->updates);
+}
+
+FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox,
+                                 float oy, float oz, double max_range, bool lazy_eval, bool discretize,
+                                 bool track) {
+  FrameStats st = tracer_.trace(hits, free_ends, ox, oy, oz, max_range, discretize, prob_hit_log, prob_miss_log);
+  FrameStats ap = apply_updates(tracer_.updates_, lazy_eval, track);
+  st.update_us = ap.update_us;
+  return st;
+}
+
+FrameStats Tree::apply_batch(const UpdateBatch &batch, bool lazy_eval, bool track) {
+  return apply_updates(batch.updates, lazy_eval, track);
+}
+
+FrameStats Tree::apply_updates(const std::vector<Update> &updates, bool lazy_eval, bool track) {
+  const auto t0 = std::chrono::steady_clock::now();
+  changes_.clear();
+  track_ = track;
+  FrameStats st{};
+  if (updates.empty()) return st;
   bool created_root = false;
   if (root == NULL) {
     root = new octomap::OcTreeNode();
     tree_size++;
     created_root = true;
   }
-  update_subtree(root, created_root, 0, updates_.data(), updates_.data() + updates_.size(), lazy_eval);
+  update_subtree(root, created_root, 0, updates.data(), updates.data() + updates.size(), lazy_eval);
+  st.update_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return st;
 }
 
 // The updates of updateNode(key, log_odds, lazy_eval) for every key of a

@@ -133,6 +133,9 @@ fn integrate_frame_equals_insert_point_cloud() {
         let mut rng = Lcg(seed);
         let mut a = OcTree::new(0.05).unwrap();
         let mut b = OcTree::new(0.05).unwrap();
+        // the split path: traced without a tree, then applied
+        let mut c = OcTree::new(0.05).unwrap();
+        let mut tracer = octomap_sys::Tracer::new(0.05).unwrap();
         a.enable_change_detection(true);
         b.enable_change_detection(true);
         for frame in 0..12 {
@@ -157,6 +160,11 @@ fn integrate_frame_equals_insert_point_cloud() {
             a.insert_point_cloud(&hits, origin, max_range, lazy, false).unwrap();
             let st = b.integrate_frame(&hits, &[], origin, max_range, lazy, false).unwrap();
             assert!(st.free_updates > 0 && st.occupied_updates > 0);
+            if !lazy {
+                let (_, batch) = tracer.trace(&hits, &[], origin, max_range, false, c.hit_miss_log_odds()).unwrap();
+                c.apply_batch(&batch, false).unwrap();
+                assert_eq!(all_leaves(&c), all_leaves(&b), "seed {seed} frame {frame}: traced and applied");
+            }
             if lazy && frame % 4 == 3 {
                 a.update_inner_occupancy();
                 b.update_inner_occupancy();

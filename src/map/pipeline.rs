@@ -1,0 +1,132 @@
+//! Integration on two cores: the caller's thread traces a frame into its
+//! voxel updates (`Tracer`) while a worker thread applies the previous one to
+//! the OctoMap and its mirror. Queries wait until every submitted frame is in
+//! the map, so results do not depend on timing.
+
+use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+
+use octomap_sys::{FrameStats, Tracer, UpdateBatch};
+
+use crate::error::{Error, Result};
+use crate::map::Map;
+use crate::sim::camera::Cloud;
+
+struct Shared {
+    map: Mutex<Map>,
+    /// Frames submitted and not yet applied, and the worker's first error.
+    state: Mutex<(usize, Option<String>)>,
+    done: Condvar,
+}
+
+/// A map fed through the two-thread pipeline (or synchronously when `threaded` is false).
+pub struct PipelinedMap {
+    shared: Arc<Shared>,
+    tx: Option<SyncSender<UpdateBatch>>,
+    /// Applied batches coming back for their buffers.
+    back: Option<Receiver<UpdateBatch>>,
+    worker: Option<JoinHandle<()>>,
+    tracer: Tracer,
+    hit_miss: (f32, f32),
+    max_range: f64,
+    discretize: bool,
+}
+
+impl PipelinedMap {
+    pub fn new(map: Map, threaded: bool) -> Result<Self> {
+        let tracer = Tracer::new(map.resolution())?;
+        let hit_miss = map.tree.hit_miss_log_odds();
+        let (max_range, discretize) = (map.max_range_m, map.discretize);
+        let shared = Arc::new(Shared { map: Mutex::new(map), state: Mutex::new((0, None)), done: Condvar::new() });
+        let (tx, back, worker) = if threaded {
+            // two frames in flight at most: the tracer never runs far ahead
+            let (tx, rx) = sync_channel::<UpdateBatch>(2);
+            let (back_tx, back) = channel::<UpdateBatch>();
+            let s = shared.clone();
+            let worker = std::thread::Builder::new()
+                .name("map-update".into())
+                .spawn(move || {
+                    for batch in rx {
+                        let r = s
+                            .map
+                            .lock()
+                            .map_err(|_| "map lock poisoned".to_string())
+                            .and_then(|mut m| m.apply_batch(&batch).map(|_| ()).map_err(|e| e.to_string()));
+                        let mut st = s.state.lock().unwrap_or_else(|p| p.into_inner());
+                        st.0 -= 1;
+                        if let Err(e) = r {
+                            st.1.get_or_insert(e);
+                        }
+                        s.done.notify_all();
+                        drop(st);
+                        let _ = back_tx.send(batch);
+                    }
+                })
+                .map_err(|e| Error::Runtime(format!("cannot start the map thread: {e}")))?;
+            (Some(tx), Some(back), Some(worker))
+        } else {
+            (None, None, None)
+        };
+        Ok(Self { shared, tx, back, worker, tracer, hit_miss, max_range, discretize })
+    }
+
+    /// Traces the frame here and hands its updates to the map.
+    pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
+        if let Some(back) = &self.back {
+            while let Ok(b) = back.try_recv() {
+                self.tracer.recycle(b);
+            }
+        }
+        let (st, batch) = self.tracer.trace(
+            &cloud.hits,
+            &cloud.free_ends,
+            cloud.origin,
+            self.max_range,
+            self.discretize,
+            self.hit_miss,
+        )?;
+        match &self.tx {
+            Some(tx) => {
+                self.shared.state.lock().unwrap_or_else(|p| p.into_inner()).0 += 1;
+                if tx.send(batch).is_err() {
+                    return Err(Error::Runtime("the map thread stopped".into()));
+                }
+            }
+            None => {
+                let mut m = self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))?;
+                m.apply_batch(&batch)?;
+                drop(m);
+                self.tracer.recycle(batch);
+            }
+        }
+        Ok(st)
+    }
+
+    /// Waits until every submitted frame is in the map.
+    pub fn flush(&self) -> Result<()> {
+        let mut st = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
+        while st.0 > 0 {
+            st = self.shared.done.wait(st).unwrap_or_else(|p| p.into_inner());
+        }
+        match &st.1 {
+            Some(e) => Err(Error::Runtime(format!("map update failed: {e}"))),
+            None => Ok(()),
+        }
+    }
+
+    /// The map with every submitted frame in it.
+    pub fn map(&self) -> Result<MutexGuard<'_, Map>> {
+        self.flush()?;
+        self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))
+    }
+}
+
+impl Drop for PipelinedMap {
+    fn drop(&mut self) {
+        self.tx.take();
+        if let Some(w) = self.worker.take() {
+            let _ = w.join();
+        }
+    }
+}
