@@ -42,8 +42,9 @@ $(MUJOCO_LIB):
 build: setup
 	$(CARGO) build --release
 
+# A short focus episode (3 NBVs, about a minute on 2 cores); prints where its log is.
 demo: setup
-	$(CARGO) run --release -- scan --object chair --views 40 --out out/demo-scan
+	$(CARGO) run --release -- episode --robot wheeled --object chair --method focus --nbvs 3 --out out/demo
 
 test: setup
 	$(CARGO) test --release --workspace -- --test-threads=2

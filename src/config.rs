@@ -19,11 +19,24 @@ pub struct CameraConfig {
     pub floor_z_m: f64,
     /// Simulated seconds between integrated frames while the robot moves.
     pub integration_period_s: f64,
+    /// A frame is integrated only when the camera moved more than this since
+    /// the last one (position, m; rotation, degrees): "while the robot moves".
+    pub min_motion_m: f64,
+    pub min_rotation_deg: f64,
 }
 
 impl Default for CameraConfig {
     fn default() -> Self {
-        Self { width: 160, height: 123, vfov_deg: 60.0, max_range_m: 4.5, floor_z_m: 0.02, integration_period_s: 0.5 }
+        Self {
+            width: 160,
+            height: 123,
+            vfov_deg: 60.0,
+            max_range_m: 4.5,
+            floor_z_m: 0.02,
+            integration_period_s: 0.5,
+            min_motion_m: 0.01,
+            min_rotation_deg: 0.5,
+        }
     }
 }
 

@@ -127,7 +127,10 @@ pub struct StepRecord {
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct WallBreakdown {
     pub render_s: f64,
+    /// Tracing frames on the simulation thread (waits for the map thread excluded).
     pub integrate_s: f64,
+    /// Waiting for the map thread (it applies frames to the OctoMap meanwhile).
+    pub map_wait_s: f64,
     pub plan_s: f64,
     pub nbv_s: f64,
     pub metrics_s: f64,
@@ -188,6 +191,11 @@ struct Sensing {
     cloud: Cloud,
     last_t: f64,
     period: f64,
+    /// Pose of the last integrated frame, and the motion below which a frame is skipped.
+    last_pose: Option<CameraPose>,
+    min_motion_m: f64,
+    min_rotation_rad: f64,
+    skipped: u32,
     frames: u32,
     render_s: f64,
     integrate_s: f64,
@@ -196,6 +204,17 @@ struct Sensing {
 }
 
 impl Sensing {
+    fn moved(&self, pose: &CameraPose) -> bool {
+        match &self.last_pose {
+            None => true,
+            Some(p) => {
+                (pose.position - p.position).norm() > self.min_motion_m
+                    || pose.optical_axis().angle(&p.optical_axis()) > self.min_rotation_rad
+                    || (pose.rotation.inverse() * p.rotation).angle() > self.min_rotation_rad
+            }
+        }
+    }
+
     fn sense(
         &mut self,
         scene: &mut Scene,
@@ -214,6 +233,7 @@ impl Sensing {
         self.integrate_s += t1.elapsed().as_secs_f64();
         self.frames += 1;
         self.last_t = t;
+        self.last_pose = Some(self.img.pose);
         if let Some(log) = log {
             let q = robot.q(scene);
             log.transforms(t, [q[0], q[1], q[2]], &self.img.pose);
@@ -362,6 +382,10 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         cloud: Cloud::default(),
         last_t: f64::NEG_INFINITY,
         period: cfg.camera.integration_period_s,
+        last_pose: None,
+        min_motion_m: cfg.camera.min_motion_m,
+        min_rotation_rad: cfg.camera.min_rotation_deg.to_radians(),
+        skipped: 0,
         frames: 0,
         render_s: 0.0,
         integrate_s: 0.0,
@@ -496,7 +520,14 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                         }
                         let now = scene.data.time();
                         if now - sensing.last_t >= sensing.period - 1e-9 {
-                            sensing.sense(scene, &robot, map, log.as_ref(), now)?;
+                            // integrated while the robot moves: a camera that has
+                            // not moved since the last frame would see that frame again
+                            if sensing.moved(&robot.camera_pose(scene)) {
+                                sensing.sense(scene, &robot, map, log.as_ref(), now)?;
+                            } else {
+                                sensing.last_t = now;
+                                sensing.skipped += 1;
+                            }
                             progress.tick(now);
                         }
                         if opts.method.computes_focus() && tracker.due(&rec.camera, &cfg.focus) {
@@ -609,11 +640,13 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
 
     // whatever happened, keep what was done readable
     breakdown.render_s = sensing.render_s;
-    breakdown.integrate_s = sensing.integrate_s;
+    breakdown.map_wait_s = map.wait_s.get();
+    breakdown.integrate_s = (sensing.integrate_s - breakdown.map_wait_s).max(0.0);
     result.wall_s = wall0.elapsed().as_secs_f64();
     breakdown.physics_and_rest_s = (result.wall_s
         - breakdown.render_s
         - breakdown.integrate_s
+        - breakdown.map_wait_s
         - breakdown.plan_s
         - breakdown.nbv_s
         - breakdown.metrics_s

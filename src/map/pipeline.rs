@@ -31,6 +31,8 @@ pub struct PipelinedMap {
     hit_miss: (f32, f32),
     max_range: f64,
     discretize: bool,
+    /// Seconds this thread waited for the map thread (queue full, flushes).
+    pub wait_s: std::cell::Cell<f64>,
 }
 
 impl PipelinedMap {
@@ -68,7 +70,7 @@ impl PipelinedMap {
         } else {
             (None, None, None)
         };
-        Ok(Self { shared, tx, back, worker, tracer, hit_miss, max_range, discretize })
+        Ok(Self { shared, tx, back, worker, tracer, hit_miss, max_range, discretize, wait_s: Default::default() })
     }
 
     /// Traces the frame here and hands its updates to the map.
@@ -89,7 +91,10 @@ impl PipelinedMap {
         match &self.tx {
             Some(tx) => {
                 self.shared.state.lock().unwrap_or_else(|p| p.into_inner()).0 += 1;
-                if tx.send(batch).is_err() {
+                let t = std::time::Instant::now();
+                let sent = tx.send(batch);
+                self.wait_s.set(self.wait_s.get() + t.elapsed().as_secs_f64());
+                if sent.is_err() {
                     return Err(Error::Runtime("the map thread stopped".into()));
                 }
             }
@@ -105,10 +110,12 @@ impl PipelinedMap {
 
     /// Waits until every submitted frame is in the map.
     pub fn flush(&self) -> Result<()> {
+        let t = std::time::Instant::now();
         let mut st = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
         while st.0 > 0 {
             st = self.shared.done.wait(st).unwrap_or_else(|p| p.into_inner());
         }
+        self.wait_s.set(self.wait_s.get() + t.elapsed().as_secs_f64());
         match &st.1 {
             Some(e) => Err(Error::Runtime(format!("map update failed: {e}"))),
             None => Ok(()),

@@ -179,6 +179,96 @@ bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, co
   return true;
 }
 
+// trace_ray_keys marking the frame grid directly: the bit index is kept up to
+// date as the DDA steps (a +-1 step changes one dilated 4-bit field of the
+// in-block Morton code, or moves to the next block), instead of being
+// recomputed from the key at every voxel. The same keys, the same arithmetic.
+struct BitAcc {
+  size_t word = SIZE_MAX;
+  uint64_t bits = 0;
+};
+
+size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
+                      const FrameGrid &g, uint64_t *bits, BitAcc &acc) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return 0;
+  if (key_origin == key_end) return 0;
+  int32_t rel[3];
+  for (int i = 0; i < 3; ++i) rel[i] = int32_t(key_origin[i]) - g.k0[i];
+  uint32_t m = g.t.fwd[rel[0] & 15][rel[1] & 15][rel[2] & 15];
+  size_t block = (size_t(rel[2] >> 4) * g.nb[1] + size_t(rel[1] >> 4)) * g.nb[0] + size_t(rel[0] >> 4);
+  const size_t bstride[3] = {1, size_t(g.nb[0]), size_t(g.nb[0]) * g.nb[1]};
+  size_t n = 0;
+  auto emit = [&]() {
+    const size_t idx = (block << 12) | m;
+    const size_t w = idx >> 6;
+    if (w != acc.word) {
+      if (acc.word != SIZE_MAX) bits[acc.word] |= acc.bits;
+      acc.word = w;
+      acc.bits = 0;
+    }
+    acc.bits |= uint64_t(1) << (idx & 63);
+    ++n;
+  };
+  emit();
+  octomap::point3d direction = (end - origin);
+  float length = (float)direction.norm();
+  direction /= length;
+  const double resolution = t.getResolution();
+  int step[3];
+  double tMax[3];
+  double tDelta[3];
+  for (unsigned int i = 0; i < 3; ++i) {
+    if (direction(i) > 0.0)
+      step[i] = 1;
+    else if (direction(i) < 0.0)
+      step[i] = -1;
+    else
+      step[i] = 0;
+    if (step[i] != 0) {
+      double voxelBorder = t.keyToCoord(key_origin[i]);
+      voxelBorder += (float)(step[i] * resolution * 0.5);
+      tMax[i] = (voxelBorder - origin(i)) / direction(i);
+      tDelta[i] = resolution / fabs(direction(i));
+    } else {
+      tMax[i] = std::numeric_limits<double>::max();
+      tDelta[i] = std::numeric_limits<double>::max();
+    }
+  }
+  int32_t k[3] = {key_origin[0], key_origin[1], key_origin[2]};
+  const int32_t ke[3] = {key_end[0], key_end[1], key_end[2]};
+  const double len = length;
+  while (true) {
+    unsigned dim;
+    if (tMax[0] < tMax[1])
+      dim = tMax[0] < tMax[2] ? 0 : 2;
+    else
+      dim = tMax[1] < tMax[2] ? 1 : 2;
+    k[dim] += step[dim];
+    tMax[dim] += tDelta[dim];
+    if (k[0] == ke[0] && k[1] == ke[1] && k[2] == ke[2]) break;
+    if (std::min(std::min(tMax[0], tMax[1]), tMax[2]) > len) break;
+    const uint32_t mask = 0x249u << dim;  // the dilated field of this axis
+    if (step[dim] > 0) {
+      if ((m & mask) == mask) {
+        m &= ~mask;
+        block += bstride[dim];
+      } else {
+        m = (((m | ~mask) + 1) & mask) | (m & ~mask);
+      }
+    } else {
+      if ((m & mask) == 0) {
+        m |= mask;
+        block -= bstride[dim];
+      } else {
+        m = (((m & mask) - 1) & mask) | (m & ~mask);
+      }
+    }
+    emit();
+  }
+  return n;
+}
+
 }  // namespace
 
 Tree::Tree(double resolution) : octomap::OcTree(resolution), keyray_(), tracer_(resolution) {}
@@ -318,13 +408,15 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     if (idx != SIZE_MAX) v[idx >> 6] |= uint64_t(1) << (idx & 63);
   };
   if (!discretize) {
+    BitAcc acc;
     for (auto pts : {hits, free_ends}) {
       for (size_t i = 0; i < pts.size(); i += 3) {
         bool in_range;
-        trace_ray_keys(keys_, origin, ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), visit);
+        ray_voxels += trace_ray_bits(keys_, origin, ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range),
+                                     grid, bits, acc);
       }
     }
-    if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
+    if (acc.word != SIZE_MAX) bits[acc.word] |= acc.bits;
     // Occupied endpoints: returns within max range (computeUpdate's test).
     for (size_t i = 0; i < hits.size(); i += 3) {
       const octomap::point3d p(hits[i], hits[i + 1], hits[i + 2]);
