@@ -167,15 +167,7 @@ impl DepthCamera {
     }
 
     pub fn render(&mut self, scene: &mut Scene) -> Result<DepthImage> {
-        let mut img = DepthImage {
-            width: 0,
-            height: 0,
-            depth: Vec::new(),
-            pose: CameraPose { position: Point3::origin(), rotation: Default::default() },
-            tan_half_h: 0.0,
-            tan_half_v: 0.0,
-            far_m: 0.0,
-        };
+        let mut img = self.placeholder();
         self.render_into(scene, &mut img)?;
         Ok(img)
     }

@@ -120,21 +120,15 @@ struct FrameGrid {
 // OctoMap's computeRayKeys (OcTreeBaseImpl.hxx, Amanatides & Woo DDA) with the
 // same arithmetic, calling `visit` for each key instead of filling a KeyRay:
 // exactly the keys computeRayKeys returns, in the same order.
-template <class Visit>
-bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
-                    Visit &&visit) {
-  octomap::OcTreeKey key_origin, key_end;
-  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return false;
-  if (key_origin == key_end) return true;
-  visit(key_origin);
+// Initialisation of computeRayKeys' DDA (OcTreeBaseImpl.hxx), with its
+// float / double arithmetic: steps, first crossings and crossing intervals.
+// Returns the ray length.
+double dda_init(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
+                const octomap::OcTreeKey &key_origin, int step[3], double tMax[3], double tDelta[3]) {
   octomap::point3d direction = (end - origin);
   float length = (float)direction.norm();
   direction /= length;
   const double resolution = t.getResolution();
-  int step[3];
-  double tMax[3];
-  double tDelta[3];
-  octomap::OcTreeKey current_key = key_origin;
   for (unsigned int i = 0; i < 3; ++i) {
     if (direction(i) > 0.0)
       step[i] = 1;
@@ -143,7 +137,7 @@ bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, co
     else
       step[i] = 0;
     if (step[i] != 0) {
-      double voxelBorder = t.keyToCoord(current_key[i]);
+      double voxelBorder = t.keyToCoord(key_origin[i]);
       voxelBorder += (float)(step[i] * resolution * 0.5);
       tMax[i] = (voxelBorder - origin(i)) / direction(i);
       tDelta[i] = resolution / fabs(direction(i));
@@ -152,6 +146,21 @@ bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, co
       tDelta[i] = std::numeric_limits<double>::max();
     }
   }
+  return length;
+}
+
+template <class Visit>
+bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
+                    Visit &&visit) {
+  octomap::OcTreeKey key_origin, key_end;
+  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return true;
+  visit(key_origin);
+  int step[3];
+  double tMax[3];
+  double tDelta[3];
+  const float length = float(dda_init(t, origin, end, key_origin, step, tMax, tDelta));
+  octomap::OcTreeKey current_key = key_origin;
   // Branch-free choice of the axis, with the same outcome as OctoMap's nested
   // ifs, and the state in registers: the axis is data dependent (a branch on it
   // mispredicts half the time) and indexed stack arrays serialise the loop.
@@ -211,30 +220,10 @@ size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, 
     ++n;
   };
   emit();
-  octomap::point3d direction = (end - origin);
-  float length = (float)direction.norm();
-  direction /= length;
-  const double resolution = t.getResolution();
   int step[3];
   double tMax[3];
   double tDelta[3];
-  for (unsigned int i = 0; i < 3; ++i) {
-    if (direction(i) > 0.0)
-      step[i] = 1;
-    else if (direction(i) < 0.0)
-      step[i] = -1;
-    else
-      step[i] = 0;
-    if (step[i] != 0) {
-      double voxelBorder = t.keyToCoord(key_origin[i]);
-      voxelBorder += (float)(step[i] * resolution * 0.5);
-      tMax[i] = (voxelBorder - origin(i)) / direction(i);
-      tDelta[i] = resolution / fabs(direction(i));
-    } else {
-      tMax[i] = std::numeric_limits<double>::max();
-      tDelta[i] = std::numeric_limits<double>::max();
-    }
-  }
+  const float length = float(dda_init(t, origin, end, key_origin, step, tMax, tDelta));
   int32_t k[3] = {key_origin[0], key_origin[1], key_origin[2]};
   const int32_t ke[3] = {key_end[0], key_end[1], key_end[2]};
   const double len = length;
