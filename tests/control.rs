@@ -1,6 +1,7 @@
 //! The whole-body controller on real MuJoCo: Jacobians against finite
 //! differences, QP answers against their constraints, and motions.
 
+use focusnbv::control::avoidance::obstacle_distance;
 use focusnbv::control::visibility::visibility_distances;
 use focusnbv::control::{Controller, ControllerConfig, Task};
 use focusnbv::goto::{self, goto_scene, GotoOptions};
@@ -73,6 +74,34 @@ fn jacobians_match_finite_differences() {
             assert!((&fd_l - &jl).abs().max() < 1e-6, "{kind:?} J_l\n{fd_l}\n{jl}");
             assert!((&fd_v - &jv).abs().max() < 1e-5, "{kind:?} J_v\n{fd_v}\n{jv}");
             assert!((&fd_ee - &st.ee_sphere.jacobian).abs().max() < 1e-6, "{kind:?} EE sphere");
+            // the VFI distances in configuration space: end effector over all
+            // joints, base spheres over the base joints
+            let solids: Vec<_> = cluttered().iter().map(|o| o.solid()).collect();
+            let d_ee = |st: &focusnbv::robot::KinematicState| {
+                obstacle_distance(&st.ee_sphere, &solids, 0.03, 0.05, 100.0).unwrap()
+            };
+            let d_base = |st: &focusnbv::robot::KinematicState| {
+                obstacle_distance(&st.base_spheres[0], &solids, 0.03, 0.05, 100.0).unwrap()
+            };
+            let g_ee = d_ee(&st).gradient;
+            let g_base = d_base(&st).gradient;
+            assert_eq!(g_base.len(), 3);
+            for j in 0..robot.n {
+                let mut qp = q.clone();
+                qp[j] += h;
+                robot.set_q(&mut scene, &qp);
+                let a = robot.state(&scene);
+                let mut qm = q.clone();
+                qm[j] -= h;
+                robot.set_q(&mut scene, &qm);
+                let b = robot.state(&scene);
+                let fd = (d_ee(&a).value - d_ee(&b).value) / (2.0 * h);
+                assert!((fd - g_ee[j]).abs() < 1e-5, "{kind:?} grad D joint {j}: {fd} vs {}", g_ee[j]);
+                if j < 3 {
+                    let fd = (d_base(&a).value - d_base(&b).value) / (2.0 * h);
+                    assert!((fd - g_base[j]).abs() < 1e-5, "{kind:?} grad D_b joint {j}: {fd} vs {}", g_base[j]);
+                }
+            }
             robot.set_q(&mut scene, &q);
         }
     }
