@@ -88,10 +88,12 @@ fn entity(t: f64, id: &str) -> SceneEntity {
 impl EpisodeLog {
     pub fn create(path: &Path) -> Result<Self> {
         let ctx = Context::new();
+        // a rerun into the same folder replaces the old log
+        let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
         let writer = ctx
             .mcap_writer()
-            .create_new_buffered_file(path)
-            .map_err(|e| Error::Runtime(format!("cannot create {}: {e}", path.display())))?;
+            .create(std::io::BufWriter::new(file))
+            .map_err(|e| Error::Runtime(format!("cannot write {}: {e}", path.display())))?;
         let schema = serde_json::json!({
             "type": "object",
             "properties": {

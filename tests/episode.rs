@@ -92,9 +92,15 @@ fn the_five_methods_complete_short_episodes() {
 #[test]
 fn the_legged_robot_completes_a_short_focus_episode() {
     let dir = tempfile::tempdir().unwrap();
-    let r = small(RobotKind::Legged, Method::Focus, 2, dir.path(), false);
+    let r = small(RobotKind::Legged, Method::Focus, 2, dir.path(), true);
     check_steps(&r, 2);
     assert_eq!(r.robot, "legged");
+    // a rerun into the same folder replaces every output
+    let again = small(RobotKind::Legged, Method::Focus, 1, dir.path(), true);
+    check_steps(&again, 1);
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap()).unwrap();
+    assert_eq!(v["steps"].as_array().unwrap().len(), 2);
 }
 
 #[test]
