@@ -250,6 +250,8 @@ pub fn drive(
         }
         let qdot: Vec<f64> = out.qdot.iter().cloned().collect();
         robot.command(scene, &qdot);
+        // the legged robot trots at full amplitude from 2 cm/s or 0.05 rad/s of
+        // base command, and eases in and out over about a second
         let speed = (qdot[0].hypot(qdot[1]) / 0.02 + qdot[2].abs() / 0.05).min(1.0);
         moving += (speed - moving) * 0.2;
         for _ in 0..substeps {

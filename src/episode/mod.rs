@@ -7,7 +7,7 @@
 pub mod config;
 
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -425,38 +425,34 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         progress.start(cfg.nbvs);
         // step 0: the initial view
         sensing.sense(&mut scene, &robot, &mut map, log.as_ref(), 0.0)?;
-        let mut record = |result: &mut EpisodeResult,
-                          rec: StepRecord,
-                          m: &Metrics,
-                          log: Option<&EpisodeLog>,
-                          t: f64|
-         -> Result<()> {
-            let _ = m;
-            csv.write_all(csv_row(&rec).as_bytes())
-                .and_then(|_| csv.flush())
-                .map_err(|e| Error::io(out.join("steps.csv"), e))?;
-            if let Some(log) = log {
-                log.metrics(t, &serde_json::to_value(&rec).unwrap_or_default());
-            }
-            result.steps.push(rec);
-            let cov: Vec<f64> = result.steps.iter().map(|s| s.coverage).collect();
-            result.coverage = *cov.last().unwrap_or(&0.0);
-            result.auc = auc(&cov);
-            result.entropy = result.steps.last().map_or(0.0, |s| s.entropy);
-            result.t_comp_s = result.steps.iter().map(|s| s.t_comp_s).sum();
-            result.t_exec_s = result.steps.iter().map(|s| s.t_exec_s).sum();
-            result.t_nbv_s = result.steps.iter().map(|s| s.t_nbv_s).sum();
-            result.t_total_s = result.t_comp_s + result.t_exec_s;
-            result.wall_s = wall0.elapsed().as_secs_f64();
-            result.real_time_factor = result.t_exec_s / result.wall_s.max(1e-9);
-            let json = serde_json::to_vec_pretty(result).map_err(|e| Error::Runtime(e.to_string()))?;
-            write_atomic(&out.join("result.json"), &json)
-        };
+        // appends a step to steps.csv, the log and result.json (rewritten atomically)
+        let mut record =
+            |result: &mut EpisodeResult, rec: StepRecord, log: Option<&EpisodeLog>, t: f64| -> Result<()> {
+                csv.write_all(csv_row(&rec).as_bytes())
+                    .and_then(|_| csv.flush())
+                    .map_err(|e| Error::io(out.join("steps.csv"), e))?;
+                if let Some(log) = log {
+                    log.metrics(t, &serde_json::to_value(&rec).unwrap_or_default());
+                }
+                result.steps.push(rec);
+                let cov: Vec<f64> = result.steps.iter().map(|s| s.coverage).collect();
+                result.coverage = *cov.last().unwrap_or(&0.0);
+                result.auc = auc(&cov);
+                result.entropy = result.steps.last().map_or(0.0, |s| s.entropy);
+                result.t_comp_s = result.steps.iter().map(|s| s.t_comp_s).sum();
+                result.t_exec_s = result.steps.iter().map(|s| s.t_exec_s).sum();
+                result.t_nbv_s = result.steps.iter().map(|s| s.t_nbv_s).sum();
+                result.t_total_s = result.t_comp_s + result.t_exec_s;
+                result.wall_s = wall0.elapsed().as_secs_f64();
+                result.real_time_factor = result.t_exec_s / result.wall_s.max(1e-9);
+                let json = serde_json::to_vec_pretty(result).map_err(|e| Error::Runtime(e.to_string()))?;
+                write_atomic(&out.join("result.json"), &json)
+            };
         let t0 = Instant::now();
         let m0 = metrics::compute(&map.map()?.tree, &cfg.map, &gt)?;
         breakdown.metrics_s += t0.elapsed().as_secs_f64();
         let rec0 = step_record(0, None, None, &m0, &Segment::default(), 0.0, sensing.frames, &RayCounters::default());
-        record(&mut result, rec0, &m0, log.as_ref(), 0.0)?;
+        record(&mut result, rec0, log.as_ref(), 0.0)?;
         progress.step(0, m0.coverage, 0.0);
 
         let mut tracker = FocusTracker::default();
@@ -632,7 +628,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                 sensing.frames - frames_before,
                 &step_counters,
             );
-            record(&mut result, rec, &m, log.as_ref(), now)?;
+            record(&mut result, rec, log.as_ref(), now)?;
             progress.step(k, m.coverage, now);
         }
         Ok(())
@@ -717,9 +713,4 @@ fn occupied_centres(map: &Map, kb: &KeyBox) -> Vec<Point3<f64>> {
             Point3::new(c[0], c[1], c[2])
         })
         .collect()
-}
-
-/// Path helper for callers.
-pub fn result_path(out: &Path) -> PathBuf {
-    out.join("result.json")
 }
