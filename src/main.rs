@@ -247,7 +247,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if let Some(s) = seed {
                 sets.push(format!("seed={s}"));
             }
-            let loaded = LoadedConfig::load(config.as_deref(), &sets)?.for_robot(kind.spec());
+            let loaded = LoadedConfig::load(config.as_deref(), &sets)?.for_robot(kind.spec())?;
             let opts = EpisodeOptions {
                 robot: kind,
                 object,
@@ -260,8 +260,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let stop = Arc::new(AtomicBool::new(false));
             {
                 let stop = stop.clone();
-                // a second Ctrl-C while shutting down is the default action again
-                let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+                // the first Ctrl-C stops the episode cleanly, a second one exits at once
+                let _ = ctrlc::set_handler(move || {
+                    if stop.swap(true, Ordering::Relaxed) {
+                        std::process::exit(130);
+                    }
+                });
             }
             let mut bar = Bar::new();
             let r = episode::run(&opts, &mut bar, &stop);

@@ -19,7 +19,7 @@ fn small(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool) -
     let mut sets: Vec<String> = SMALL.iter().map(|s| s.to_string()).collect();
     sets.push(format!("nbvs={nbvs}"));
     sets.push(format!("log.mcap={mcap}"));
-    let cfg = LoadedConfig::load(None, &sets).unwrap().for_robot(kind.spec()).config;
+    let cfg = LoadedConfig::load(None, &sets).unwrap().for_robot(kind.spec()).unwrap().config;
     let opts = EpisodeOptions {
         robot: kind,
         object: "table".into(),
@@ -224,4 +224,36 @@ fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
     }
     let csv = std::fs::read_to_string(out.join("steps.csv")).unwrap();
     assert!(csv.lines().count() > steps.len(), "steps.csv has the header and every finished step");
+}
+
+#[test]
+fn robot_defaults_apply_where_the_user_set_nothing() {
+    let set = |s: &[&str]| s.iter().map(|v| v.to_string()).collect::<Vec<_>>();
+    // the legged robot's views sit at 0.8 m: a band from 0.75 m is valid for it
+    let legged =
+        LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(RobotKind::Legged.spec()).unwrap();
+    assert_eq!(legged.config.views.height_m, 0.8);
+    assert_eq!(legged.config.rrt.z_min_m, 0.75);
+    assert!(legged.config.rrt.z_max_m > 0.75);
+    assert!(!legged.config.controller.constraints.circulation);
+    // and not for the wheeled one (0.45 m views: the band ends at 0.7 m)
+    let e = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"]))
+        .unwrap()
+        .for_robot(RobotKind::Wheeled.spec())
+        .unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("z_min_m"), "{e}");
+    // user values win over robot defaults
+    let w = LoadedConfig::load(
+        None,
+        &set(&["rrt.clearance_m=0.3", "views.height_m=0.5", "controller.constraints.circulation=false"]),
+    )
+    .unwrap()
+    .for_robot(RobotKind::Wheeled.spec())
+    .unwrap();
+    assert_eq!(w.config.rrt.clearance_m, 0.3);
+    assert_eq!(w.config.views.height_m, 0.5);
+    assert!(!w.config.controller.constraints.circulation);
+    let w = LoadedConfig::load(None, &[]).unwrap().for_robot(RobotKind::Wheeled.spec()).unwrap();
+    assert_eq!(w.config.rrt.clearance_m, RobotKind::Wheeled.spec().ee_sphere.radius);
+    assert!(w.config.controller.constraints.circulation);
 }

@@ -176,13 +176,13 @@ impl LoadedConfig {
         let config: EpisodeConfig = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| bad(format!("configuration: {}", e.message())))?;
-        config.validate()?;
+        // validated with the robot's defaults in: see `for_robot` (and `episode::run`)
         Ok(Self { config, user_keys: user })
     }
 
     /// Robot-specific defaults for what the user did not set: view height,
-    /// RRT height band, circulation.
-    pub fn for_robot(mut self, spec: &RobotSpec) -> Self {
+    /// RRT* height band and clearances, circulation; then validated.
+    pub fn for_robot(mut self, spec: &RobotSpec) -> Result<Self> {
         let c = &mut self.config;
         if !self.user_keys.contains("views.height_m") {
             c.views.height_m = spec.view_height_m;
@@ -196,7 +196,15 @@ impl LoadedConfig {
         if !self.user_keys.contains("controller.constraints.circulation") {
             c.controller.constraints.circulation = spec.circulation;
         }
-        self
+        // the camera keeps out of the controller's forbidden region by its sphere
+        if !self.user_keys.contains("rrt.forbidden_radius_m") {
+            c.rrt.forbidden_radius_m = c.controller.forbidden_radius_m;
+        }
+        if !self.user_keys.contains("rrt.clearance_m") {
+            c.rrt.clearance_m = spec.ee_sphere.radius;
+        }
+        c.validate()?;
+        Ok(self)
     }
 }
 

@@ -326,6 +326,7 @@ struct Segment {
     base_travel: f64,
     qp_failures: usize,
     contacts: usize,
+    contact_pairs: Vec<String>,
     min_distance: f64,
     control_s: f64,
 }
@@ -338,6 +339,11 @@ impl Segment {
         self.base_travel += s.base_travel_m;
         self.qp_failures += s.qp_failures;
         self.contacts += s.robot_obstacle_contacts;
+        for p in &s.contact_pairs {
+            if !self.contact_pairs.contains(p) {
+                self.contact_pairs.push(p.clone());
+            }
+        }
         self.min_distance = self.min_distance.min(s.min_obstacle_distance_m);
     }
 }
@@ -448,9 +454,13 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                 let json = serde_json::to_vec_pretty(result).map_err(|e| Error::Runtime(e.to_string()))?;
                 write_atomic(&out.join("result.json"), &json)
             };
-        let t0 = Instant::now();
-        let m0 = metrics::compute(&map.map()?.tree, &cfg.map, &gt)?;
-        breakdown.metrics_s += t0.elapsed().as_secs_f64();
+        let m0 = {
+            let m = map.map()?;
+            let t0 = Instant::now();
+            let m0 = metrics::compute(&m.tree, &cfg.map, &gt)?;
+            breakdown.metrics_s += t0.elapsed().as_secs_f64();
+            m0
+        };
         let rec0 = step_record(0, None, None, &m0, &Segment::default(), 0.0, sensing.frames, &RayCounters::default());
         record(&mut result, rec0, log.as_ref(), 0.0)?;
         progress.step(0, m0.coverage, 0.0);
@@ -462,10 +472,12 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             }
             let frames_before = sensing.frames;
             let mut step_counters = RayCounters::default();
+            let mm = map.map()?;
             let t = Instant::now();
-            let choice = views.best(&map.map()?.mirror, &kb, res, fov, &cfg.rays, &mut step_counters);
-            let Some(choice) = choice else { break };
+            let choice = views.best(&mm.mirror, &kb, res, fov, &cfg.rays, &mut step_counters);
             let t_nbv = t.elapsed().as_secs_f64();
+            drop(mm);
+            let Some(choice) = choice else { break };
             breakdown.nbv_s += t_nbv;
             let view = views.remove(choice.view).ok_or_else(|| Error::Runtime("chosen view vanished".into()))?;
             let sim_t = scene.data.time();
@@ -550,9 +562,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             if opts.method == Method::Sampling {
                 let t = Instant::now();
                 let start = robot.camera_pose(&scene).position;
-                let mut rcfg = cfg.rrt;
-                rcfg.forbidden_radius_m = cfg.controller.forbidden_radius_m;
-                rcfg.clearance_m = robot.spec.ee_sphere.radius;
+                let rcfg = cfg.rrt;
                 let space = FreeSpace { obstacles: &solids, cfg: rcfg };
                 let mut rng = Rng::new(cfg.seed.wrapping_mul(1_000_003).wrapping_add(k as u64));
                 let tree = plan(&start, &view.pose.position, &space, &mut rng);
@@ -608,11 +618,18 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                 breakdown.plan_s += seg.t_comp - t_plan0;
             }
             breakdown.control_s += seg.control_s;
+            let mm = map.map()?;
             let t = Instant::now();
-            let m = metrics::compute(&map.map()?.tree, &cfg.map, &gt)?;
+            let m = metrics::compute(&mm.tree, &cfg.map, &gt)?;
             breakdown.metrics_s += t.elapsed().as_secs_f64();
+            drop(mm);
             counters.add(&step_counters);
             result.robot_obstacle_contacts += seg.contacts;
+            for p in &seg.contact_pairs {
+                if !result.contact_pairs.contains(p) {
+                    result.contact_pairs.push(p.clone());
+                }
+            }
             result.min_obstacle_distance_m = result.min_obstacle_distance_m.min(seg.min_distance);
             let now = scene.data.time();
             if let Some(log) = &log {
@@ -636,8 +653,9 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
 
     // whatever happened, keep what was done readable
     breakdown.render_s = sensing.render_s;
-    breakdown.map_wait_s = map.wait_s.get();
-    breakdown.integrate_s = (sensing.integrate_s - breakdown.map_wait_s).max(0.0);
+    breakdown.map_wait_s = map.send_wait_s.get() + map.flush_wait_s.get();
+    // frames waited for the map thread inside sense(); flushes before queries too
+    breakdown.integrate_s = (sensing.integrate_s - map.send_wait_s.get()).max(0.0);
     result.wall_s = wall0.elapsed().as_secs_f64();
     breakdown.physics_and_rest_s = (result.wall_s
         - breakdown.render_s
@@ -650,14 +668,13 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         .max(0.0);
     result.wall_breakdown = breakdown;
     let map_written = map.map().and_then(|mut m| Ok(m.tree.write_binary(&out.join("map.bt"))?));
-    if let Some(l) = log.as_mut() {
-        l.close()?;
-    }
+    let log_closed = log.as_mut().map_or(Ok(()), |l| l.close());
     result.complete = outcome.is_ok() && result.steps.len() == cfg.nbvs + 1;
     let json = serde_json::to_vec_pretty(&result).map_err(|e| Error::Runtime(e.to_string()))?;
     write_atomic(&out.join("result.json"), &json)?;
     outcome?;
     map_written?;
+    log_closed?;
     Ok(result)
 }
 

@@ -31,8 +31,10 @@ pub struct PipelinedMap {
     hit_miss: (f32, f32),
     max_range: f64,
     discretize: bool,
-    /// Seconds this thread waited for the map thread (queue full, flushes).
-    pub wait_s: std::cell::Cell<f64>,
+    /// Seconds this thread waited for the map thread: queue full (inside
+    /// `integrate`) and flushes before queries.
+    pub send_wait_s: std::cell::Cell<f64>,
+    pub flush_wait_s: std::cell::Cell<f64>,
 }
 
 impl PipelinedMap {
@@ -49,19 +51,30 @@ impl PipelinedMap {
             let worker = std::thread::Builder::new()
                 .name("map-update".into())
                 .spawn(move || {
+                    // lowers the pending count even if applying panics, so
+                    // that no flush waits for a frame that will never come
+                    struct Done<'a>(&'a Shared);
+                    impl Drop for Done<'_> {
+                        fn drop(&mut self) {
+                            let mut st = self.0.state.lock().unwrap_or_else(|p| p.into_inner());
+                            st.0 = st.0.saturating_sub(1);
+                            if std::thread::panicking() {
+                                st.1.get_or_insert("the map thread panicked".into());
+                            }
+                            self.0.done.notify_all();
+                        }
+                    }
                     for batch in rx {
+                        let done = Done(&s);
                         let r = s
                             .map
                             .lock()
                             .map_err(|_| "map lock poisoned".to_string())
                             .and_then(|mut m| m.apply_batch(&batch).map(|_| ()).map_err(|e| e.to_string()));
-                        let mut st = s.state.lock().unwrap_or_else(|p| p.into_inner());
-                        st.0 -= 1;
                         if let Err(e) = r {
-                            st.1.get_or_insert(e);
+                            s.state.lock().unwrap_or_else(|p| p.into_inner()).1.get_or_insert(e);
                         }
-                        s.done.notify_all();
-                        drop(st);
+                        drop(done);
                         let _ = back_tx.send(batch);
                     }
                 })
@@ -70,7 +83,18 @@ impl PipelinedMap {
         } else {
             (None, None, None)
         };
-        Ok(Self { shared, tx, back, worker, tracer, hit_miss, max_range, discretize, wait_s: Default::default() })
+        Ok(Self {
+            shared,
+            tx,
+            back,
+            worker,
+            tracer,
+            hit_miss,
+            max_range,
+            discretize,
+            send_wait_s: Default::default(),
+            flush_wait_s: Default::default(),
+        })
     }
 
     /// Traces the frame here and hands its updates to the map.
@@ -93,8 +117,10 @@ impl PipelinedMap {
                 self.shared.state.lock().unwrap_or_else(|p| p.into_inner()).0 += 1;
                 let t = std::time::Instant::now();
                 let sent = tx.send(batch);
-                self.wait_s.set(self.wait_s.get() + t.elapsed().as_secs_f64());
+                self.send_wait_s.set(self.send_wait_s.get() + t.elapsed().as_secs_f64());
                 if sent.is_err() {
+                    let mut st = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
+                    st.0 = st.0.saturating_sub(1);
                     return Err(Error::Runtime("the map thread stopped".into()));
                 }
             }
@@ -113,9 +139,18 @@ impl PipelinedMap {
         let t = std::time::Instant::now();
         let mut st = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
         while st.0 > 0 {
-            st = self.shared.done.wait(st).unwrap_or_else(|p| p.into_inner());
+            if self.worker.as_ref().is_none_or(|w| w.is_finished()) {
+                st.1.get_or_insert("the map thread stopped".into());
+                break;
+            }
+            st = self
+                .shared
+                .done
+                .wait_timeout(st, std::time::Duration::from_millis(100))
+                .unwrap_or_else(|p| p.into_inner())
+                .0;
         }
-        self.wait_s.set(self.wait_s.get() + t.elapsed().as_secs_f64());
+        self.flush_wait_s.set(self.flush_wait_s.get() + t.elapsed().as_secs_f64());
         match &st.1 {
             Some(e) => Err(Error::Runtime(format!("map update failed: {e}"))),
             None => Ok(()),
