@@ -99,9 +99,9 @@ pub const LEGGED: RobotSpec = RobotSpec {
     arm_spheres: &[SphereSpec { site: "forearm_center", radius: 0.15 }],
     // the trunk, hips and swinging feet, with a margin
     base_spheres: &[
-        SphereSpec { site: "sphere_front", radius: 0.33 },
-        SphereSpec { site: "sphere_middle", radius: 0.33 },
-        SphereSpec { site: "sphere_rear", radius: 0.33 },
+        SphereSpec { site: "sphere_front", radius: 0.36 },
+        SphereSpec { site: "sphere_middle", radius: 0.36 },
+        SphereSpec { site: "sphere_rear", radius: 0.36 },
     ],
     view_height_m: 0.8,
     // camera at about (3.0, 0, 0.8) looking at the axis
@@ -112,7 +112,7 @@ pub const LEGGED: RobotSpec = RobotSpec {
         height_amplitude_m: 0.012,
         roll_amplitude_rad: 0.025,
         pitch_amplitude_rad: 0.015,
-        thigh_swing_rad: 0.25,
+        thigh_swing_rad: 0.15,
         knee_lift_rad: 0.35,
     }),
     circulation: false,
