@@ -9,6 +9,9 @@ fn main() {
         // OctoMap's hot code is header templates compiled here: keep them
         // optimised even in debug builds (about 2x at -O0).
         .opt_level(3)
+        // release semantics for OctoMap's header code: no asserts in the hot
+        // loops, no debug prints ("Writing N nodes ...") on stderr
+        .define("NDEBUG", None)
         .flag_if_supported("-Wno-unused-parameter")
         .flag_if_supported("-Wno-deprecated-copy");
     for p in &lib.include_paths {
