@@ -404,10 +404,7 @@ impl OcTree {
         lazy_eval: bool,
         discretize: bool,
     ) -> Result<FrameStats> {
-        finite3("sensor origin", origin.map(f64::from))?;
-        Ok(self.pin().integrate_frame(
-            hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize, false,
-        )?)
+        self.integrate(hits, free_ends, origin, max_range, lazy_eval, discretize, false)
     }
 
     /// [`OcTree::integrate_frame`] that also records every leaf it wrote and
@@ -422,9 +419,23 @@ impl OcTree {
         lazy_eval: bool,
         discretize: bool,
     ) -> Result<FrameStats> {
+        self.integrate(hits, free_ends, origin, max_range, lazy_eval, discretize, true)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn integrate(
+        &mut self,
+        hits: &[f32],
+        free_ends: &[f32],
+        origin: [f32; 3],
+        max_range: f64,
+        lazy_eval: bool,
+        discretize: bool,
+        track: bool,
+    ) -> Result<FrameStats> {
         finite3("sensor origin", origin.map(f64::from))?;
         Ok(self.pin().integrate_frame(
-            hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize, true,
+            hits, free_ends, origin[0], origin[1], origin[2], max_range, lazy_eval, discretize, track,
         )?)
     }
 
