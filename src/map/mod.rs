@@ -74,7 +74,7 @@ impl Map {
     }
 
     /// Applies a traced frame (see [`pipeline`]) to the tree and the mirror.
-    pub fn apply_batch(&mut self, batch: &octomap_sys::UpdateBatch) -> Result<FrameStats> {
+    pub fn apply_batch(&mut self, batch: &mut octomap_sys::UpdateBatch) -> Result<FrameStats> {
         let st = self.tree.apply_batch(batch, true)?;
         self.mirror.apply(self.tree.frame_changes());
         Ok(st)

@@ -64,13 +64,13 @@ impl PipelinedMap {
                             self.0.done.notify_all();
                         }
                     }
-                    for batch in rx {
+                    for mut batch in rx {
                         let done = Done(&s);
                         let r = s
                             .map
                             .lock()
                             .map_err(|_| "map lock poisoned".to_string())
-                            .and_then(|mut m| m.apply_batch(&batch).map(|_| ()).map_err(|e| e.to_string()));
+                            .and_then(|mut m| m.apply_batch(&mut batch).map(|_| ()).map_err(|e| e.to_string()));
                         if let Err(e) = r {
                             s.state.lock().unwrap_or_else(|p| p.into_inner()).1.get_or_insert(e);
                         }
@@ -104,7 +104,7 @@ impl PipelinedMap {
                 self.tracer.recycle(b);
             }
         }
-        let (st, batch) = self.tracer.trace(
+        let (st, mut batch) = self.tracer.trace(
             &cloud.hits,
             &cloud.free_ends,
             cloud.origin,
@@ -126,7 +126,7 @@ impl PipelinedMap {
             }
             None => {
                 let mut m = self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))?;
-                m.apply_batch(&batch)?;
+                m.apply_batch(&mut batch)?;
                 drop(m);
                 self.tracer.recycle(batch);
             }

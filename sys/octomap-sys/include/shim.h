@@ -21,10 +21,18 @@ struct Update {
   float log_odds;
 };
 
-// A frame's updates in octree depth-first order, ready for Tree::apply_batch.
+// A traced frame: its voxels as bit grids (free, occupied) over the frame's
+// key box; gathered into updates in octree depth-first order when applied.
 struct UpdateBatch {
+  std::vector<uint64_t> free_bits, occ_bits;
+  int32_t k0[3] = {0, 0, 0};
+  uint32_t nb[3] = {0, 0, 0};
+  float hit = 0, miss = 0;
+  bool gathered = false;
   std::vector<Update> updates;
 };
+
+void gather(UpdateBatch &b, std::vector<uint32_t> &block_order, FrameStats &st);
 
 // Traces a frame's rays into its distinct voxel updates (one per key, occupied
 // wins, as insertPointCloud); needs no tree, so it can run beside one that is
@@ -42,8 +50,11 @@ class Tracer {
   friend class Tree;
   octomap::OcTree keys_;  // empty: key conversions at this resolution
   std::vector<uint64_t> free_bits_, occ_bits_, hit_end_bits_, free_end_bits_;
-  std::vector<uint32_t> block_order_;
-  std::vector<Update> updates_, spare_;
+  std::vector<uint64_t> spare_free_, spare_occ_;
+  std::vector<Update> spare_updates_;
+  int32_t pend_k0_[3] = {0, 0, 0};
+  uint32_t pend_nb_[3] = {0, 0, 0};
+  float pend_hit_ = 0, pend_miss_ = 0;
 };
 
 std::unique_ptr<Tracer> new_tracer(double resolution);
@@ -62,7 +73,7 @@ class Tree : public octomap::OcTree {
   FrameStats integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox, float oy,
                              float oz, double max_range, bool lazy_eval, bool discretize, bool track);
   // Applies a traced frame (the updates integrate_frame would make).
-  FrameStats apply_batch(const UpdateBatch &batch, bool lazy_eval, bool track);
+  FrameStats apply_batch(UpdateBatch &batch, bool lazy_eval, bool track);
   // Leaves written by the last integrate_frame with `track` (key, new log-odds).
   rust::Slice<const KeyValue> frame_changes() const;
   void set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds);
@@ -90,6 +101,7 @@ class Tree : public octomap::OcTree {
 
   mutable octomap::KeyRay keyray_;  // 100k keys: allocate once, reuse
   Tracer tracer_;
+  std::vector<uint32_t> block_order_;
   bool track_ = false;
   std::vector<KeyValue> changes_;
 };

@@ -135,7 +135,12 @@ mod ffi {
         ) -> Result<FrameStats>;
         fn take_batch(self: Pin<&mut Tracer>) -> UniquePtr<UpdateBatch>;
         fn recycle(self: Pin<&mut Tracer>, batch: UniquePtr<UpdateBatch>);
-        fn apply_batch(self: Pin<&mut Tree>, batch: &UpdateBatch, lazy_eval: bool, track: bool) -> Result<FrameStats>;
+        fn apply_batch(
+            self: Pin<&mut Tree>,
+            batch: Pin<&mut UpdateBatch>,
+            lazy_eval: bool,
+            track: bool,
+        ) -> Result<FrameStats>;
         fn set_node_value_key(self: Pin<&mut Tree>, x: u16, y: u16, z: u16, log_odds: f32) -> Result<()>;
 
         fn search_key(self: &Tree, x: u16, y: u16, z: u16, depth: u32) -> Result<NodeInfo>;
@@ -451,8 +456,8 @@ impl OcTree {
 
     /// Applies a traced frame: the same tree as [`OcTree::integrate_frame`] of
     /// that frame. With `track`, the written leaves are in [`OcTree::frame_changes`].
-    pub fn apply_batch(&mut self, batch: &UpdateBatch, track: bool) -> Result<FrameStats> {
-        Ok(self.pin().apply_batch(&batch.inner, false, track)?)
+    pub fn apply_batch(&mut self, batch: &mut UpdateBatch, track: bool) -> Result<FrameStats> {
+        Ok(self.pin().apply_batch(batch.inner.pin_mut(), false, track)?)
     }
 
     /// OctoMap's `setNodeValue` (log-odds, clamped to the thresholds).

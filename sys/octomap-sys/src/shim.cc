@@ -461,30 +461,74 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   }
   st.ray_voxels = ray_voxels;
 
-  // One update per distinct key, occupied wins over free (as insertPointCloud),
-  // gathered in octree depth-first order and applied in one tree walk.
-  const auto t1 = clock::now();
-  grid.block_order(block_order_);
-  updates_.clear();
+  // The gather (one update per key, in octree order) is left to whoever
+  // applies the batch: on the map thread when the two run in parallel.
+  for (int i = 0; i < 3; ++i) {
+    pend_k0_[i] = grid.k0[i];
+    pend_nb_[i] = grid.nb[i];
+  }
+  pend_hit_ = hit;
+  pend_miss_ = miss;
+  st.trace_us = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
+  return st;
+}
+
+std::unique_ptr<UpdateBatch> Tracer::take_batch() {
+  auto b = std::make_unique<UpdateBatch>();
+  b->free_bits.swap(free_bits_);
+  b->occ_bits.swap(occ_bits_);
+  b->updates.swap(spare_updates_);
+  for (int i = 0; i < 3; ++i) {
+    b->k0[i] = pend_k0_[i];
+    b->nb[i] = pend_nb_[i];
+  }
+  b->hit = pend_hit_;
+  b->miss = pend_miss_;
+  // the next frame starts with used (all-zero) bit grids: no fresh pages
+  free_bits_.swap(spare_free_);
+  occ_bits_.swap(spare_occ_);
+  return b;
+}
+
+void Tracer::recycle(std::unique_ptr<UpdateBatch> batch) {
+  if (!batch || !batch->gathered) return;  // only gathered batches have all-zero bit grids
+  if (batch->free_bits.size() > spare_free_.size()) {
+    spare_free_.swap(batch->free_bits);
+    spare_occ_.swap(batch->occ_bits);
+  }
+  if (batch->updates.capacity() > spare_updates_.capacity()) spare_updates_.swap(batch->updates);
+}
+
+// One update per distinct key, occupied wins over free (as insertPointCloud),
+// in octree depth-first order; clears the bit grids as it reads them.
+void gather(UpdateBatch &b, std::vector<uint32_t> &block_order, FrameStats &st) {
+  if (b.gathered) return;
+  FrameGrid grid;
+  for (int i = 0; i < 3; ++i) {
+    grid.k0[i] = b.k0[i];
+    grid.nb[i] = b.nb[i];
+  }
+  grid.block_order(block_order);
+  b.updates.clear();
   const MortonTables &mt = morton_tables();
-  for (uint32_t blk : block_order_) {
+  for (uint32_t blk : block_order) {
     const size_t w0 = size_t(blk) * 64;
     int32_t base[3];
     grid.block_base(blk, base);
     for (size_t w = w0; w < w0 + 64; ++w) {
-      uint64_t any = free_bits_[w] | occ_bits_[w];
+      uint64_t any = b.free_bits[w] | b.occ_bits[w];
       if (!any) continue;
-      const uint64_t occ = occ_bits_[w];
-      free_bits_[w] = 0;
-      occ_bits_[w] = 0;
+      const uint64_t occ = b.occ_bits[w];
+      b.free_bits[w] = 0;
+      b.occ_bits[w] = 0;
       const uint32_t m0 = uint32_t(w - w0) << 6;
       while (any) {
-        int b = __builtin_ctzll(any);
+        int bit = __builtin_ctzll(any);
         any &= any - 1;
-        const uint16_t *c = mt.inv[m0 | uint32_t(b)];
+        const uint16_t *c = mt.inv[m0 | uint32_t(bit)];
         const octomap::OcTreeKey key(uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2]));
-        const bool o = (occ >> b) & 1u;
-        updates_.push_back(Update{key, o ? hit : miss});
+        const bool o = (occ >> bit) & 1u;
+        b.updates.push_back(Update{key, o ? b.hit : b.miss});
         if (o)
           st.occupied_updates++;
         else
@@ -492,35 +536,31 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
       }
     }
   }
-  (void)t1;
-  st.trace_us = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
-  return st;
-}
-
-std::unique_ptr<UpdateBatch> Tracer::take_batch() {
-  auto b = std::make_unique<UpdateBatch>();
-  b->updates.swap(updates_);
-  // start the next frame with a used buffer: no reallocation, no fresh pages
-  updates_.swap(spare_);
-  updates_.clear();
-  return b;
-}
-
-void Tracer::recycle(std::unique_ptr<UpdateBatch> batch) {
-  if (batch && batch->updates.capacity() > spare_.capacity()) spare_.swap(batch->updates);
+  b.gathered = true;
 }
 
 FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox,
                                  float oy, float oz, double max_range, bool lazy_eval, bool discretize,
                                  bool track) {
   FrameStats st = tracer_.trace(hits, free_ends, ox, oy, oz, max_range, discretize, prob_hit_log, prob_miss_log);
-  FrameStats ap = apply_updates(tracer_.updates_, lazy_eval, track);
+  auto batch = tracer_.take_batch();
+  FrameStats ap = apply_batch(*batch, lazy_eval, track);
+  tracer_.recycle(std::move(batch));
   st.update_us = ap.update_us;
+  st.free_updates = ap.free_updates;
+  st.occupied_updates = ap.occupied_updates;
   return st;
 }
 
-FrameStats Tree::apply_batch(const UpdateBatch &batch, bool lazy_eval, bool track) {
-  return apply_updates(batch.updates, lazy_eval, track);
+FrameStats Tree::apply_batch(UpdateBatch &batch, bool lazy_eval, bool track) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FrameStats counts{};
+  gather(batch, block_order_, counts);
+  FrameStats st = apply_updates(batch.updates, lazy_eval, track);
+  st.free_updates = counts.free_updates;
+  st.occupied_updates = counts.occupied_updates;
+  st.update_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return st;
 }
 
 FrameStats Tree::apply_updates(const std::vector<Update> &updates, bool lazy_eval, bool track) {

@@ -162,7 +162,8 @@ fn integrate_frame_equals_insert_point_cloud() {
             assert!(st.free_updates > 0 && st.occupied_updates > 0);
             if !lazy {
                 let (_, batch) = tracer.trace(&hits, &[], origin, max_range, false, c.hit_miss_log_odds()).unwrap();
-                c.apply_batch(&batch, false).unwrap();
+                let mut batch = batch;
+                c.apply_batch(&mut batch, false).unwrap();
                 assert_eq!(all_leaves(&c), all_leaves(&b), "seed {seed} frame {frame}: traced and applied");
             }
             if lazy && frame % 4 == 3 {
