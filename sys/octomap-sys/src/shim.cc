@@ -117,9 +117,7 @@ struct FrameGrid {
   }
 };
 
-// OctoMap's computeRayKeys (OcTreeBaseImpl.hxx, Amanatides & Woo DDA) with the
-// same arithmetic, calling `visit` for each key instead of filling a KeyRay:
-// exactly the keys computeRayKeys returns, in the same order.
+
 // Initialisation of computeRayKeys' DDA (OcTreeBaseImpl.hxx), with its
 // float / double arithmetic: steps, first crossings and crossing intervals.
 // Returns the ray length.
@@ -149,49 +147,13 @@ double dda_init(const octomap::OcTree &t, const octomap::point3d &origin, const 
   return length;
 }
 
-template <class Visit>
-bool trace_ray_keys(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
-                    Visit &&visit) {
-  octomap::OcTreeKey key_origin, key_end;
-  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return false;
-  if (key_origin == key_end) return true;
-  visit(key_origin);
-  int step[3];
-  double tMax[3];
-  double tDelta[3];
-  const float length = float(dda_init(t, origin, end, key_origin, step, tMax, tDelta));
-  octomap::OcTreeKey current_key = key_origin;
-  // Branch-free choice of the axis, with the same outcome as OctoMap's nested
-  // ifs, and the state in registers: the axis is data dependent (a branch on it
-  // mispredicts half the time) and indexed stack arrays serialise the loop.
-  double tx = tMax[0], ty = tMax[1], tz = tMax[2];
-  const double dx = tDelta[0], dy = tDelta[1], dz = tDelta[2];
-  int32_t kx = current_key[0], ky = current_key[1], kz = current_key[2];
-  const int32_t sx = step[0], sy = step[1], sz = step[2];
-  const int32_t ex = key_end[0], ey = key_end[1], ez = key_end[2];
-  const double len = length;
-  while (true) {
-    const bool c01 = tx < ty, c02 = tx < tz, c12 = ty < tz;
-    const bool mx = c01 && c02;   // nested ifs: axis 0
-    const bool my = !c01 && c12;  // axis 1
-    const bool mz = !(mx || my);  // axis 2
-    kx += mx ? sx : 0;
-    ky += my ? sy : 0;
-    kz += mz ? sz : 0;
-    tx += mx ? dx : 0.0;
-    ty += my ? dy : 0.0;
-    tz += mz ? dz : 0.0;
-    if (kx == ex && ky == ey && kz == ez) break;
-    if (std::min(std::min(tx, ty), tz) > len) break;
-    visit(octomap::OcTreeKey{uint16_t(kx), uint16_t(ky), uint16_t(kz)});
-  }
-  return true;
-}
-
-// trace_ray_keys marking the frame grid directly: the bit index is kept up to
+// computeRayKeys (OcTreeBaseImpl.hxx) marking the frame grid directly: the
+// same keys, in the same order, from the same arithmetic. The bit index is kept up to
 // date as the DDA steps (a +-1 step changes one dilated 4-bit field of the
 // in-block Morton code, or moves to the next block), instead of being
-// recomputed from the key at every voxel. The same keys, the same arithmetic.
+// recomputed from the key at every voxel. Consecutive voxels of a ray mostly
+// share a 64-bit word (a 4^3 Morton cube): its bits are collected in a
+// register and the word written once.
 struct BitAcc {
   size_t word = SIZE_MAX;
   uint64_t bits = 0;
@@ -375,29 +337,14 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   const auto t0 = clock::now();
   // Free space. (Tracing on two threads was measured slower here: the work is
   // bound by memory and branches, not arithmetic.)
-  // Consecutive voxels of a ray mostly share a 64-bit word (a 4^3 Morton
-  // cube): collect its bits in a register and write the word once.
   uint64_t *bits = free_bits_.data();
-  size_t cur_word = SIZE_MAX, ray_voxels = 0;
-  uint64_t pending = 0;
-  auto visit = [&](const octomap::OcTreeKey &k) {
-    const size_t idx = grid.index(k);  // always inside: the grid holds all ray ends
-    ++ray_voxels;
-    if (idx == SIZE_MAX) return;
-    const size_t w = idx >> 6;
-    if (w != cur_word) {
-      if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
-      cur_word = w;
-      pending = 0;
-    }
-    pending |= uint64_t(1) << (idx & 63);
-  };
+  size_t ray_voxels = 0;
+  BitAcc acc;
   auto set_bit = [&](std::vector<uint64_t> &v, const octomap::OcTreeKey &k) {
     const size_t idx = grid.index(k);
     if (idx != SIZE_MAX) v[idx >> 6] |= uint64_t(1) << (idx & 63);
   };
   if (!discretize) {
-    BitAcc acc;
     for (auto pts : {hits, free_ends}) {
       for (size_t i = 0; i < pts.size(); i += 3) {
         bool in_range;
@@ -449,15 +396,15 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     each_key(hit_end_bits_, [&](const octomap::OcTreeKey &k) {
       bool in_range;
       const octomap::point3d c = keys_.keyToCoord(k);
-      trace_ray_keys(keys_, origin, ray_end(c, in_range), visit);
+      ray_voxels += trace_ray_bits(keys_, origin, ray_end(c, in_range), grid, bits, acc);
       octomap::OcTreeKey kc;
       if (in_range && keys_.coordToKeyChecked(c, kc)) set_bit(occ_bits_, kc);
     });
     each_key(free_end_bits_, [&](const octomap::OcTreeKey &k) {
       bool in_range;
-      trace_ray_keys(keys_, origin, ray_end(keys_.keyToCoord(k), in_range), visit);
+      ray_voxels += trace_ray_bits(keys_, origin, ray_end(keys_.keyToCoord(k), in_range), grid, bits, acc);
     });
-    if (cur_word != SIZE_MAX) bits[cur_word] |= pending;
+    if (acc.word != SIZE_MAX) bits[acc.word] |= acc.bits;
   }
   st.ray_voxels = ray_voxels;
 
