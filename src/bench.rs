@@ -8,9 +8,16 @@ use crate::error::Result;
 use crate::map::ground_truth::GroundTruth;
 use crate::map::{metrics, Map};
 use crate::planning::view_space;
-use crate::scan::{median, ScanRig};
 use crate::sim::camera::{depth_to_cloud, Cloud};
 use crate::sim::objects;
+use crate::sim::scan_rig::ScanRig;
+use crate::util::median;
+
+/// The chair, placed as an episode places it.
+fn default_object() -> Result<objects::Object> {
+    let cfg = crate::episode::EpisodeConfig::default();
+    objects::resolve("chair", &cfg.object, &cfg.fit())
+}
 
 /// Bench results: name -> median milliseconds (and a few counts).
 pub type BenchResults = BTreeMap<String, f64>;
@@ -25,7 +32,7 @@ fn time_ms(f: impl FnOnce() -> Result<()>) -> Result<f64> {
 /// around the default object, each frame integrated into one growing map (as
 /// in an episode). Keys get the given suffix.
 fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut BenchResults) -> Result<()> {
-    let object = objects::builtin("chair").expect("built-in object");
+    let object = default_object()?;
     let map_cfg = MapConfig::default();
     let views = view_space::generate(&ViewSpaceConfig::default());
     let mut rig = ScanRig::new(&object, camera)?;
@@ -68,12 +75,13 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
             moving.push(time_ms(|| map.integrate(&cloud).map(|_| ()))?);
         }
         out.insert("integrate_moving_ms".into(), median(&moving));
-        let gt = GroundTruth::compute(&object, map_cfg.resolution_m, map_cfg.gt_z_min_m);
+        let gt = GroundTruth::surface(&object, map_cfg.resolution_m, map_cfg.gt_z_min_m);
         let mut ent = vec![];
         let mut cov = vec![];
+        let mut covered = metrics::Covered::new();
         for _ in 0..5 {
-            ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt).map(|_| ()))?);
-            cov.push(time_ms(|| metrics::coverage(&map.tree, &gt).map(|_| ()))?);
+            ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt, &mut covered).map(|_| ()))?);
+            cov.push(time_ms(|| covered.update(&map.tree, &gt).map(|_| ()))?);
         }
         out.insert("metrics_ms".into(), median(&ent));
         out.insert("coverage_ms".into(), median(&cov));
@@ -82,12 +90,12 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
 }
 
 /// Perception benchmark: render, cloud conversion, integration and metrics at
-/// the default camera and at 640 x 480.
+/// the default camera (640 x 480) and at 160 x 120.
 pub fn perception(frames: usize) -> Result<BenchResults> {
     let mut out = BenchResults::new();
     perception_at(&CameraConfig::default(), frames, "", &mut out)?;
-    let big = CameraConfig { width: 640, height: 480, ..CameraConfig::default() };
-    perception_at(&big, frames.div_ceil(2), "_640", &mut out)?;
+    let small = CameraConfig { width: 160, height: 120, ..CameraConfig::default() };
+    perception_at(&small, frames, "_160", &mut out)?;
     Ok(out)
 }
 
@@ -146,7 +154,7 @@ pub fn planning() -> Result<BenchResults> {
     use crate::planning::rays::{Fov, RayConfig, RayCounters};
     use crate::planning::rng::Rng;
     use crate::planning::rrt::{plan, FreeSpace, RrtConfig};
-    let object = objects::builtin("chair").expect("built-in object");
+    let object = default_object()?;
     let camera = CameraConfig::default();
     let map_cfg = MapConfig::default();
     let views = view_space::generate(&ViewSpaceConfig::default());

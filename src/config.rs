@@ -6,7 +6,9 @@ use crate::error::{Error, Result};
 
 /// The depth camera. The vertical FoV is exact; MuJoCo renders square pixels,
 /// so the horizontal FoV follows from the image aspect:
-/// hfov = 2 atan(width / height * tan(vfov / 2)). 160 x 123 gives 73.8 deg.
+/// hfov = 2 atan(width / height * tan(vfov / 2)). The default 640 x 480 at
+/// 60 deg gives 75.2 deg (the authors' sensor: 640 x 480, 74 deg horizontal,
+/// which is vfov 58.95 deg; `--profile authors`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CameraConfig {
@@ -28,8 +30,8 @@ pub struct CameraConfig {
 impl Default for CameraConfig {
     fn default() -> Self {
         Self {
-            width: 160,
-            height: 123,
+            width: 640,
+            height: 480,
             vfov_deg: 60.0,
             max_range_m: 4.5,
             floor_z_m: 0.02,

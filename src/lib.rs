@@ -19,6 +19,7 @@ pub mod planning;
 pub mod robot;
 pub mod scan;
 pub mod sim;
+pub mod util;
 
 pub use error::{Error, Result};
 

@@ -10,10 +10,11 @@ use focusnbv::config::{CameraConfig, MapConfig};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use focusnbv::episode::{self, EpisodeConfig, EpisodeOptions, LoadedConfig, Method, Progress};
+use focusnbv::episode::config::Profile;
+use focusnbv::episode::{self, EpisodeOptions, LoadedConfig, Method, Progress};
 use focusnbv::goto::{self, GotoOptions};
+use focusnbv::map::ground_truth::GtConfig;
 use focusnbv::scan::{self, ScanOptions};
-use focusnbv::sim::objects;
 use focusnbv::sim::scene::{load_obstacles, RobotKind};
 use nalgebra::{Point3, Vector3};
 
@@ -54,14 +55,22 @@ enum Command {
         /// Map resolution in metres.
         #[arg(long, default_value_t = 0.03)]
         resolution: f64,
-        /// Longest side of an imported mesh, metres.
-        #[arg(long, default_value_t = objects::DEFAULT_MESH_SIZE_M)]
-        mesh_size: f64,
+        #[command(flatten)]
+        object_args: ObjectArgs,
         /// Depth image width and height in pixels.
-        #[arg(long, default_value_t = 160)]
+        #[arg(long, default_value_t = 640)]
         width: u32,
-        #[arg(long, default_value_t = 123)]
+        #[arg(long, default_value_t = 480)]
         height: u32,
+        /// Integrate every point of every frame (as the authors' octomap_server),
+        /// not one ray per end voxel (OctoMap's discretize) above 100k pixels.
+        #[arg(long)]
+        every_point: bool,
+        /// Image size of the ground truth's reference scan.
+        #[arg(long, default_value_t = 640)]
+        gt_width: u32,
+        #[arg(long, default_value_t = 480)]
+        gt_height: u32,
         #[arg(long)]
         out: PathBuf,
     },
@@ -116,14 +125,20 @@ enum Command {
         /// Single values, e.g. --set map.resolution_m=0.05 --set controller.lambda=4
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        /// Longest side of an imported mesh, metres.
-        #[arg(long, default_value_t = objects::DEFAULT_MESH_SIZE_M)]
-        mesh_size: f64,
+        /// paper (the defaults) or authors (what their code does where the
+        /// paper's text says otherwise); the file and --set values win.
+        #[arg(long, default_value = "paper")]
+        profile: String,
+        #[command(flatten)]
+        object_args: ObjectArgs,
         #[arg(long)]
         out: PathBuf,
     },
-    /// Print the default episode configuration (TOML).
-    Config,
+    /// Print the episode configuration of a profile (TOML).
+    Config {
+        #[arg(long, default_value = "paper")]
+        profile: String,
+    },
     /// Built-in objects.
     Objects {
         #[command(subcommand)]
@@ -144,8 +159,48 @@ enum Command {
 
 #[derive(Subcommand)]
 enum ObjectsCommand {
-    /// Print the built-in object names, one a line.
-    List,
+    /// The built-in objects: size after placement, parts, ground-truth voxels
+    /// (observable from the cache when a scan or episode made it).
+    List {
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        object_args: ObjectArgs,
+    },
+}
+
+/// How the object is sized and where the ground truth is cached.
+#[derive(clap::Args, Clone)]
+struct ObjectArgs {
+    /// diagonal:METRES (bounding-box diagonal, default 5.8 as the authors'),
+    /// longest:METRES or factor:F; diagonal and longest shrink to fit inside
+    /// the forbidden cylinder and under the metrics box.
+    #[arg(long)]
+    object_scale: Option<String>,
+    /// Up axis of an imported mesh (ShapeNet is y).
+    #[arg(long, value_parser = ["y", "z"])]
+    up: Option<String>,
+    /// Folder of cached ground truths (default: $FOCUSNBV_CACHE_DIR,
+    /// $XDG_CACHE_HOME/focusnbv or ~/.cache/focusnbv).
+    #[arg(long)]
+    cache_dir: Option<PathBuf>,
+}
+
+impl ObjectArgs {
+    fn sets(&self) -> Vec<String> {
+        let mut v = vec![];
+        if let Some(s) = &self.object_scale {
+            v.push(format!("object.scale=\"{s}\""));
+        }
+        if let Some(u) = &self.up {
+            v.push(format!("object.up=\"{u}\""));
+        }
+        v
+    }
+
+    fn cache_dir(&self) -> Option<PathBuf> {
+        self.cache_dir.clone().or_else(focusnbv::map::ground_truth::default_cache_dir)
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -158,18 +213,59 @@ enum BenchWhat {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Objects { what: ObjectsCommand::List } => {
-            for name in objects::BUILTIN {
-                println!("{name}");
+        Command::Objects { what: ObjectsCommand::List { json, object_args } } => {
+            let cfg = LoadedConfig::load(None, &object_args.sets())?.for_robot(RobotKind::Wheeled.spec())?.config;
+            let rows = focusnbv::scan::list_objects(&cfg, object_args.cache_dir().as_deref())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows).context("serialising the list")?);
+            } else {
+                println!(
+                    "{:<10} {:>22} {:>6} {:>10} {:>11}",
+                    "name", "size x y z (m)", "parts", "surface", "observable"
+                );
+                for r in &rows {
+                    println!(
+                        "{:<10} {:>6.2} {:>6.2} {:>6.2}     {:>6} {:>10} {:>11}",
+                        r.name,
+                        r.size_m[0],
+                        r.size_m[1],
+                        r.size_m[2],
+                        r.parts,
+                        r.surface_voxels,
+                        r.observable_voxels.map(|v| v.to_string()).unwrap_or_else(|| "not cached".into())
+                    );
+                }
             }
         }
-        Command::Scan { object, views, resolution, mesh_size, width, height, out } => {
+        Command::Scan {
+            object,
+            views,
+            resolution,
+            object_args,
+            width,
+            height,
+            every_point,
+            gt_width,
+            gt_height,
+            out,
+        } => {
+            let cfg = LoadedConfig::load(None, &object_args.sets())?.config;
             let opts = ScanOptions {
                 object,
                 views,
                 camera: CameraConfig { width, height, ..CameraConfig::default() },
-                map: MapConfig { resolution_m: resolution, ..MapConfig::default() },
-                mesh_size_m: mesh_size,
+                map: MapConfig {
+                    resolution_m: resolution,
+                    discretize_above_pixels: if every_point {
+                        u64::MAX
+                    } else {
+                        MapConfig::default().discretize_above_pixels
+                    },
+                    ..MapConfig::default()
+                },
+                object_cfg: cfg.object,
+                gt: GtConfig { scan_width: gt_width, scan_height: gt_height, ..GtConfig::default() },
+                cache_dir: object_args.cache_dir(),
                 ..ScanOptions::default()
             };
             let report = scan::run(&opts, &out, |i, n, s| {
@@ -180,10 +276,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             })?;
             println!("object            {}", report.object);
             println!("views             {} of {}", report.steps.len(), report.views_total);
-            println!("coverage          {:.4}", report.coverage);
+            println!(
+                "coverage          {:.4}  (observable surface, {} voxels)",
+                report.coverage, report.observable_voxels
+            );
+            println!(
+                "surface coverage  {:.4}  (all surface voxels, {})",
+                report.surface_coverage, report.surface_voxels
+            );
             println!("entropy (nats)    {:.1}", report.entropy);
             println!("known volume (m3) {:.3}", report.covered_volume_m3);
-            println!("GT voxels         {}", report.ground_truth_voxels);
             println!("render (median)   {:.2} ms", report.render_ms_median);
             println!("integrate (med.)  {:.2} ms", report.integrate_ms_median);
             println!("wall              {:.1} s", report.wall_s);
@@ -233,28 +335,30 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             );
             println!("wrote {}", out.join("goto.json").display());
         }
-        Command::Config => {
-            let t = toml::to_string_pretty(&EpisodeConfig::default()).context("serialising the defaults")?;
+        Command::Config { profile } => {
+            let cfg = LoadedConfig::load_profile(Profile::parse(&profile)?, None, &[])?.config;
+            let t = toml::to_string_pretty(&cfg).context("serialising the configuration")?;
             print!("{t}");
         }
-        Command::Episode { robot, object, method, nbvs, seed, scene, config, sets, mesh_size, out } => {
+        Command::Episode { robot, object, method, nbvs, seed, scene, config, sets, profile, object_args, out } => {
             let kind = RobotKind::parse(&robot)?;
             let method = Method::parse(&method)?;
-            let mut sets = sets;
+            let mut sets = [object_args.sets(), sets].concat();
             if let Some(n) = nbvs {
                 sets.push(format!("nbvs={n}"));
             }
             if let Some(s) = seed {
                 sets.push(format!("seed={s}"));
             }
-            let loaded = LoadedConfig::load(config.as_deref(), &sets)?.for_robot(kind.spec())?;
+            let loaded = LoadedConfig::load_profile(Profile::parse(&profile)?, config.as_deref(), &sets)?
+                .for_robot(kind.spec())?;
             let opts = EpisodeOptions {
                 robot: kind,
                 object,
                 method,
                 scene,
                 config: loaded.config,
-                mesh_size_m: mesh_size,
+                cache_dir: object_args.cache_dir(),
                 out: out.clone(),
             };
             let stop = Arc::new(AtomicBool::new(false));
@@ -273,15 +377,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let r = r.with_context(|| format!("episode stopped; what was done is in {}", out.display()))?;
             println!();
             println!(
-                "{:>4} {:>6} {:>9} {:>12} {:>9} {:>9} {:>9}  termination",
-                "NBV", "view", "coverage", "entropy", "T_comp s", "T_exec s", "T_nbv s"
+                "{:>4} {:>6} {:>9} {:>9} {:>12} {:>9} {:>9} {:>9}  termination",
+                "NBV", "view", "coverage", "map now", "entropy", "T_comp s", "T_exec s", "T_nbv s"
             );
             for s in &r.steps {
                 println!(
-                    "{:>4} {:>6} {:>9.4} {:>12.1} {:>9.3} {:>9.2} {:>9.3}  {}",
+                    "{:>4} {:>6} {:>9.4} {:>9.4} {:>12.1} {:>9.3} {:>9.2} {:>9.3}  {}",
                     s.nbv,
                     s.view.map(|v| v.to_string()).unwrap_or_else(|| "-".into()),
                     s.coverage,
+                    s.map_coverage,
                     s.entropy,
                     s.t_comp_s,
                     s.t_exec_s,
@@ -340,6 +445,10 @@ impl Bar {
 }
 
 impl Progress for Bar {
+    fn ground_truth(&mut self, done: usize, total: usize) {
+        self.0.set_message(format!("ground truth: reference view {done}/{total}"));
+        self.0.tick();
+    }
     fn start(&mut self, total: usize) {
         self.0.set_length(total as u64);
     }

@@ -269,6 +269,6 @@ pub fn drive(
         last_base = q;
     }
     stats.sim_time_s = scene.data.time() - t0;
-    stats.qp_solve_ms_median = crate::scan::median(&solve_ms);
+    stats.qp_solve_ms_median = crate::util::median(&solve_ms);
     Ok(stats)
 }

@@ -2,21 +2,22 @@
 //! control), one depth frame integrated at each. With all views this gives an
 //! object's coverage ceiling for the view space.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use serde::Serialize;
 
 use crate::config::{CameraConfig, MapConfig, ViewSpaceConfig};
+use crate::control::ControllerConfig;
 use crate::error::{Error, Result};
-use crate::map::ground_truth::GroundTruth;
-use crate::map::metrics::{self, Metrics};
+use crate::map::ground_truth::{GroundTruth, GtConfig, GtMode, ReferenceScan};
+use crate::map::metrics::{self, Covered, Metrics};
 use crate::map::Map;
 use crate::planning::view_space::{self, View};
-use crate::sim::camera::{depth_to_cloud, Cloud, DepthCamera};
-use crate::sim::objects::{self, Object};
-use crate::sim::scene::{Scene, SceneSpec, SCAN_CAMERA, SCAN_RIG_BODY};
+use crate::sim::camera::{depth_to_cloud, Cloud};
+use crate::sim::objects::{self, Fit, ObjectConfig};
+use crate::sim::scan_rig::ScanRig;
+use crate::util::{median, write_json_atomic};
 
 #[derive(Debug, Clone)]
 pub struct ScanOptions {
@@ -26,7 +27,12 @@ pub struct ScanOptions {
     pub camera: CameraConfig,
     pub map: MapConfig,
     pub view_space: ViewSpaceConfig,
-    pub mesh_size_m: f64,
+    pub object_cfg: ObjectConfig,
+    pub gt: GtConfig,
+    /// The reference scan's lowest and highest camera heights (the wheeled
+    /// robot's RRT* band by default: view height -0.2 and +0.25 m).
+    pub gt_heights: [f64; 2],
+    pub cache_dir: Option<PathBuf>,
 }
 
 impl Default for ScanOptions {
@@ -37,7 +43,10 @@ impl Default for ScanOptions {
             camera: CameraConfig::default(),
             map: MapConfig::default(),
             view_space: ViewSpaceConfig::default(),
-            mesh_size_m: objects::DEFAULT_MESH_SIZE_M,
+            object_cfg: ObjectConfig::default(),
+            gt: GtConfig::default(),
+            gt_heights: [0.25, 0.70],
+            cache_dir: None,
         }
     }
 }
@@ -63,10 +72,16 @@ pub struct ScanReport {
     pub resolution_m: f64,
     pub camera: CameraConfig,
     pub hfov_deg: f64,
-    pub ground_truth_voxels: usize,
+    /// Surface voxels the reference scan hits, and all surface voxels.
+    pub observable_voxels: usize,
+    pub surface_voxels: usize,
     pub views_total: usize,
     pub steps: Vec<ScanStep>,
+    /// Cumulative coverage of the observable surface after the views so far
+    /// (with all views: the ceiling).
     pub coverage: f64,
+    /// The same against every surface voxel.
+    pub surface_coverage: f64,
     pub entropy: f64,
     pub covered_volume_m3: f64,
     pub integrate_ms_median: f64,
@@ -80,65 +95,19 @@ pub fn spread(n: usize, total: usize) -> Vec<usize> {
     (0..n.min(total)).map(|i| i * total / n.min(total)).collect()
 }
 
-pub fn median(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let mut s = v.to_vec();
-    s.sort_by(|a, b| a.total_cmp(b));
-    let n = s.len();
-    if n % 2 == 1 {
-        s[n / 2]
-    } else {
-        (s[n / 2 - 1] + s[n / 2]) / 2.0
-    }
-}
-
-/// Writes `bytes` to `path` atomically (temporary file, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    let mut f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-    f.write_all(bytes).and_then(|_| f.sync_all()).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
-}
-
-/// A teleported camera in a scene with the object (no robot).
-pub struct ScanRig {
-    pub scene: Scene,
-    pub camera: DepthCamera,
-    rig_mocap: usize,
-}
-
-impl ScanRig {
-    pub fn new(object: &Object, camera: &CameraConfig) -> Result<Self> {
-        let spec = SceneSpec { object, robot: None, obstacles: vec![], camera: *camera, scan_rig: true };
-        let scene = Scene::build(&spec)?;
-        let body = scene.body_id(SCAN_RIG_BODY)?;
-        let rig_mocap = scene.model.body_mocapid()[body];
-        if rig_mocap < 0 {
-            return Err(Error::Mujoco("scan rig is not a mocap body".into()));
-        }
-        let camera = DepthCamera::new(&scene, SCAN_CAMERA, camera)?;
-        Ok(Self { scene, camera, rig_mocap: rig_mocap as usize })
-    }
-
-    /// Puts the camera at a pose (the rig body is the camera frame).
-    pub fn place(&mut self, pose: &crate::geometry::CameraPose) {
-        let p = pose.position;
-        self.scene.data.mocap_pos_mut()[self.rig_mocap] = [p.x, p.y, p.z];
-        self.scene.data.mocap_quat_mut()[self.rig_mocap] = pose.mujoco_quat();
-        self.scene.data.kinematics();
-        self.scene.data.camlight();
-    }
-}
-
 /// Runs a scan and writes `out/map.bt` and `out/scan.json` (rewritten after
 /// every view, so an interrupted scan keeps its finished views).
 pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize, &ScanStep)) -> Result<ScanReport> {
     opts.camera.validate()?;
     opts.map.validate()?;
     opts.view_space.validate()?;
-    let object = objects::resolve(&opts.object, opts.mesh_size_m)?;
+    let fit = Fit::new(
+        ControllerConfig::default().forbidden_radius_m,
+        opts.map.box_z_min_m + opts.map.box_height_m,
+        opts.map.resolution_m,
+        &opts.object_cfg,
+    );
+    let object = objects::resolve(&opts.object, &opts.object_cfg, &fit)?;
     let all: Vec<View> = view_space::generate(&opts.view_space);
     let n = opts.views.unwrap_or(all.len());
     if n == 0 || n > all.len() {
@@ -146,7 +115,22 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let t0 = Instant::now();
-    let gt = GroundTruth::compute(&object, opts.map.resolution_m, opts.map.gt_z_min_m);
+    let refscan = ReferenceScan::new(&opts.view_space, opts.gt_heights[0], opts.gt_heights[1], &opts.camera, &opts.gt);
+    let gt_cfg = GtConfig { mode: GtMode::Observable, ..opts.gt };
+    let gt = GroundTruth::build(
+        &object,
+        opts.map.resolution_m,
+        opts.map.gt_z_min_m,
+        &gt_cfg,
+        &refscan,
+        opts.cache_dir.as_deref(),
+        &mut |d, t| {
+            if d % 50 == 0 || d == t {
+                eprintln!("[scan] ground truth: reference view {d}/{t}");
+            }
+        },
+    )?;
+    let mut covered = Covered::new();
     let mut rig = ScanRig::new(&object, &opts.camera)?;
     let mut map = Map::new(&opts.map, &opts.camera)?;
     let mut img = rig.camera.render(&mut rig.scene)?;
@@ -156,10 +140,12 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
         resolution_m: opts.map.resolution_m,
         camera: opts.camera,
         hfov_deg: opts.camera.hfov_deg(),
-        ground_truth_voxels: gt.len(),
+        observable_voxels: gt.len(),
+        surface_voxels: gt.surface.len(),
         views_total: all.len(),
         steps: vec![],
         coverage: 0.0,
+        surface_coverage: 0.0,
         entropy: 0.0,
         covered_volume_m3: 0.0,
         integrate_ms_median: f64::NAN,
@@ -179,7 +165,7 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
         depth_to_cloud(&img, opts.camera.max_range_m, opts.camera.floor_z_m, &mut cloud);
         let stats = map.integrate(&cloud)?;
         let integrate_ms = t.elapsed().as_secs_f64() * 1e3;
-        let m = metrics::compute(&map.tree, &opts.map, &gt)?;
+        let m = metrics::compute(&map.tree, &opts.map, &gt, &mut covered)?;
         let d = view.pose.optical_axis();
         let p = view.pose.position;
         let step = ScanStep {
@@ -197,18 +183,49 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
         progress(i + 1, indices.len(), &step);
         report.steps.push(step);
         report.coverage = m.coverage;
+        report.surface_coverage = m.surface_coverage;
         report.entropy = m.entropy;
         report.covered_volume_m3 = m.covered_volume_m3;
         report.integrate_ms_median = median(&report.steps.iter().map(|s| s.integrate_ms).collect::<Vec<_>>());
         report.render_ms_median = median(&report.steps.iter().map(|s| s.render_ms).collect::<Vec<_>>());
         report.wall_s = t0.elapsed().as_secs_f64();
-        let json = serde_json::to_vec_pretty(&report).map_err(|e| Error::Runtime(e.to_string()))?;
-        write_atomic(&json_path, &json)?;
+        write_json_atomic(&json_path, &report)?;
     }
     map.tree.write_binary(&out.join("map.bt"))?;
     report.complete = true;
     report.wall_s = t0.elapsed().as_secs_f64();
-    let json = serde_json::to_vec_pretty(&report).map_err(|e| Error::Runtime(e.to_string()))?;
-    write_atomic(&json_path, &json)?;
+    write_json_atomic(&json_path, &report)?;
     Ok(report)
+}
+
+/// One row of `objects list`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObjectRow {
+    pub name: String,
+    pub size_m: [f64; 3],
+    pub parts: usize,
+    pub surface_voxels: usize,
+    /// From the ground-truth cache (None: not cached for these settings).
+    pub observable_voxels: Option<usize>,
+}
+
+/// The built-in objects as an episode of `cfg` places them.
+pub fn list_objects(cfg: &crate::episode::EpisodeConfig, cache_dir: Option<&Path>) -> Result<Vec<ObjectRow>> {
+    let mut rows = vec![];
+    for name in objects::BUILTIN {
+        let o = objects::resolve(name, &cfg.object, &cfg.fit())?;
+        let (lo, hi) = o.extent();
+        let r = cfg.map.resolution_m;
+        let surface = crate::map::ground_truth::surface_keys(&o, r, cfg.map.gt_z_min_m).len();
+        let observable =
+            cache_dir.and_then(|d| GroundTruth::cached_observable(&o, r, cfg.map.gt_z_min_m, &cfg.reference_scan(), d));
+        rows.push(ObjectRow {
+            name: name.to_string(),
+            size_m: [hi.x - lo.x, hi.y - lo.y, hi.z - lo.z],
+            parts: o.parts.len(),
+            surface_voxels: surface,
+            observable_voxels: observable,
+        });
+    }
+    Ok(rows)
 }

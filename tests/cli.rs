@@ -3,7 +3,11 @@
 use std::process::Command;
 
 fn focusnbv(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .env("FOCUSNBV_CACHE_DIR", std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cache"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into(),
@@ -13,10 +17,20 @@ fn focusnbv(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn objects_list_prints_the_built_ins() {
-    let (code, out, _) = focusnbv(&["objects", "list"]);
-    assert_eq!(code, 0);
-    let names: Vec<&str> = out.lines().collect();
+    let (code, out, err) = focusnbv(&["objects", "list", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let names: Vec<&str> = rows.as_array().unwrap().iter().map(|r| r["name"].as_str().unwrap()).collect();
     assert_eq!(names, focusnbv::sim::objects::BUILTIN);
+    for r in rows.as_array().unwrap() {
+        let size: Vec<f64> = r["size_m"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+        let diag = size.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!(diag > 3.0 && diag <= 5.8 + 1e-6, "{r}");
+        assert!(r["surface_voxels"].as_u64().unwrap() > 1000, "{r}");
+    }
+    let (code, table, _) = focusnbv(&["objects", "list"]);
+    assert_eq!(code, 0);
+    assert!(table.lines().next().unwrap().contains("observable") && table.contains("chair"), "{table}");
 }
 
 #[test]
@@ -63,6 +77,14 @@ fn scan_writes_a_readable_map_and_report() {
         "3",
         "--resolution",
         "0.06",
+        "--width",
+        "96",
+        "--height",
+        "72",
+        "--gt-width",
+        "96",
+        "--gt-height",
+        "72",
         "--out",
         out.to_str().unwrap(),
     ]);

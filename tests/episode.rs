@@ -9,8 +9,20 @@ use std::sync::atomic::AtomicBool;
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method, Quiet};
 use focusnbv::sim::scene::RobotKind;
 
-const SMALL: [&str; 5] =
-    ["map.resolution_m=0.06", "camera.width=96", "camera.height=74", "views.positions=20", "motion.time_limit_s=60"];
+const SMALL: [&str; 7] = [
+    "map.resolution_m=0.06",
+    "camera.width=96",
+    "camera.height=74",
+    "views.positions=20",
+    "motion.time_limit_s=60",
+    "gt.scan_width=160",
+    "gt.scan_height=120",
+];
+
+/// The ground-truth cache shared by the tests (and kept between runs).
+fn cache_dir() -> Option<std::path::PathBuf> {
+    Some(std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cache"))
+}
 
 /// The table: its parts are thick enough that later rays do not free the
 /// voxels earlier views occupied (with thin parts OctoMap's misses can lower
@@ -26,7 +38,7 @@ fn small(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool) -
         method,
         scene: "free".into(),
         config: cfg,
-        mesh_size_m: 3.0,
+        cache_dir: cache_dir(),
         out: out.to_path_buf(),
     };
     episode::run(&opts, &mut Quiet, &AtomicBool::new(false)).unwrap()
@@ -36,18 +48,16 @@ fn check_steps(r: &EpisodeResult, nbvs: usize) {
     assert!(r.complete);
     assert_eq!(r.steps.len(), nbvs + 1);
     for w in r.steps.windows(2) {
-        // Coverage counts voxels occupied now: OctoMap's misses can free a
-        // voxel that straddles a surface when later rays graze it, so a step
-        // may lose a little (measured up to 1.6 points here; up to 9 points
-        // with the chair at 0.03 m). Allow 2 points; it must grow overall.
+        // cumulative: exactly non-decreasing, whatever the map loses
         assert!(
-            w[1].coverage >= w[0].coverage - 0.02,
+            w[1].coverage >= w[0].coverage && w[1].surface_coverage >= w[0].surface_coverage,
             "{:?}: coverage fell {} -> {}",
             r.method,
             w[0].coverage,
             w[1].coverage
         );
         assert!(w[1].entropy <= w[0].entropy + 1e-6, "{:?}: entropy rose", r.method);
+        assert!(w[1].map_coverage <= w[1].coverage + 1e-12);
     }
     for s in &r.steps[1..] {
         assert!(s.t_comp_s.is_finite() && s.t_exec_s.is_finite() && s.t_exec_s > 0.0 && s.t_nbv_s.is_finite());
@@ -151,7 +161,11 @@ fn the_same_seed_gives_the_same_metrics_and_the_log_reads_back() {
 }
 
 fn focusnbv(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .env("FOCUSNBV_CACHE_DIR", std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cache"))
+        .args(args)
+        .output()
+        .unwrap();
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
 }
 
@@ -198,7 +212,11 @@ fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
     let out_s = out.to_str().unwrap().to_string();
     args.push("--out");
     args.push(&out_s);
-    let mut child = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(&args).spawn().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .env("FOCUSNBV_CACHE_DIR", std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("cache"))
+        .args(&args)
+        .spawn()
+        .unwrap();
     let path = out.join("result.json");
     let t0 = std::time::Instant::now();
     loop {
@@ -256,4 +274,24 @@ fn robot_defaults_apply_where_the_user_set_nothing() {
     let w = LoadedConfig::load(None, &[]).unwrap().for_robot(RobotKind::Wheeled.spec()).unwrap();
     assert_eq!(w.config.rrt.clearance_m, RobotKind::Wheeled.spec().ee_sphere.radius);
     assert!(w.config.controller.constraints.circulation);
+}
+
+#[test]
+fn the_authors_profile_switches_what_their_code_does_and_user_values_win() {
+    use focusnbv::episode::config::Profile;
+    use focusnbv::planning::rays::{AngleRange, RsvGain};
+    let a = LoadedConfig::load_profile(Profile::Authors, None, &[]).unwrap().config;
+    assert_eq!(a.rays.rsv_gain, RsvGain::AnyOccupied);
+    assert_eq!(a.rays.rsv_h_deg, AngleRange::Deg([-37.0, 33.0]));
+    assert_eq!(a.rays.rsv_v_deg, AngleRange::Deg([-30.0, 25.0]));
+    assert_eq!(a.focus.h_deg, AngleRange::Deg([-45.0, 40.0]));
+    assert_eq!(a.focus.skip_lowest_deg, 15.0);
+    assert!(a.rays.include_end_voxel && a.camera.floor_z_m < -100.0);
+    let p = LoadedConfig::load_profile(Profile::Paper, None, &[]).unwrap().config;
+    assert_eq!(p, focusnbv::episode::EpisodeConfig::default());
+    let over = LoadedConfig::load_profile(Profile::Authors, None, &["rays.include_end_voxel=false".into()]).unwrap();
+    assert!(!over.config.rays.include_end_voxel);
+    assert!(Profile::parse("nobody").unwrap_err().is_input());
+    let e = LoadedConfig::load(None, &["rays.rsv_h_deg=[10.0, -10.0]".into()]).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("rsv_h_deg"), "{e}");
 }

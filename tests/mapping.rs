@@ -1,12 +1,13 @@
 //! Map metrics and scans on real MuJoCo and real OctoMap.
 
 use focusnbv::config::{CameraConfig, MapConfig};
-use focusnbv::map::ground_truth::GroundTruth;
-use focusnbv::map::metrics::{self, KeyBox};
+use focusnbv::episode::EpisodeConfig;
+use focusnbv::map::ground_truth::{surface_keys, GroundTruth, GtConfig, GtMode, ReferenceScan};
+use focusnbv::map::metrics::{self, Covered, KeyBox};
 use focusnbv::map::{coord_to_key, voxel_entropy, Map};
 use focusnbv::scan::{self, ScanOptions};
 use focusnbv::sim::camera::Cloud;
-use focusnbv::sim::objects::{self, Object, Part};
+use focusnbv::sim::objects::{self, Fit, Object, ObjectConfig, ObjectScale, Part};
 
 #[test]
 fn voxel_entropies_of_the_paper() {
@@ -37,8 +38,8 @@ fn an_empty_map_is_all_unknown() {
     let cfg = MapConfig::default();
     let map = Map::new(&cfg, &CameraConfig::default()).unwrap();
     let object = objects::builtin("table").unwrap();
-    let gt = GroundTruth::compute(&object, cfg.resolution_m, cfg.gt_z_min_m);
-    let m = metrics::compute(&map.tree, &cfg, &gt).unwrap();
+    let gt = GroundTruth::surface(&object, cfg.resolution_m, cfg.gt_z_min_m);
+    let m = metrics::compute(&map.tree, &cfg, &gt, &mut Covered::new()).unwrap();
     let cells = KeyBox::from_config(&cfg).cells();
     // cell centres in +-2.75 m: -2.745 .. 2.745, 184 per side; z in 0.05..4.05: 133
     assert_eq!(cells, 184 * 184 * 133);
@@ -56,9 +57,9 @@ fn metrics_count_what_a_known_frame_put_in_the_map() {
     let cloud = Cloud { origin: [0.05, 0.05, 1.05], hits: vec![1.05, 0.05, 1.05], free_ends: vec![] };
     map.integrate(&cloud).unwrap();
     let object = Object { name: "cube".into(), parts: vec![Part::cuboid([1.05, 0.05, 1.05], [0.08, 0.08, 0.08])] };
-    let gt = GroundTruth::compute(&object, cfg.resolution_m, cfg.gt_z_min_m);
+    let gt = GroundTruth::surface(&object, cfg.resolution_m, cfg.gt_z_min_m);
     assert_eq!(gt.len(), 1, "a small cube inside one voxel");
-    let m = metrics::compute(&map.tree, &cfg, &gt).unwrap();
+    let m = metrics::compute(&map.tree, &cfg, &gt, &mut Covered::new()).unwrap();
     assert_eq!((m.occupied, m.free), (1, 10));
     assert_eq!(m.coverage, 1.0);
     assert!((m.covered_volume_m3 - 11.0 * 1e-3).abs() < 1e-9);
@@ -73,10 +74,10 @@ fn metrics_count_what_a_known_frame_put_in_the_map() {
 #[test]
 fn the_hidden_bottom_is_not_ground_truth() {
     let object = Object { name: "slab".into(), parts: vec![Part::cuboid([0.0, 0.0, 0.25], [2.0, 2.0, 0.5])] };
-    let gt = GroundTruth::compute(&object, 0.05, 0.01);
+    let gt = GroundTruth::surface(&object, 0.05, 0.01);
     let bottom = coord_to_key(0.0, 0.05);
     let inner_bottom = gt
-        .keys
+        .surface
         .iter()
         .filter(|k| {
             let c = |v: u16| focusnbv::map::key_to_coord(v as i64, 0.05);
@@ -86,22 +87,163 @@ fn the_hidden_bottom_is_not_ground_truth() {
     assert_eq!(inner_bottom, 0, "voxels of the face resting on the floor");
     // the top face is all there: 40 x 40 voxels
     let top = coord_to_key(0.5, 0.05);
-    assert!(gt.keys.iter().filter(|k| k.z as i64 == top).count() >= 40 * 40);
+    assert!(gt.surface.iter().filter(|k| k.z as i64 == top).count() >= 40 * 40);
+}
+
+fn placed(name: &str) -> Object {
+    let cfg = EpisodeConfig::default();
+    objects::resolve(name, &cfg.object, &cfg.fit()).unwrap()
 }
 
 #[test]
-fn built_in_objects_have_the_papers_scale() {
+fn built_in_objects_are_scaled_like_the_authors_and_fit_the_scene() {
+    let cfg = EpisodeConfig::default();
+    let fit = cfg.fit();
+    assert!((fit.max_radius_m - 2.5).abs() < 1e-12 && (fit.max_height_m - 4.05).abs() < 1e-12);
     for name in objects::BUILTIN {
-        let o = objects::builtin(name).unwrap();
-        let (lo, hi) = o.bounds();
-        let ext = hi - lo;
-        let long = ext.x.max(ext.y);
-        assert!((1.5..=4.0).contains(&long), "{name}: {long} m long");
-        assert!(hi.z <= 3.0 && lo.z >= -1e-9, "{name}: z in {}..{}", lo.z, hi.z);
-        assert!(o.footprint_radius() <= 2.0, "{name}: radius {}", o.footprint_radius());
+        let o = placed(name);
+        let (lo, hi) = o.extent();
+        let diag = (hi - lo).norm();
+        let r = o.extreme_radius();
+        // 5.8 m diagonal unless a limit shrank it, and then it touches that limit
+        assert!(diag <= 5.8 + 1e-9, "{name}: diagonal {diag}");
+        // (the sub-voxel grid offset moves it by less than a voxel)
+        let touches = (r - fit.max_radius_m).abs() < 0.03 || (hi.z - lo.z - fit.max_height_m).abs() < 1e-9;
+        assert!((diag - 5.8).abs() < 1e-9 || touches, "{name}: diagonal {diag}, radius {r}, top {}", hi.z);
+        assert!(r <= fit.max_radius_m + 1e-9 && hi.z <= fit.max_height_m + 1e-9, "{name}");
+        // centred on the axis, standing on the floor (sunk by less than a voxel)
+        assert!(((hi.x + lo.x) / 2.0).abs() < 0.03 && ((hi.y + lo.y) / 2.0).abs() < 0.03, "{name}");
+        assert!(lo.z <= 0.0 && lo.z > -0.03, "{name}: bottom at {}", lo.z);
     }
+    // the other rules
+    let raw = objects::builtin("table").unwrap();
+    let (lo, hi) = raw.extent();
+    let f = |scale| {
+        let c = ObjectConfig { scale, grid_offset: false, ..ObjectConfig::default() };
+        let (l, h) = objects::place(raw.clone(), &c, &fit).unwrap().extent();
+        h - l
+    };
+    assert!((f(ObjectScale::Longest(3.0)).max() - 3.0).abs() < 1e-9);
+    assert!((f(ObjectScale::Factor(0.5)) - (hi - lo) * 0.5).norm() < 1e-9);
     assert!(objects::builtin("sofa").is_none());
-    assert!(objects::resolve("sofa", 3.0).unwrap_err().is_input());
+    let e = objects::resolve("sofa", &cfg.object, &fit).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("sofa"), "{e}");
+    for bad in ["diagonal", "diagonal:-1", "size:3", "factor:x"] {
+        assert!(ObjectScale::parse(bad).unwrap_err().is_input(), "{bad}");
+    }
+}
+
+#[test]
+fn no_face_of_a_placed_object_lies_on_a_voxel_boundary() {
+    for res in [0.03, 0.05] {
+        let cfg = EpisodeConfig::default();
+        let fit = Fit { resolution_m: res, ..cfg.fit() };
+        for name in objects::BUILTIN {
+            let o = objects::resolve(name, &cfg.object, &fit).unwrap();
+            let faces = o.axis_aligned_faces();
+            for (axis, coords) in faces.iter().enumerate() {
+                assert!(!coords.is_empty());
+                for c in coords {
+                    let f = (c / res).rem_euclid(1.0);
+                    let d = f.min(1.0 - f) * res;
+                    assert!(d > 2e-4, "{name} at {res} m: a face at {c} (axis {axis}) is {d} m from a boundary");
+                }
+            }
+        }
+        // without the offset the table's authored faces do sit on boundaries
+        if res == 0.03 {
+            let raw = objects::builtin("chair").unwrap();
+            let on = raw.axis_aligned_faces()[0].iter().any(|c| ((c / 0.03).round() * 0.03 - c).abs() < 1e-9);
+            assert!(on, "the authored chair has a face on the 0.03 m grid (x = -0.87)");
+        }
+    }
+}
+
+#[test]
+fn coverage_is_cumulative_while_the_map_may_lose_voxels() {
+    let cfg = MapConfig { resolution_m: 0.1, ..MapConfig::default() };
+    let cam = CameraConfig::default();
+    let mut map = Map::new(&cfg, &cam).unwrap();
+    let object = Object { name: "cube".into(), parts: vec![Part::cuboid([1.05, 0.05, 1.05], [0.08, 0.08, 0.08])] };
+    let gt = GroundTruth::surface(&object, cfg.resolution_m, cfg.gt_z_min_m);
+    let mut covered = Covered::new();
+    let m0 = metrics::compute(&map.tree, &cfg, &gt, &mut covered).unwrap();
+    assert_eq!((m0.coverage, m0.map_coverage), (0.0, 0.0));
+    let hit = Cloud { origin: [0.05, 0.05, 1.05], hits: vec![1.05, 0.05, 1.05], free_ends: vec![] };
+    map.integrate(&hit).unwrap();
+    let m1 = metrics::compute(&map.tree, &cfg, &gt, &mut covered).unwrap();
+    assert_eq!((m1.coverage, m1.map_coverage, m1.surface_coverage), (1.0, 1.0, 1.0));
+    // rays through the voxel free it (one hit at 0.7, then misses at 0.4)
+    let through = Cloud { origin: [0.05, 0.05, 1.05], hits: vec![3.05, 0.05, 1.05], free_ends: vec![] };
+    for _ in 0..3 {
+        map.integrate(&through).unwrap();
+    }
+    let m2 = metrics::compute(&map.tree, &cfg, &gt, &mut covered).unwrap();
+    assert_eq!(m2.map_coverage, 0.0, "the voxel is free now");
+    assert_eq!(m2.coverage, 1.0, "and stays covered");
+    // a fresh covered set sees only the present
+    assert_eq!(metrics::compute(&map.tree, &cfg, &gt, &mut Covered::new()).unwrap().coverage, 0.0);
+}
+
+fn reference(views: u32) -> ReferenceScan {
+    let gt = GtConfig { scan_width: 160, scan_height: 120, ..GtConfig::default() };
+    let vs = focusnbv::config::ViewSpaceConfig { positions: views, ..Default::default() };
+    ReferenceScan::new(&vs, 0.25, 0.70, &CameraConfig::default(), &gt)
+}
+
+#[test]
+fn the_observable_ground_truth_is_the_surface_the_reference_scan_sees() {
+    let o = placed("table");
+    let res = 0.05;
+    let scan = reference(20);
+    assert_eq!(scan.heights, vec![0.45, 0.25, 0.70]);
+    let dir = tempfile::tempdir().unwrap();
+    let gt_cfg = GtConfig::default();
+    let gt = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| {}).unwrap();
+    let surface = surface_keys(&o, res, 0.01);
+    assert_eq!(gt.surface, surface);
+    let n = gt.observable_len.unwrap();
+    assert_eq!(gt.len(), n);
+    assert!(n > surface.len() / 5 && n < surface.len(), "{n} of {}", surface.len());
+    // the table top's upper face (above every camera) is not observable; its
+    // underside is
+    let (_, hi) = o.extent();
+    let top = coord_to_key(hi.z - 1e-6, res);
+    let inner = |k: &focusnbv::map::Key| {
+        let c = |v: u16| focusnbv::map::key_to_coord(v as i64, res);
+        c(k.x).abs() < 1.0 && c(k.y).abs() < 0.5
+    };
+    let top_keys: Vec<usize> =
+        (0..surface.len()).filter(|&i| surface[i].z as i64 == top && inner(&surface[i])).collect();
+    assert!(!top_keys.is_empty());
+    assert!(top_keys.iter().all(|&i| !gt.counts(i)), "the upper face is hidden from every view");
+    // the cache answers the same, and is keyed by the scan's settings
+    let again = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| {
+        panic!("rendered although cached")
+    })
+    .unwrap();
+    assert_eq!(again.observable, gt.observable);
+    assert_eq!(GroundTruth::cached_observable(&o, res, 0.01, &scan, dir.path()), Some(n));
+    assert_eq!(GroundTruth::cached_observable(&o, res, 0.01, &reference(10), dir.path()), None);
+    // a damaged cache file is recomputed
+    let f = std::fs::read_dir(dir.path().join("gt")).unwrap().next().unwrap().unwrap().path();
+    std::fs::write(&f, b"{ not json").unwrap();
+    let mut rendered = 0;
+    let fixed = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| rendered += 1).unwrap();
+    assert_eq!(fixed.observable, gt.observable);
+    assert_eq!(rendered, 300, "20 positions x 5 orientations x 3 heights");
+    // surface mode counts every surface voxel
+    let s = GroundTruth::build(
+        &o,
+        res,
+        0.01,
+        &GtConfig { mode: GtMode::Surface, ..gt_cfg },
+        &scan,
+        Some(dir.path()),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(s.len(), surface.len());
 }
 
 fn small_scan(views: usize) -> focusnbv::scan::ScanReport {
@@ -110,6 +252,9 @@ fn small_scan(views: usize) -> focusnbv::scan::ScanReport {
         object: "chair".into(),
         views: Some(views),
         map: MapConfig { resolution_m: 0.05, ..MapConfig::default() },
+        camera: CameraConfig { width: 160, height: 120, ..CameraConfig::default() },
+        gt: GtConfig { scan_width: 160, scan_height: 120, ..GtConfig::default() },
+        cache_dir: Some(std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cache")),
         ..ScanOptions::default()
     };
     let r = scan::run(&opts, dir.path(), |_, _, _| {}).unwrap();
@@ -131,5 +276,12 @@ fn more_views_cover_more() {
     assert!(all.covered_volume_m3 > all.steps[0].metrics.covered_volume_m3);
     assert!(all.coverage > 0.0 && all.coverage <= 1.0);
     assert!(all.coverage > few.coverage + 0.04, "200 views {} vs 5 views {}", all.coverage, few.coverage);
+    for w in all.steps.windows(2) {
+        assert!(w[1].metrics.coverage >= w[0].metrics.coverage, "cumulative coverage never falls");
+        assert!(w[1].metrics.surface_coverage >= w[0].metrics.surface_coverage);
+    }
+    // the views see most of what the reference scan saw, but not all the surface
+    assert!(all.coverage > 0.8 && all.surface_coverage < all.coverage, "{} {}", all.coverage, all.surface_coverage);
+    assert!(all.observable_voxels < all.surface_voxels);
     assert!(all.complete && few.complete);
 }

@@ -1,6 +1,20 @@
 //! Mesh import (OBJ, STL) and its errors.
 
-use focusnbv::sim::objects::{import_mesh, resolve};
+use focusnbv::sim::objects::{self, Fit, ObjectConfig, ObjectScale, Up};
+
+fn fit() -> Fit {
+    Fit { max_radius_m: 2.5, max_height_m: 4.05, resolution_m: 0.03 }
+}
+
+/// Imports a mesh scaled to `longest` m, without the grid offset.
+fn import_mesh(p: &std::path::Path, longest: f64) -> focusnbv::Result<objects::Object> {
+    let cfg = ObjectConfig { scale: ObjectScale::Longest(longest), grid_offset: false, ..ObjectConfig::default() };
+    objects::place(objects::import_mesh(p, Up::Z)?, &cfg, &fit())
+}
+
+fn resolve(spec: &str, _longest: f64) -> focusnbv::Result<objects::Object> {
+    objects::resolve(spec, &ObjectConfig::default(), &fit())
+}
 use focusnbv::sim::scene::{Scene, SceneSpec};
 
 const CUBE_OBJ: &str = "# a unit cube, 2 x 1 x 0.5 after scaling by the test\n\
@@ -82,4 +96,26 @@ fn missing_or_malformed_meshes_are_errors_naming_the_file() {
         let e = import_mesh(&p, 3.0).unwrap_err();
         assert!(e.is_input() && e.to_string().contains(name), "{name}: {e}");
     }
+}
+
+#[test]
+fn y_up_meshes_are_turned_z_up_and_diagonal_scaling_fits_the_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    // 4 long (x), 2 tall in y (its up), 1 deep (z)
+    let p = dir.path().join("yup.obj");
+    std::fs::write(&p, CUBE_OBJ).unwrap();
+    let cfg =
+        ObjectConfig { up: Up::Y, scale: ObjectScale::Factor(1.0), grid_offset: false, ..ObjectConfig::default() };
+    let o = objects::place(objects::import_mesh(&p, Up::Y).unwrap(), &cfg, &fit()).unwrap();
+    let (lo, hi) = o.extent();
+    assert!((hi.z - lo.z - 2.0).abs() < 1e-9 && (hi.y - lo.y - 1.0).abs() < 1e-9, "{lo:?} {hi:?}");
+    // a 5.8 m diagonal would make it 5.1 m long: shrunk to the 2.5 m radius
+    let cfg = ObjectConfig { grid_offset: false, ..ObjectConfig::default() };
+    let o = objects::place(objects::import_mesh(&p, Up::Z).unwrap(), &cfg, &fit()).unwrap();
+    assert!((o.extreme_radius() - 2.5).abs() < 1e-9);
+    // a small object reaches the 5.8 m diagonal
+    let small = Fit { max_radius_m: 10.0, max_height_m: 10.0, resolution_m: 0.03 };
+    let o = objects::place(objects::import_mesh(&p, Up::Z).unwrap(), &cfg, &small).unwrap();
+    let (lo, hi) = o.extent();
+    assert!(((hi - lo).norm() - 5.8).abs() < 1e-9);
 }

@@ -3,9 +3,9 @@
 
 use focusnbv::config::CameraConfig;
 use focusnbv::geometry::{look_rotation, CameraPose};
-use focusnbv::scan::ScanRig;
 use focusnbv::sim::camera::{depth_to_cloud, Cloud, DepthCamera};
 use focusnbv::sim::objects::{Object, Part};
+use focusnbv::sim::scan_rig::ScanRig;
 use focusnbv::sim::scene::{RobotKind, Scene, SceneSpec};
 use nalgebra::{Point3, Vector3};
 
@@ -45,7 +45,7 @@ fn a_face_at_a_known_distance_reads_within_a_millimetre() {
 
 #[test]
 fn the_field_of_view_matches_the_configuration() {
-    for cam in [CameraConfig::default(), CameraConfig { width: 640, height: 480, ..CameraConfig::default() }] {
+    for cam in [CameraConfig { width: 160, height: 123, ..CameraConfig::default() }, CameraConfig::default()] {
         // a wall 2.8 m wide and 2.2 m tall, 2 m ahead, nearly filling the image:
         // count the columns and rows it fills
         let (hw, hh, d) = (1.4, 1.1, 2.0);
@@ -67,9 +67,14 @@ fn the_field_of_view_matches_the_configuration() {
         );
         assert!((vfov_measured - cam.vfov_deg).abs() < 0.5, "{}x{}: vfov {vfov_measured} vs {}", w, h, cam.vfov_deg);
     }
-    // the default image is the paper's 74 x 60 deg camera within half a degree
+    // the default image: 640 x 480 at the paper's 60 deg vertical (75.2 deg
+    // horizontal); the authors' profile makes it their 74 deg horizontal
     let c = CameraConfig::default();
-    assert!((c.hfov_deg() - 74.0).abs() < 0.5 && (c.vfov_deg - 60.0).abs() < 1e-12);
+    assert_eq!((c.width, c.height), (640, 480));
+    assert!((c.hfov_deg() - 75.18).abs() < 0.01 && (c.vfov_deg - 60.0).abs() < 1e-12, "{}", c.hfov_deg());
+    let authors = focusnbv::episode::config::Profile::Authors;
+    let a = focusnbv::episode::LoadedConfig::load_profile(authors, None, &[]).unwrap().config.camera;
+    assert!((a.hfov_deg() - 74.0).abs() < 0.01, "{}", a.hfov_deg());
 }
 
 #[test]

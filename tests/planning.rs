@@ -13,9 +13,9 @@ use focusnbv::planning::rays::{cast, Fov, RayConfig, RayCounters};
 use focusnbv::planning::rng::Rng;
 use focusnbv::planning::rrt::{intermediate_nodes, plan, sample_views, FreeSpace, RrtConfig};
 use focusnbv::planning::view_space::{self, View};
-use focusnbv::scan::ScanRig;
 use focusnbv::sim::camera::{depth_to_cloud, Cloud};
 use focusnbv::sim::objects;
+use focusnbv::sim::scan_rig::ScanRig;
 use nalgebra::{Point3, Vector3};
 use octomap_sys::{logodds, OcTree};
 
@@ -267,4 +267,53 @@ fn rrt_star_finds_a_free_connected_path_and_samples_valid_views() {
         }
         assert_eq!(views, sample_views(n, &space, &mut Rng::new(11)));
     }
+}
+
+#[test]
+fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_included() {
+    use focusnbv::planning::rays::{AngleRange, RsvGain};
+    // their grid: yaw -37..33, pitch -30..25 in 5 deg steps = 15 x 12 rays
+    let step = 5f64.to_radians();
+    assert_eq!(AngleRange::Deg([-37.0, 33.0]).angles(0.0, step).len(), 15);
+    assert_eq!(AngleRange::Deg([-30.0, 25.0]).angles(0.0, step).len(), 12);
+    assert_eq!(AngleRange::Fov.angles(75f64.to_radians(), step).len(), 15, "-35..35");
+    // a map of the chair with the floor mapped occupied, as their ground filter leaves it
+    let object = objects::builtin("chair").unwrap();
+    let cam = CameraConfig { width: 160, height: 120, floor_z_m: -1000.0, ..CameraConfig::default() };
+    let mcfg = MapConfig { resolution_m: 0.05, ..MapConfig::default() };
+    let all = view_space::generate(&ViewSpaceConfig::default());
+    let mut rig = ScanRig::new(&object, &cam).unwrap();
+    let mut map = Map::new(&mcfg, &cam).unwrap();
+    let mut cloud = Cloud::default();
+    for i in 0..4 {
+        rig.place(&all[i * 50].pose);
+        let img = rig.camera.render(&mut rig.scene).unwrap();
+        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
+        map.integrate(&cloud).unwrap();
+    }
+    let kb = KeyBox::from_config(&mcfg);
+    let with_floor = kb.with_floor(0.05);
+    let fov = Fov { h: cam.hfov_deg().to_radians(), v: cam.vfov_deg.to_radians() };
+    let paper = RayConfig::default();
+    let authors = RayConfig {
+        rsv_gain: RsvGain::AnyOccupied,
+        rsv_h_deg: AngleRange::Deg([-37.0, 33.0]),
+        rsv_v_deg: AngleRange::Deg([-30.0, 25.0]),
+        ..paper
+    };
+    let rear_side_grid = RayConfig { rsv_gain: RsvGain::RearSide, ..authors };
+    let mut floor_raised = false;
+    for v in all.iter().step_by(23) {
+        let mut c = RayCounters::default();
+        let any = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &authors, &mut c);
+        assert_eq!(c.rays_cast, 180);
+        let rear = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &rear_side_grid, &mut c);
+        assert!(any >= rear, "view {}: any-occupied {any} < rear-side {rear}", v.id);
+        let no_floor = rsv_gain(&map.mirror, &kb, 0.05, v, fov, &authors, &mut c);
+        assert!(any >= no_floor);
+        floor_raised |= any > no_floor;
+        assert!(any <= 180);
+    }
+    assert!(floor_raised, "floor voxels count for some view");
+    let _ = paper;
 }

@@ -10,11 +10,13 @@ use serde::{Deserialize, Serialize};
 use crate::config::{CameraConfig, MapConfig, ViewSpaceConfig};
 use crate::control::ControllerConfig;
 use crate::error::{Error, Result};
+use crate::map::ground_truth::{GtConfig, ReferenceScan};
 use crate::motion::MotionLimits;
 use crate::planning::focus::FocusConfig;
 use crate::planning::rays::RayConfig;
 use crate::planning::rrt::RrtConfig;
 use crate::robot::RobotSpec;
+use crate::sim::objects::{Fit, ObjectConfig};
 
 /// The sampling baseline's own settings.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -51,8 +53,11 @@ pub struct EpisodeConfig {
     /// Next-best views per episode.
     pub nbvs: usize,
     pub seed: u64,
+    pub object: ObjectConfig,
     pub camera: CameraConfig,
     pub map: MapConfig,
+    /// The coverage ground truth.
+    pub gt: GtConfig,
     pub views: ViewSpaceConfig,
     pub controller: ControllerConfig,
     pub motion: MotionLimits,
@@ -71,8 +76,10 @@ impl Default for EpisodeConfig {
         Self {
             nbvs: 10,
             seed: 0,
+            object: ObjectConfig::default(),
             camera: CameraConfig::default(),
             map: MapConfig::default(),
+            gt: GtConfig::default(),
             views: ViewSpaceConfig::default(),
             controller: ControllerConfig::default(),
             motion: MotionLimits::default(),
@@ -130,6 +137,70 @@ fn parse_set(s: &str) -> Result<(Vec<String>, toml::Value)> {
     Ok((k.split('.').map(String::from).collect(), value))
 }
 
+/// A preset of settings applied before the file and `--set` values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Profile {
+    /// The paper's text (the defaults).
+    Paper,
+    /// What the authors' published code does where the text says otherwise.
+    Authors,
+}
+
+impl Profile {
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "paper" => Ok(Profile::Paper),
+            "authors" => Ok(Profile::Authors),
+            _ => Err(bad(format!("unknown profile '{s}': expected paper or authors"))),
+        }
+    }
+
+    /// The profile's settings as `--set` values (see `notes/authors-protocol.md`).
+    pub fn sets(&self) -> Vec<String> {
+        match self {
+            Profile::Paper => vec![],
+            Profile::Authors => [
+                // 640 x 480 at 74 deg horizontal
+                "camera.vfov_deg=58.9534",
+                // their ground filter filters nothing: the floor is mapped occupied
+                "camera.floor_z_m=-1000.0",
+                "rays.rsv_gain=\"any_occupied\"",
+                "rays.rsv_h_deg=[-37.0, 33.0]",
+                "rays.rsv_v_deg=[-30.0, 25.0]",
+                "rays.include_end_voxel=true",
+                "focus.h_deg=[-45.0, 40.0]",
+                "focus.skip_lowest_deg=15.0",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        }
+    }
+}
+
+/// Applies one `KEY=VALUE` to the table of the configuration.
+fn apply_set(table: &mut toml::Table, s: &str, user: &mut BTreeSet<String>) -> Result<()> {
+    let (path, value) = parse_set(s)?;
+    let mut over = toml::Table::new();
+    let mut cur = &mut over;
+    for (i, p) in path.iter().enumerate() {
+        if i + 1 == path.len() {
+            cur.insert(p.clone(), value.clone());
+        } else {
+            cur = cur
+                .entry(p.clone())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+                .as_table_mut()
+                .ok_or_else(|| bad(format!("--set {s}: bad key")))?;
+        }
+    }
+    merge(table, over, "", user, "--set")?;
+    if let Err(e) = EpisodeConfig::deserialize(toml::Value::Table(table.clone())) {
+        return Err(bad(format!("--set {s}: {}", e.message())));
+    }
+    Ok(())
+}
+
 /// An episode configuration and the keys the user set (file or `--set`).
 #[derive(Debug, Clone)]
 pub struct LoadedConfig {
@@ -140,8 +211,16 @@ pub struct LoadedConfig {
 impl LoadedConfig {
     /// Defaults, then the file, then each `--set`, validated.
     pub fn load(file: Option<&Path>, sets: &[String]) -> Result<Self> {
+        Self::load_profile(Profile::Paper, file, sets)
+    }
+
+    /// Defaults, then the profile, the file and each `--set`, validated.
+    pub fn load_profile(profile: Profile, file: Option<&Path>, sets: &[String]) -> Result<Self> {
         let mut table = toml::Table::try_from(EpisodeConfig::default()).map_err(|e| Error::Runtime(e.to_string()))?;
         let mut user = BTreeSet::new();
+        for s in profile.sets() {
+            apply_set(&mut table, &s, &mut user)?;
+        }
         if let Some(path) = file {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| Error::input_file(path, format!("cannot read the configuration: {e}")))?;
@@ -154,24 +233,7 @@ impl LoadedConfig {
             }
         }
         for s in sets {
-            let (path, value) = parse_set(s)?;
-            let mut over = toml::Table::new();
-            let mut cur = &mut over;
-            for (i, p) in path.iter().enumerate() {
-                if i + 1 == path.len() {
-                    cur.insert(p.clone(), value.clone());
-                } else {
-                    cur = cur
-                        .entry(p.clone())
-                        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-                        .as_table_mut()
-                        .ok_or_else(|| bad(format!("--set {s}: bad key")))?;
-                }
-            }
-            merge(&mut table, over, "", &mut user, "--set")?;
-            if let Err(e) = EpisodeConfig::deserialize(toml::Value::Table(table.clone())) {
-                return Err(bad(format!("--set {s}: {}", e.message())));
-            }
+            apply_set(&mut table, s, &mut user)?;
         }
         let config: EpisodeConfig = toml::Value::Table(table)
             .try_into()
@@ -209,7 +271,31 @@ impl LoadedConfig {
 }
 
 impl EpisodeConfig {
+    /// Where the object must fit (see [`crate::sim::objects::place`]).
+    pub fn fit(&self) -> Fit {
+        Fit::new(
+            self.controller.forbidden_radius_m,
+            self.map.box_z_min_m + self.map.box_height_m,
+            self.map.resolution_m,
+            &self.object,
+        )
+    }
+
+    /// The ground truth's reference scan: the view space at the view height
+    /// and at the RRT* band's bottom and top (the camera heights the robot holds).
+    pub fn reference_scan(&self) -> ReferenceScan {
+        ReferenceScan::new(&self.views, self.rrt.z_min_m, self.rrt.z_max_m, &self.camera, &self.gt)
+    }
+
     pub fn validate(&self) -> Result<()> {
+        self.object.validate()?;
+        let g = &self.gt;
+        if !(8..=4096).contains(&g.scan_width) || !(8..=4096).contains(&g.scan_height) {
+            return Err(bad(format!(
+                "gt.scan_width/scan_height = {} x {}: expected 8..4096 pixels each",
+                g.scan_width, g.scan_height
+            )));
+        }
         if self.nbvs == 0 || self.nbvs > 1000 {
             return Err(bad(format!("nbvs = {}: expected 1..1000", self.nbvs)));
         }

@@ -19,21 +19,21 @@ use crate::error::{Error, Result};
 use crate::geometry::{CameraPose, Solid};
 use crate::log::{EpisodeLog, LinkShape};
 use crate::map::ground_truth::GroundTruth;
-use crate::map::metrics::{self, KeyBox, Metrics};
+use crate::map::metrics::{self, Covered, KeyBox, Metrics};
 use crate::map::pipeline::PipelinedMap;
 use crate::map::Map;
 use crate::motion::{self, MotionLimits, MotionStats, Termination, Watch};
 use crate::planning::focus::{focus_point, view_entropy, FocusTracker};
 use crate::planning::nbv::ViewSet;
-use crate::planning::rays::{Fov, RayCounters};
+use crate::planning::rays::{Fov, RayCounters, RsvGain};
 use crate::planning::rng::Rng;
 use crate::planning::rrt::{intermediate_nodes, plan, sample_views, FreeSpace};
 use crate::planning::view_space;
 use crate::robot::Robot;
-use crate::scan::write_atomic;
 use crate::sim::camera::{depth_to_cloud, Cloud, DepthCamera, DepthImage};
 use crate::sim::objects;
 use crate::sim::scene::{load_obstacles, RobotKind, Scene, SceneSpec};
+use crate::util::write_json_atomic;
 pub use config::{EpisodeConfig, LoadedConfig};
 
 /// How the robot moves between NBVs.
@@ -91,7 +91,8 @@ pub struct EpisodeOptions {
     /// free, cluttered or a TOML scene file.
     pub scene: String,
     pub config: EpisodeConfig,
-    pub mesh_size_m: f64,
+    /// Where the ground truth's reference scans are cached (None: not cached).
+    pub cache_dir: Option<PathBuf>,
     pub out: PathBuf,
 }
 
@@ -102,7 +103,12 @@ pub struct StepRecord {
     /// Candidate view id (none for step 0).
     pub view: Option<usize>,
     pub gain: Option<u32>,
+    /// Cumulative coverage of the ground truth (the paper's).
     pub coverage: f64,
+    /// Ground-truth voxels occupied in the map now.
+    pub map_coverage: f64,
+    /// Cumulative coverage of every surface voxel.
+    pub surface_coverage: f64,
     pub entropy: f64,
     pub covered_volume_m3: f64,
     pub occupied: u64,
@@ -159,7 +165,11 @@ pub struct EpisodeResult {
     pub min_obstacle_distance_m: f64,
     pub robot_obstacle_contacts: usize,
     pub contact_pairs: Vec<String>,
+    /// Voxels of the ground truth `coverage` counts (`config.gt.mode`).
     pub ground_truth_voxels: usize,
+    pub surface_voxels: usize,
+    /// Surface voxels the reference scan hits (None: no reference scan).
+    pub observable_voxels: Option<usize>,
     pub wall_breakdown: WallBreakdown,
     pub complete: bool,
 }
@@ -175,6 +185,8 @@ pub fn auc(coverage: &[f64]) -> f64 {
 
 /// Progress reporting (a bar on a terminal; nothing in tests).
 pub trait Progress {
+    /// The ground truth's reference scan: `done` of `total` views rendered.
+    fn ground_truth(&mut self, _done: usize, _total: usize) {}
     fn start(&mut self, _total: usize) {}
     fn step(&mut self, _done: usize, _coverage: f64, _sim_time_s: f64) {}
     fn tick(&mut self, _sim_time_s: f64) {}
@@ -280,17 +292,19 @@ fn robot_links(scene: &Scene) -> Vec<(Point3<f64>, nalgebra::UnitQuaternion<f64>
 }
 
 fn csv_header() -> &'static str {
-    "nbv,view,gain,coverage,entropy,covered_volume_m3,occupied,free,unknown,t_comp_s,t_exec_s,t_nbv_s,focus_points,views_evaluated,termination,camera_travel_m,base_travel_m,frames,rays_cast,voxels_visited,qp_failures,robot_obstacle_contacts\n"
+    "nbv,view,gain,coverage,map_coverage,surface_coverage,entropy,covered_volume_m3,occupied,free,unknown,t_comp_s,t_exec_s,t_nbv_s,focus_points,views_evaluated,termination,camera_travel_m,base_travel_m,frames,rays_cast,voxels_visited,qp_failures,robot_obstacle_contacts\n"
 }
 
 fn csv_row(s: &StepRecord) -> String {
     let opt = |v: Option<String>| v.unwrap_or_default();
     format!(
-        "{},{},{},{:.6},{:.3},{:.6},{},{},{},{:.6},{:.3},{:.6},{},{},{},{:.4},{:.4},{},{},{},{},{}\n",
+        "{},{},{},{:.6},{:.6},{:.6},{:.3},{:.6},{},{},{},{:.6},{:.3},{:.6},{},{},{},{:.4},{:.4},{},{},{},{},{}\n",
         s.nbv,
         opt(s.view.map(|v| v.to_string())),
         opt(s.gain.map(|v| v.to_string())),
         s.coverage,
+        s.map_coverage,
+        s.surface_coverage,
         s.entropy,
         s.covered_volume_m3,
         s.occupied,
@@ -355,7 +369,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
     let out = &opts.out;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let wall0 = Instant::now();
-    let object = objects::resolve(&opts.object, opts.mesh_size_m)?;
+    let object = objects::resolve(&opts.object, &cfg.object, &cfg.fit())?;
     let obstacles = load_obstacles(&opts.scene)?;
     let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
     let spec = SceneSpec {
@@ -370,8 +384,22 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
     robot.set_home(&mut scene);
     let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
     let mut map = PipelinedMap::new(Map::new(&cfg.map, &cfg.camera)?, cfg.threaded_integration)?;
-    let gt = GroundTruth::compute(&object, cfg.map.resolution_m, cfg.map.gt_z_min_m);
+    let gt = GroundTruth::build(
+        &object,
+        cfg.map.resolution_m,
+        cfg.map.gt_z_min_m,
+        &cfg.gt,
+        &cfg.reference_scan(),
+        opts.cache_dir.as_deref(),
+        &mut |d, t| progress.ground_truth(d, t),
+    )?;
+    let mut covered = Covered::new();
     let kb = KeyBox::from_config(&cfg.map);
+    // the authors' RSV test sees the floor layer too
+    let rsv_box = match cfg.rays.rsv_gain {
+        RsvGain::RearSide => kb,
+        RsvGain::AnyOccupied => kb.with_floor(cfg.map.resolution_m),
+    };
     let res = cfg.map.resolution_m;
     let fov = Fov { h: cfg.camera.hfov_deg().to_radians(), v: cfg.camera.vfov_deg.to_radians() };
     let mut views = ViewSet::new(view_space::generate(&cfg.views));
@@ -419,6 +447,8 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         robot_obstacle_contacts: 0,
         contact_pairs: vec![],
         ground_truth_voxels: gt.len(),
+        surface_voxels: gt.surface.len(),
+        observable_voxels: gt.observable_len,
         wall_breakdown: WallBreakdown::default(),
         complete: false,
     };
@@ -451,13 +481,12 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                 result.t_total_s = result.t_comp_s + result.t_exec_s;
                 result.wall_s = wall0.elapsed().as_secs_f64();
                 result.real_time_factor = result.t_exec_s / result.wall_s.max(1e-9);
-                let json = serde_json::to_vec_pretty(result).map_err(|e| Error::Runtime(e.to_string()))?;
-                write_atomic(&out.join("result.json"), &json)
+                write_json_atomic(&out.join("result.json"), result)
             };
         let m0 = {
             let m = map.map()?;
             let t0 = Instant::now();
-            let m0 = metrics::compute(&m.tree, &cfg.map, &gt)?;
+            let m0 = metrics::compute(&m.tree, &cfg.map, &gt, &mut covered)?;
             breakdown.metrics_s += t0.elapsed().as_secs_f64();
             m0
         };
@@ -474,7 +503,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             let mut step_counters = RayCounters::default();
             let mm = map.map()?;
             let t = Instant::now();
-            let choice = views.best(&mm.mirror, &kb, res, fov, &cfg.rays, &mut step_counters);
+            let choice = views.best(&mm.mirror, &rsv_box, res, fov, &cfg.rays, &mut step_counters);
             let t_nbv = t.elapsed().as_secs_f64();
             drop(mm);
             let Some(choice) = choice else { break };
@@ -620,7 +649,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
             breakdown.control_s += seg.control_s;
             let mm = map.map()?;
             let t = Instant::now();
-            let m = metrics::compute(&mm.tree, &cfg.map, &gt)?;
+            let m = metrics::compute(&mm.tree, &cfg.map, &gt, &mut covered)?;
             breakdown.metrics_s += t.elapsed().as_secs_f64();
             drop(mm);
             counters.add(&step_counters);
@@ -670,8 +699,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
     let map_written = map.map().and_then(|mut m| Ok(m.tree.write_binary(&out.join("map.bt"))?));
     let log_closed = log.as_mut().map_or(Ok(()), |l| l.close());
     result.complete = outcome.is_ok() && result.steps.len() == cfg.nbvs + 1;
-    let json = serde_json::to_vec_pretty(&result).map_err(|e| Error::Runtime(e.to_string()))?;
-    write_atomic(&out.join("result.json"), &json)?;
+    write_json_atomic(&out.join("result.json"), &result)?;
     outcome?;
     map_written?;
     log_closed?;
@@ -694,6 +722,8 @@ fn step_record(
         view,
         gain,
         coverage: m.coverage,
+        map_coverage: m.map_coverage,
+        surface_coverage: m.surface_coverage,
         entropy: m.entropy,
         covered_volume_m3: m.covered_volume_m3,
         occupied: m.occupied,

@@ -37,6 +37,13 @@ impl KeyBox {
         Self { min, max }
     }
 
+    /// The box extended down to the floor's voxel layers (the cells from just
+    /// below z = 0): what the authors' RSV test sees.
+    pub fn with_floor(mut self, resolution: f64) -> Self {
+        self.min[2] = self.min[2].min(coord_to_key(-resolution / 2.0, resolution));
+        self
+    }
+
     pub fn cells(&self) -> u64 {
         (0..3).map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64).product()
     }
@@ -57,8 +64,13 @@ impl KeyBox {
 /// Metrics of a map.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Metrics {
-    /// Fraction of ground-truth voxels that are occupied in the map.
+    /// Fraction of ground-truth voxels occupied at this or any earlier
+    /// measurement (the paper's coverage: it never decreases).
     pub coverage: f64,
+    /// Fraction of ground-truth voxels occupied in the map now.
+    pub map_coverage: f64,
+    /// As `coverage`, against every surface voxel (whatever the GT mode).
+    pub surface_coverage: f64,
     /// Sum of voxel entropies (nats) over the box, unknown at p = 0.5.
     pub entropy: f64,
     /// Known (free or occupied) volume in the box, m^3.
@@ -70,7 +82,8 @@ pub struct Metrics {
 
 /// Computes the metrics. Coarse (pruned) leaves are clipped to the box and
 /// weighted by the number of cells they cover.
-pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth) -> Result<Metrics> {
+/// `covered` accumulates the ground truth's covered voxels over the calls.
+pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth, covered: &mut Covered) -> Result<Metrics> {
     let r = cfg.resolution_m;
     let kb = KeyBox::from_config(cfg);
     let (lo, hi) = kb.coord_bounds(r);
@@ -103,8 +116,11 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth) -> Result<Metri
     let total = kb.cells();
     let unknown = total - occupied - free;
     let entropy = entropy_known + unknown as f64 * std::f64::consts::LN_2;
+    let c = covered.update(tree, gt)?;
     Ok(Metrics {
-        coverage: coverage(tree, gt)?,
+        coverage: c.coverage,
+        map_coverage: c.map_coverage,
+        surface_coverage: c.surface_coverage,
         entropy,
         covered_volume_m3: (occupied + free) as f64 * r * r * r,
         occupied,
@@ -113,18 +129,50 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth) -> Result<Metri
     })
 }
 
-/// Fraction of ground-truth voxels that are occupied in the tree.
-pub fn coverage(tree: &OcTree, gt: &GroundTruth) -> Result<f64> {
-    if gt.is_empty() {
-        return Ok(0.0);
+/// The three coverage figures of one measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoverageFigures {
+    pub coverage: f64,
+    pub map_coverage: f64,
+    pub surface_coverage: f64,
+}
+
+/// The covered set: the surface voxels occupied at some measurement so far.
+#[derive(Debug, Clone, Default)]
+pub struct Covered {
+    covered: Vec<bool>,
+}
+
+impl Covered {
+    pub fn new() -> Self {
+        Self::default()
     }
-    let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
-    let mut hit = 0usize;
-    for k in &gt.keys {
-        let n = tree.search_key(*k, 0)?;
-        if n.known && n.log_odds >= occ_thres {
-            hit += 1;
+
+    /// Adds the ground-truth voxels occupied now to the covered set; returns
+    /// the cumulative, present and cumulative-surface fractions.
+    pub fn update(&mut self, tree: &OcTree, gt: &GroundTruth) -> Result<CoverageFigures> {
+        if self.covered.len() != gt.surface.len() {
+            self.covered = vec![false; gt.surface.len()];
         }
+        let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
+        let (mut now, mut cum, mut cum_surface) = (0usize, 0usize, 0usize);
+        for (i, k) in gt.surface.iter().enumerate() {
+            let n = tree.search_key(*k, 0)?;
+            let occupied = n.known && n.log_odds >= occ_thres;
+            self.covered[i] |= occupied;
+            if self.covered[i] {
+                cum_surface += 1;
+            }
+            if gt.counts(i) {
+                now += occupied as usize;
+                cum += self.covered[i] as usize;
+            }
+        }
+        let frac = |n: usize, d: usize| if d == 0 { 0.0 } else { n as f64 / d as f64 };
+        Ok(CoverageFigures {
+            coverage: frac(cum, gt.len()),
+            map_coverage: frac(now, gt.len()),
+            surface_coverage: frac(cum_surface, gt.surface.len()),
+        })
     }
-    Ok(hit as f64 / gt.len() as f64)
 }

@@ -54,7 +54,7 @@ impl Map {
         let mut tree = OcTree::new(cfg.resolution_m)?;
         tree.set_sensor_model(&cfg.sensor_model())?;
         let discretize = camera.width as u64 * camera.height as u64 > cfg.discretize_above_pixels;
-        let mirror = Mirror::new(KeyBox::from_config(cfg));
+        let mirror = Mirror::new(KeyBox::from_config(cfg).with_floor(cfg.resolution_m));
         Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m, discretize, mirror })
     }
 
@@ -82,7 +82,7 @@ impl Map {
 
     /// Rebuilds the mirror from the tree (after changes made around `integrate`).
     pub fn resync_mirror(&mut self) -> Result<()> {
-        self.mirror = Mirror::from_tree(&self.tree, KeyBox::from_config(&self.cfg))?;
+        self.mirror = Mirror::from_tree(&self.tree, KeyBox::from_config(&self.cfg).with_floor(self.cfg.resolution_m))?;
         Ok(())
     }
 

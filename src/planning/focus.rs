@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{look_rotation, CameraPose};
 use crate::map::metrics::KeyBox;
 use crate::map::raycast::VoxelQuery;
-use crate::planning::rays::{cast_all, fov_rays, Fov, RayConfig, RayCounters};
+use crate::planning::rays::{cast_all, fov_rays, grid_rays, AngleRange, Fov, RayConfig, RayCounters};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -26,6 +26,10 @@ pub struct FocusConfig {
     /// and neither does focusnbv by default: low rays reach the floor within a
     /// metre and carry little entropy anyway.
     pub skip_lowest_deg: f64,
+    /// Yaw and pitch ranges of the focus rays: "fov" (the expanded FoV,
+    /// centred) or [low, high] degrees (the authors: yaw -45..40).
+    pub h_deg: AngleRange,
+    pub v_deg: AngleRange,
 }
 
 impl Default for FocusConfig {
@@ -36,6 +40,8 @@ impl Default for FocusConfig {
             focus_distance_m: 2.5,
             update_distance_m: 1.0,
             skip_lowest_deg: 0.0,
+            h_deg: AngleRange::Fov,
+            v_deg: AngleRange::Fov,
         }
     }
 }
@@ -65,11 +71,11 @@ pub fn focus_point(
         forward = Vector3::x();
     }
     let rot = look_rotation(&forward.normalize(), &Vector3::z());
-    let dirs = fov_rays(
+    let step = rays.angular_step_deg.to_radians();
+    let dirs = grid_rays(
         &rot,
-        cfg.expanded_hfov_deg.to_radians(),
-        cfg.expanded_vfov_deg.to_radians(),
-        rays.angular_step_deg.to_radians(),
+        &cfg.h_deg.angles(cfg.expanded_hfov_deg.to_radians(), step),
+        &cfg.v_deg.angles(cfg.expanded_vfov_deg.to_radians(), step),
         cfg.skip_lowest_deg.to_radians(),
     );
     let res = cast_all(map, bounds, resolution, camera, &dirs, rays, counters);

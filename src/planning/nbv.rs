@@ -7,10 +7,13 @@ use serde::Serialize;
 
 use crate::map::metrics::KeyBox;
 use crate::map::raycast::VoxelQuery;
-use crate::planning::rays::{cast_all, fov_rays, Fov, RayConfig, RayCounters};
+use crate::planning::rays::{cast_all, grid_rays, Fov, RayConfig, RayCounters, RsvGain};
 use crate::planning::view_space::View;
 
-/// The rear-side-voxel gain of a view with a camera of FoV hfov x vfov (radians).
+/// The rear-side-voxel gain of a view with a camera of FoV hfov x vfov
+/// (radians), over the rays of `cfg.rsv_h_deg` x `cfg.rsv_v_deg`. With
+/// `RsvGain::AnyOccupied` every ray that reaches an occupied voxel in
+/// `bounds` scores (pass the box with the floor layer, as the authors' code sees it).
 pub fn rsv_gain(
     map: &impl VoxelQuery,
     bounds: &KeyBox,
@@ -20,9 +23,14 @@ pub fn rsv_gain(
     cfg: &RayConfig,
     counters: &mut RayCounters,
 ) -> u32 {
-    let dirs = fov_rays(&view.pose.rotation, fov.h, fov.v, cfg.angular_step_deg.to_radians(), 0.0);
-    cast_all(map, bounds, resolution, &view.pose.position, &dirs, cfg, counters).iter().filter(|r| r.rear_side).count()
-        as u32
+    let step = cfg.angular_step_deg.to_radians();
+    let dirs =
+        grid_rays(&view.pose.rotation, &cfg.rsv_h_deg.angles(fov.h, step), &cfg.rsv_v_deg.angles(fov.v, step), 0.0);
+    let res = cast_all(map, bounds, resolution, &view.pose.position, &dirs, cfg, counters);
+    match cfg.rsv_gain {
+        RsvGain::RearSide => res.iter().filter(|r| r.rear_side).count() as u32,
+        RsvGain::AnyOccupied => res.iter().filter(|r| r.hit.is_some()).count() as u32,
+    }
 }
 
 /// The candidate views still to visit.

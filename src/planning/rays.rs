@@ -17,11 +17,88 @@ pub struct RayConfig {
     pub max_range_m: f64,
     /// The authors' code also adds the entropy of a ray's end voxel.
     pub include_end_voxel: bool,
+    /// What a ray of a candidate view scores for its RSV gain.
+    pub rsv_gain: RsvGain,
+    /// Yaw and pitch ranges of the RSV rays: "fov" (the camera's, centred on
+    /// the optical axis) or [low, high] degrees from low in steps.
+    pub rsv_h_deg: AngleRange,
+    pub rsv_v_deg: AngleRange,
 }
 
 impl Default for RayConfig {
     fn default() -> Self {
-        Self { angular_step_deg: 5.0, max_range_m: 4.5, include_end_voxel: false }
+        Self {
+            angular_step_deg: 5.0,
+            max_range_m: 4.5,
+            include_end_voxel: false,
+            rsv_gain: RsvGain::RearSide,
+            rsv_h_deg: AngleRange::Fov,
+            rsv_v_deg: AngleRange::Fov,
+        }
+    }
+}
+
+/// The RSV gain's ray test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RsvGain {
+    /// The paper (Isler et al.): the first occupied voxel is directly behind an unknown one.
+    RearSide,
+    /// The authors' code (its past-the-end read): the ray reaches any occupied
+    /// voxel, the floor layer included.
+    AnyOccupied,
+}
+
+/// A range of ray angles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AngleRange {
+    /// The field of view in question, rays symmetric about its axis.
+    Fov,
+    /// From `low` to at most `high` degrees, in angular steps from `low`.
+    Deg([f64; 2]),
+}
+
+impl Serialize for AngleRange {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            AngleRange::Fov => s.serialize_str("fov"),
+            AngleRange::Deg(r) => r.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for AngleRange {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            S(String),
+            R([f64; 2]),
+        }
+        match Raw::deserialize(d)? {
+            Raw::S(s) if s == "fov" => Ok(AngleRange::Fov),
+            Raw::R([a, b]) if a.is_finite() && b.is_finite() && a <= b && a >= -90.0 && b <= 90.0 => {
+                Ok(AngleRange::Deg([a, b]))
+            }
+            _ => Err(serde::de::Error::custom("expected \"fov\" or [low, high] degrees with -90 <= low <= high <= 90")),
+        }
+    }
+}
+
+impl AngleRange {
+    /// Ray angles (radians): for `Fov`, `floor(half / step)` steps each side of 0.
+    pub fn angles(&self, fov: f64, step: f64) -> Vec<f64> {
+        match self {
+            AngleRange::Fov => {
+                let n = ((fov / 2.0) / step + 1e-9).floor() as i64;
+                (-n..=n).map(|i| i as f64 * step).collect()
+            }
+            AngleRange::Deg([lo, hi]) => {
+                let (lo, hi) = (lo.to_radians(), hi.to_radians());
+                let n = ((hi - lo) / step + 1e-9).floor() as i64;
+                (0..=n).map(|i| lo + i as f64 * step).collect()
+            }
+        }
     }
 }
 
@@ -58,17 +135,19 @@ impl RayCounters {
 /// `floor(half / step)` each side. `skip_below` drops rays pitched lower than
 /// that many radians below the lowest (0: keep all).
 pub fn fov_rays(rotation: &UnitQuaternion<f64>, hfov: f64, vfov: f64, step: f64, skip_below: f64) -> Vec<Vector3<f64>> {
-    let nh = ((hfov / 2.0) / step + 1e-9).floor() as i64;
-    let nv = ((vfov / 2.0) / step + 1e-9).floor() as i64;
-    let lowest = -(nv as f64) * step;
-    let mut out = Vec::with_capacity(((2 * nh + 1) * (2 * nv + 1)) as usize);
-    for j in -nv..=nv {
-        let b = j as f64 * step;
+    grid_rays(rotation, &AngleRange::Fov.angles(hfov, step), &AngleRange::Fov.angles(vfov, step), skip_below)
+}
+
+/// Rays at every yaw of `yaws` and pitch of `pitches` (radians), rows from the
+/// lowest pitch; `skip_below` drops pitches less than that above the lowest.
+pub fn grid_rays(rotation: &UnitQuaternion<f64>, yaws: &[f64], pitches: &[f64], skip_below: f64) -> Vec<Vector3<f64>> {
+    let lowest = pitches.iter().cloned().fold(f64::INFINITY, f64::min);
+    let mut out = Vec::with_capacity(yaws.len() * pitches.len());
+    for &b in pitches {
         if skip_below > 0.0 && b < lowest + skip_below - 1e-9 {
             continue;
         }
-        for i in -nh..=nh {
-            let a = i as f64 * step;
+        for &a in yaws {
             let d = Vector3::new(a.sin() * b.cos(), b.sin(), -a.cos() * b.cos());
             out.push(rotation * d);
         }

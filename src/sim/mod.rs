@@ -2,4 +2,5 @@
 
 pub mod camera;
 pub mod objects;
+pub mod scan_rig;
 pub mod scene;

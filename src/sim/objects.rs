@@ -8,7 +8,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
@@ -69,23 +70,210 @@ pub struct Object {
 /// Names of the built-in objects.
 pub const BUILTIN: [&str; 4] = ["chair", "table", "barrier", "shelf"];
 
-/// Longest side of an imported mesh after scaling, metres.
-pub const DEFAULT_MESH_SIZE_M: f64 = 3.0;
+/// How an object is sized before it is placed in the scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ObjectScale {
+    /// Bounding-box diagonal in metres (the authors: ShapeNet's unit diagonal x 5.8).
+    Diagonal(f64),
+    /// Longest bounding-box side in metres.
+    Longest(f64),
+    /// A plain factor on the object's own units (no fitting).
+    Factor(f64),
+}
+
+impl ObjectScale {
+    pub fn parse(s: &str) -> Result<Self> {
+        let bad = || {
+            Error::Input(format!(
+                "object scale '{s}': expected diagonal:METRES, longest:METRES or factor:F (a positive number)"
+            ))
+        };
+        let (kind, v) = s.split_once(':').ok_or_else(bad)?;
+        let v: f64 = v.trim().parse().map_err(|_| bad())?;
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(bad());
+        }
+        match kind.trim() {
+            "diagonal" => Ok(Self::Diagonal(v)),
+            "longest" => Ok(Self::Longest(v)),
+            "factor" => Ok(Self::Factor(v)),
+            _ => Err(bad()),
+        }
+    }
+}
+
+impl std::fmt::Display for ObjectScale {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Diagonal(v) => write!(f, "diagonal:{v}"),
+            Self::Longest(v) => write!(f, "longest:{v}"),
+            Self::Factor(v) => write!(f, "factor:{v}"),
+        }
+    }
+}
+
+impl Serialize for ObjectScale {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(&self.to_string())
+    }
+}
+
+impl<'de> Deserialize<'de> for ObjectScale {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        ObjectScale::parse(&s).map_err(serde::de::Error::custom)
+    }
+}
+
+/// The up axis of an imported mesh (ShapeNet is Y-up).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Up {
+    Y,
+    Z,
+}
+
+/// Sizing and placement of the object (the `object` section of the configuration).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObjectConfig {
+    pub scale: ObjectScale,
+    /// Up axis of imported meshes.
+    pub up: Up,
+    /// Gap kept between the object and the controller's forbidden cylinder (m):
+    /// a scaled object wider than the cylinder less this is shrunk to fit.
+    pub margin_m: f64,
+    /// Shift the object by less than a voxel so that no axis-aligned face lies
+    /// on a voxel boundary (where its voxel would land on the free side).
+    pub grid_offset: bool,
+}
+
+impl Default for ObjectConfig {
+    fn default() -> Self {
+        Self { scale: ObjectScale::Diagonal(5.8), up: Up::Z, margin_m: 0.25, grid_offset: true }
+    }
+}
+
+impl ObjectConfig {
+    pub fn validate(&self) -> Result<()> {
+        if !(self.margin_m >= 0.0 && self.margin_m.is_finite()) {
+            return Err(Error::Input(format!("object.margin_m = {}: expected a length >= 0", self.margin_m)));
+        }
+        Ok(())
+    }
+}
+
+/// Where a scaled object must fit: inside a vertical cylinder about the z axis
+/// and under a height (the forbidden cylinder less the margin, the metrics box's top).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fit {
+    pub max_radius_m: f64,
+    pub max_height_m: f64,
+    /// The map's voxel size (for the grid offset).
+    pub resolution_m: f64,
+}
+
+impl Fit {
+    /// The defaults: forbidden radius 2.75 m, box top 4.05 m, 0.03 m voxels.
+    pub fn new(forbidden_radius_m: f64, box_top_m: f64, resolution_m: f64, cfg: &ObjectConfig) -> Self {
+        Self { max_radius_m: forbidden_radius_m - cfg.margin_m, max_height_m: box_top_m, resolution_m }
+    }
+}
 
 /// A built-in object by name, or an object imported from a mesh file when
-/// `spec` names an existing path or ends in `.obj` / `.stl`.
-pub fn resolve(spec: &str, mesh_size_m: f64) -> Result<Object> {
-    if let Some(o) = builtin(spec) {
-        return Ok(o);
+/// `spec` names an existing path or ends in `.obj` / `.stl`; scaled and
+/// placed by `cfg` (see [`place`]).
+pub fn resolve(spec: &str, cfg: &ObjectConfig, fit: &Fit) -> Result<Object> {
+    cfg.validate()?;
+    let raw = if let Some(o) = builtin(spec) {
+        o
+    } else {
+        let lower = spec.to_ascii_lowercase();
+        if lower.ends_with(".obj") || lower.ends_with(".stl") || Path::new(spec).exists() {
+            import_mesh(Path::new(spec), cfg.up)?
+        } else {
+            return Err(Error::Input(format!(
+                "unknown object '{spec}': expected one of {} or a path to an .obj or .stl mesh",
+                BUILTIN.join(", ")
+            )));
+        }
+    };
+    place(raw, cfg, fit)
+}
+
+/// Scales the object by `cfg.scale` (diagonal and longest shrunk where needed
+/// to fit `fit`), centres its bounding box on the z axis, stands it on the
+/// floor and, with `cfg.grid_offset`, shifts it by the sub-voxel offset that
+/// keeps its axis-aligned faces farthest from voxel boundaries.
+pub fn place(mut object: Object, cfg: &ObjectConfig, fit: &Fit) -> Result<Object> {
+    let (lo, hi) = object.extent();
+    let ext = hi - lo;
+    if !(ext.max() > 0.0 && ext.iter().all(|v| v.is_finite())) {
+        return Err(Error::Input(format!("object '{}' is degenerate (zero or non-finite extent)", object.name)));
     }
-    let lower = spec.to_ascii_lowercase();
-    if lower.ends_with(".obj") || lower.ends_with(".stl") || Path::new(spec).exists() {
-        return import_mesh(Path::new(spec), mesh_size_m);
+    let centre = Vector3::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0, lo.z);
+    object.transform(-centre, 1.0);
+    let mut s = match cfg.scale {
+        ObjectScale::Diagonal(d) => d / ext.norm(),
+        ObjectScale::Longest(l) => l / ext.max(),
+        ObjectScale::Factor(f) => f,
+    };
+    if !matches!(cfg.scale, ObjectScale::Factor(_)) {
+        let r = object.extreme_radius();
+        // the grid offset below moves it by up to half a voxel in x and y
+        let max_r =
+            fit.max_radius_m - if cfg.grid_offset { fit.resolution_m * std::f64::consts::FRAC_1_SQRT_2 } else { 0.0 };
+        if r * s > max_r {
+            s = max_r / r;
+        }
+        if ext.z * s > fit.max_height_m {
+            s = fit.max_height_m / ext.z;
+        }
     }
-    Err(Error::Input(format!(
-        "unknown object '{spec}': expected one of {} or a path to an .obj or .stl mesh",
-        BUILTIN.join(", ")
-    )))
+    if !(s > 0.0 && s.is_finite()) {
+        return Err(Error::Input(format!("object '{}': scale {s} is not a positive factor", object.name)));
+    }
+    object.transform(Vector3::zeros(), s);
+    if cfg.grid_offset && fit.resolution_m > 0.0 {
+        let off = grid_offset(&object, fit.resolution_m);
+        object.transform(off, 1.0);
+    }
+    Ok(object)
+}
+
+/// The offset (x, y in [-res/2, res/2), z in (-res, 0]: the object sinks a
+/// little, never floats) that puts voxel boundaries in the middle of the
+/// widest gap between the fractional positions of the object's axis-aligned faces.
+pub fn grid_offset(object: &Object, res: f64) -> Vector3<f64> {
+    let faces = object.axis_aligned_faces();
+    let mut off = Vector3::zeros();
+    for axis in 0..3 {
+        let mut fr: Vec<f64> = faces[axis].iter().map(|c| (c / res).rem_euclid(1.0)).collect();
+        if fr.is_empty() {
+            continue;
+        }
+        fr.sort_by(|a, b| a.total_cmp(b));
+        // the widest circular gap between consecutive fractions
+        let (mut best_gap, mut best_mid) = (1.0 - fr[fr.len() - 1] + fr[0], (fr[fr.len() - 1] + 1.0 + fr[0]) / 2.0);
+        for w in fr.windows(2) {
+            if w[1] - w[0] > best_gap {
+                best_gap = w[1] - w[0];
+                best_mid = (w[0] + w[1]) / 2.0;
+            }
+        }
+        // shift so that best_mid lands on a boundary (fraction 0)
+        let mut d = (-best_mid).rem_euclid(1.0);
+        if axis == 2 {
+            d -= 1.0;
+            if d <= -1.0 {
+                d += 1.0;
+            }
+        } else if d >= 0.5 {
+            d -= 1.0;
+        }
+        off[axis] = d * res;
+    }
+    off
 }
 
 /// A built-in object: sizes are the paper's (ShapeNet models scaled about 5.8x):
@@ -145,12 +333,9 @@ pub fn builtin(name: &str) -> Option<Object> {
     Some(Object { name: name.to_string(), parts })
 }
 
-/// Imports an OBJ or STL mesh: scaled uniformly so that its longest side is
-/// `size_m`, z up, centred on the z axis and resting on the floor.
-pub fn import_mesh(path: &Path, size_m: f64) -> Result<Object> {
-    if !(size_m > 0.0 && size_m.is_finite()) {
-        return Err(Error::Input(format!("mesh size {size_m} m: expected a positive length")));
-    }
+/// Imports an OBJ or STL mesh in its own units, turned z up (see [`place`]
+/// for its size and position).
+pub fn import_mesh(path: &Path, up: Up) -> Result<Object> {
     let bytes = std::fs::read(path).map_err(|e| Error::input_file(path, format!("cannot read mesh: {e}")))?;
     let lower = path.to_string_lossy().to_ascii_lowercase();
     let (mut vertices, triangles) = if lower.ends_with(".stl") {
@@ -164,14 +349,14 @@ pub fn import_mesh(path: &Path, size_m: f64) -> Result<Object> {
     }
     let (lo, hi) = bounds(&vertices);
     let ext = hi - lo;
-    let longest = ext.max();
-    if !(longest.is_finite() && longest > 0.0) {
+    if !(ext.max() > 0.0 && ext.iter().all(|v| v.is_finite())) {
         return Err(Error::input_file(path, "mesh is degenerate (zero or non-finite extent)"));
     }
-    let s = size_m / longest;
-    let c = Vector3::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0, lo.z);
-    for v in &mut vertices {
-        *v = Point3::from((v.coords - c) * s);
+    if up == Up::Y {
+        // +90 deg about x: y becomes z
+        for v in &mut vertices {
+            *v = Point3::new(v.x, -v.z, v.y);
+        }
     }
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
     Ok(Object { name, parts: vec![Part { shape: Shape::Mesh { vertices, triangles }, pose: Isometry3::identity() }] })
@@ -305,6 +490,130 @@ pub fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshData, String> {
 }
 
 impl Object {
+    /// Exact axis-aligned bounds of the parts (box corners, cylinder rims, mesh vertices).
+    pub fn extent(&self) -> (Point3<f64>, Point3<f64>) {
+        bounds(&self.extreme_points())
+    }
+
+    /// Points whose hull holds every part: box corners, points on cylinder
+    /// rims (every 5 deg: within 0.1 % of the true radius), mesh vertices.
+    fn extreme_points(&self) -> Vec<Point3<f64>> {
+        let mut pts = Vec::new();
+        for part in &self.parts {
+            match &part.shape {
+                Shape::Box { half } => {
+                    for i in 0..8 {
+                        let c = |b: usize, h: f64| if i >> b & 1 == 1 { h } else { -h };
+                        pts.push(part.pose * Point3::new(c(0, half.x), c(1, half.y), c(2, half.z)));
+                    }
+                }
+                Shape::Cylinder { radius, half_height } => {
+                    for k in 0..72 {
+                        let a = std::f64::consts::TAU * k as f64 / 72.0;
+                        for z in [-*half_height, *half_height] {
+                            pts.push(part.pose * Point3::new(radius * a.cos(), radius * a.sin(), z));
+                        }
+                    }
+                }
+                Shape::Mesh { vertices, .. } => pts.extend(vertices.iter().map(|v| part.pose * v)),
+            }
+        }
+        pts
+    }
+
+    /// Largest horizontal distance of the object from the z axis.
+    pub fn extreme_radius(&self) -> f64 {
+        self.extreme_points().iter().map(|p| p.x.hypot(p.y)).fold(0.0, f64::max)
+    }
+
+    /// Translates by `t` after scaling about the origin by `s`.
+    pub fn transform(&mut self, t: Vector3<f64>, s: f64) {
+        for part in &mut self.parts {
+            match &mut part.shape {
+                Shape::Box { half } => *half *= s,
+                Shape::Cylinder { radius, half_height } => {
+                    *radius *= s;
+                    *half_height *= s;
+                }
+                Shape::Mesh { vertices, .. } => {
+                    for v in vertices.iter_mut() {
+                        *v = Point3::from(v.coords * s + t);
+                    }
+                    continue;
+                }
+            }
+            let p = part.pose.translation.vector * s + t;
+            part.pose.translation = Translation3::from(p);
+        }
+    }
+
+    /// World coordinates of the object's axis-aligned faces, per axis: box
+    /// faces and cylinder caps of parts without rotation, and mesh triangles
+    /// whose normal is along an axis.
+    pub fn axis_aligned_faces(&self) -> [Vec<f64>; 3] {
+        let mut out: [Vec<f64>; 3] = Default::default();
+        for part in &self.parts {
+            let t = part.pose.translation.vector;
+            let aligned = part.pose.rotation.angle() < 1e-9;
+            match &part.shape {
+                Shape::Box { half } if aligned => {
+                    for i in 0..3 {
+                        out[i].extend([t[i] - half[i], t[i] + half[i]]);
+                    }
+                }
+                Shape::Cylinder { half_height, .. } if aligned => out[2].extend([t.z - half_height, t.z + half_height]),
+                Shape::Mesh { vertices, triangles } => {
+                    for tri in triangles {
+                        let [a, b, c] = tri.map(|i| part.pose * vertices[i as usize]);
+                        let n = (b - a).cross(&(c - a));
+                        let len = n.norm();
+                        if len <= 0.0 {
+                            continue;
+                        }
+                        for i in 0..3 {
+                            if n[i].abs() / len > 0.9999 {
+                                out[i].push((a[i] + b[i] + c[i]) / 3.0);
+                            }
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
+    }
+
+    /// A hash of the geometry (shapes and poses, bit for bit): the ground
+    /// truth's cache key.
+    pub fn geometry_hash(&self) -> u64 {
+        let mut h = Fnv::new();
+        for part in &self.parts {
+            let t = part.pose.translation.vector;
+            let q = part.pose.rotation.quaternion();
+            h.f64s(&[t.x, t.y, t.z, q.w, q.i, q.j, q.k]);
+            match &part.shape {
+                Shape::Box { half } => {
+                    h.u64(1);
+                    h.f64s(half.as_slice());
+                }
+                Shape::Cylinder { radius, half_height } => {
+                    h.u64(2);
+                    h.f64s(&[*radius, *half_height]);
+                }
+                Shape::Mesh { vertices, triangles } => {
+                    h.u64(3);
+                    for v in vertices {
+                        h.f64s(&[v.x, v.y, v.z]);
+                    }
+                    for t in triangles {
+                        h.u64(((t[0] as u64) << 42) ^ ((t[1] as u64) << 21) ^ t[2] as u64);
+                    }
+                }
+            }
+        }
+        h.finish()
+    }
+
     /// Axis-aligned bounds of the object in the world.
     pub fn bounds(&self) -> (Point3<f64>, Point3<f64>) {
         bounds(&self.surface_samples(0.05))
@@ -437,5 +746,37 @@ fn sample_part(part: &Part, h: f64, out: &mut Vec<Point3<f64>>) {
                 }
             }
         }
+    }
+}
+
+/// FNV-1a, 64 bit: a stable hash (the same on every machine and build).
+pub struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Fnv {
+    pub fn new() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+    pub fn bytes(&mut self, b: &[u8]) {
+        for &x in b {
+            self.0 ^= x as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    pub fn u64(&mut self, v: u64) {
+        self.bytes(&v.to_le_bytes());
+    }
+    pub fn f64s(&mut self, v: &[f64]) {
+        for x in v {
+            self.u64(x.to_bits());
+        }
+    }
+    pub fn finish(&self) -> u64 {
+        self.0
     }
 }
