@@ -221,3 +221,63 @@ pub fn planning() -> Result<BenchResults> {
     out.insert("rrt_plan_ms".into(), median(&t));
     Ok(out)
 }
+
+/// One view of a reaching sweep.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct SweepRow {
+    pub view: usize,
+    pub termination: crate::motion::Termination,
+    pub sim_time_s: f64,
+    pub position_error_m: f64,
+    pub direction_error: f64,
+    pub contacts: usize,
+    pub unreachable: Option<String>,
+}
+
+/// The reaching sweep: the robot drives to every `every`-th candidate view of
+/// its view space, each from the home pose or (`chained`) from where the last
+/// one ended, with the episode's controller and limits, in the given obstacles.
+pub fn sweep(
+    kind: crate::sim::scene::RobotKind,
+    obstacles: Vec<crate::sim::scene::Obstacle>,
+    chained: bool,
+    every: usize,
+    sets: &[String],
+    mut progress: impl FnMut(&SweepRow),
+) -> Result<Vec<SweepRow>> {
+    use crate::control::{Controller, Task};
+    use crate::goto::{goto_scene, GotoOptions};
+    use crate::motion::{drive, Watch};
+    let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(kind.spec())?.config;
+    let views = view_space::generate(&cfg.views);
+    let mut opts = GotoOptions::new(kind, views[0].pose.position, views[0].pose.optical_axis());
+    opts.obstacles = obstacles;
+    opts.controller = cfg.controller;
+    opts.limits = cfg.motion;
+    let (mut scene, robot) = goto_scene(&opts)?;
+    let solids = opts.obstacles.iter().map(|o| o.solid()).collect();
+    let fov = (cfg.camera.hfov_deg().to_radians(), cfg.camera.vfov_deg.to_radians());
+    let c = Controller::new(opts.controller, solids, fov.0, fov.1, robot.arm_limits.clone())?
+        .with_arm_home(robot.spec.home_arm);
+    let watch = Watch::new(&scene, opts.obstacles.len());
+    let mut rows = vec![];
+    for v in views.iter().step_by(every.max(1)) {
+        if !chained || rows.is_empty() {
+            robot.set_home(&mut scene);
+        }
+        let mut task = Task { position: v.pose.position, direction: v.pose.optical_axis(), focus: None };
+        let st = drive(&mut scene, &robot, &c, &mut task, &opts.limits, &watch, |_, _, _| Ok(()))?;
+        let row = SweepRow {
+            view: v.id,
+            termination: st.termination,
+            sim_time_s: st.sim_time_s,
+            position_error_m: st.final_position_error_m,
+            direction_error: st.final_direction_error,
+            contacts: st.robot_obstacle_contacts,
+            unreachable: st.unreachable,
+        };
+        progress(&row);
+        rows.push(row);
+    }
+    Ok(rows)
+}

@@ -29,19 +29,21 @@ pub struct GotoOptions {
 }
 
 impl GotoOptions {
-    /// Defaults, with the robot's own default for the circulation constraint.
+    /// The episode's defaults for this robot: the same controller, limits and camera.
     pub fn new(robot: RobotKind, target: Point3<f64>, direction: Vector3<f64>) -> Self {
-        let mut controller = ControllerConfig::default();
-        controller.constraints.circulation = robot.spec().circulation;
+        let cfg = crate::episode::LoadedConfig::load(None, &[])
+            .and_then(|l| l.for_robot(robot.spec()))
+            .map(|l| l.config)
+            .unwrap_or_default();
         Self {
             robot,
             target,
             direction,
             focus: None,
             obstacles: vec![],
-            controller,
-            limits: MotionLimits::default(),
-            camera: CameraConfig::default(),
+            controller: cfg.controller,
+            limits: cfg.motion,
+            camera: cfg.camera,
             start: None,
         }
     }
@@ -103,7 +105,8 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
         opts.camera.hfov_deg().to_radians(),
         opts.camera.vfov_deg.to_radians(),
         robot.arm_limits.clone(),
-    )?;
+    )?
+    .with_arm_home(robot.spec.home_arm);
     let mut task = Task { position: opts.target, direction: opts.direction / n, focus: opts.focus };
     let watch = Watch::new(&scene, opts.obstacles.len());
     let t = std::time::Instant::now();

@@ -95,7 +95,7 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         without: Vec<String>,
         /// Simulated-time limit, seconds.
-        #[arg(long, default_value_t = 120.0)]
+        #[arg(long, default_value_t = focusnbv::motion::MotionLimits::default().time_limit_s)]
         time_limit: f64,
         #[arg(long)]
         out: PathBuf,
@@ -154,6 +154,21 @@ enum Command {
         /// Frames per measurement.
         #[arg(long, default_value_t = 24)]
         frames: usize,
+        /// sweep: the robot.
+        #[arg(long, value_parser = ["wheeled", "legged"], default_value = "wheeled")]
+        robot: String,
+        /// sweep: free, cluttered or a TOML scene file.
+        #[arg(long, default_value = "free")]
+        scene: String,
+        /// sweep: each view from where the last one ended (default: from home).
+        #[arg(long)]
+        chained: bool,
+        /// sweep: every N-th candidate view.
+        #[arg(long, default_value_t = 1)]
+        every: usize,
+        /// sweep: episode settings, e.g. --set controller.posture_weight=0
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
     },
 }
 
@@ -208,6 +223,8 @@ enum BenchWhat {
     Perception,
     Planning,
     Control,
+    /// Drive to the candidate views: reached / stalled / unreachable.
+    Sweep,
     All,
 }
 
@@ -391,9 +408,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                     s.t_comp_s,
                     s.t_exec_s,
                     s.t_nbv_s,
-                    s.termination.map(|t| format!("{t:?}").to_lowercase()).unwrap_or_default()
+                    s.termination.map(|t| t.name()).unwrap_or_default()
                 );
             }
+            let kinds: Vec<String> = r.terminations.iter().map(|(k, n)| format!("{k} {n}")).collect();
+            println!("segments: {}", kinds.join(", "));
             println!(
                 "coverage {:.4}  AUC {:.4}  T_comp {:.2} s  T_exec {:.1} s  wall {:.1} s  real-time factor {:.1}x  contacts {}",
                 r.coverage, r.auc, r.t_comp_s, r.t_exec_s, r.wall_s, r.real_time_factor, r.robot_obstacle_contacts
@@ -401,11 +420,43 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             println!("wrote {}/{{result.json, steps.csv, map.bt, episode.mcap}}", out.display());
             println!("open the log in Foxglove: {}", out.join("episode.mcap").display());
         }
-        Command::Bench { what, json, frames } => {
+        Command::Bench { what: BenchWhat::Sweep, json, robot, scene, chained, every, sets, .. } => {
+            let kind = RobotKind::parse(&robot)?;
+            let rows = focusnbv::bench::sweep(kind, load_obstacles(&scene)?, chained, every, &sets, |r| {
+                if !json {
+                    println!(
+                        "view {:>3}  {:<11} {:>6.1} s  position {:.4} m  direction {:.4}  contacts {}{}",
+                        r.view,
+                        r.termination.name(),
+                        r.sim_time_s,
+                        r.position_error_m,
+                        r.direction_error,
+                        r.contacts,
+                        r.unreachable.as_deref().map(|u| format!("  ({u})")).unwrap_or_default()
+                    );
+                }
+            })?;
+            let mut counts = std::collections::BTreeMap::new();
+            for r in &rows {
+                *counts.entry(r.termination.name()).or_insert(0usize) += 1;
+            }
+            if json {
+                println!("{}", serde_json::to_string(&rows).context("serialising the sweep")?);
+            } else {
+                let t: f64 = rows.iter().map(|r| r.sim_time_s).sum();
+                let c: usize = rows.iter().map(|r| r.contacts).sum();
+                println!(
+                    "{robot} {scene}{}: {counts:?}, {t:.0} s simulated, {c} contacts",
+                    if chained { " chained" } else { "" }
+                );
+            }
+        }
+        Command::Bench { what, json, frames, .. } => {
             let results = match what {
                 BenchWhat::Perception => focusnbv::bench::perception(frames.max(1))?,
                 BenchWhat::Control => focusnbv::bench::control()?,
                 BenchWhat::Planning => focusnbv::bench::planning()?,
+                BenchWhat::Sweep => unreachable!("handled above"),
                 BenchWhat::All => {
                     let mut r = focusnbv::bench::perception(frames.max(1))?;
                     r.extend(focusnbv::bench::planning()?);

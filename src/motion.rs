@@ -23,13 +23,15 @@ pub struct MotionLimits {
     /// `stall_steps` control steps.
     pub stall_delta: f64,
     pub stall_steps: usize,
-    /// Simulated seconds.
+    /// Simulated seconds. DESIGN.md said 120 s; the wheeled robot needs
+    /// 133-138 s for the views on the far side of the object at its 0.1 m/s
+    /// base limit (`focusnbv bench sweep`), so 300 s.
     pub time_limit_s: f64,
 }
 
 impl Default for MotionLimits {
     fn default() -> Self {
-        Self { control_period_s: 0.05, tolerance: 0.01, stall_delta: 0.001, stall_steps: 250, time_limit_s: 120.0 }
+        Self { control_period_s: 0.05, tolerance: 0.01, stall_delta: 0.001, stall_steps: 250, time_limit_s: 300.0 }
     }
 }
 
@@ -48,8 +50,26 @@ impl MotionLimits {
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
     Converged,
+    /// The error stopped changing short of the tolerance.
     Stalled,
     TimeLimit,
+    /// Stopped short of a target that the controller's own constraints rule
+    /// out (inside the forbidden cylinder or an obstacle, for the camera's sphere).
+    Unreachable,
+}
+
+impl Termination {
+    pub const ALL: [Termination; 4] =
+        [Termination::Converged, Termination::Stalled, Termination::TimeLimit, Termination::Unreachable];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Termination::Converged => "converged",
+            Termination::Stalled => "stalled",
+            Termination::TimeLimit => "time_limit",
+            Termination::Unreachable => "unreachable",
+        }
+    }
 }
 
 /// What a run measured.
@@ -62,6 +82,8 @@ pub struct MotionStats {
     pub final_error: f64,
     pub final_position_error_m: f64,
     pub final_direction_error: f64,
+    /// Why the target is unreachable (with `Termination::Unreachable`).
+    pub unreachable: Option<String>,
     /// Smallest distance between a robot geom and an obstacle geom (MuJoCo's
     /// geom distance, capped at 2 m; 2 m without obstacles).
     pub min_obstacle_distance_m: f64,
@@ -184,6 +206,7 @@ pub fn drive(
         final_error: f64::NAN,
         final_position_error_m: f64::NAN,
         final_direction_error: f64::NAN,
+        unreachable: None,
         min_obstacle_distance_m: 2.0,
         robot_obstacle_contacts: 0,
         contact_pairs: vec![],
@@ -238,7 +261,13 @@ pub fn drive(
             None
         };
         hook(scene, task, &StepRecord { time_s: elapsed, output: &out, camera: st.camera.position })?;
-        if let Some(t) = termination {
+        if let Some(mut t) = termination {
+            if t != Termination::Converged {
+                stats.unreachable = controller.unreachable_reason(st.ee_sphere.radius, task);
+                if stats.unreachable.is_some() {
+                    t = Termination::Unreachable;
+                }
+            }
             robot.command(scene, &vec![0.0; robot.n]);
             stats.termination = t;
             stats.converged = t == Termination::Converged;

@@ -54,6 +54,14 @@ pub struct RobotSpec {
     /// circulates the wheeled base in clutter; its fixed sense (Omega) turns the
     /// long legged trunk the wrong way round posts as often as not.
     pub circulation: bool,
+    /// Defaults of the controller's posture weight and task speed limit
+    /// (`controller.posture_weight`, `controller.task_speed_limit_m_s`),
+    /// measured by `bench sweep`: the wheeled robot's 5-DoF arm folds
+    /// against its limits without the posture term; the legged robot's
+    /// 6-DoF arm does not, and with it held near home its trotting legs
+    /// touched the cluttered scene's obstacles (985 contact steps in 20 views).
+    pub posture_weight: f64,
+    pub task_speed_limit_m_s: f64,
 }
 
 pub const WHEELED: RobotSpec = RobotSpec {
@@ -74,6 +82,8 @@ pub const WHEELED: RobotSpec = RobotSpec {
     home_arm: &[0.0, std::f64::consts::FRAC_PI_6, 0.4957, 0.5515, 0.0],
     gait: None,
     circulation: true,
+    posture_weight: 0.05,
+    task_speed_limit_m_s: 0.2,
 };
 
 /// Trunk legs of the legged robot: (hip, thigh, calf) joints per leg, front
@@ -116,6 +126,8 @@ pub const LEGGED: RobotSpec = RobotSpec {
         knee_lift_rad: 0.35,
     }),
     circulation: false,
+    posture_weight: 0.0,
+    task_speed_limit_m_s: 0.4,
 };
 
 impl RobotKind {

@@ -258,6 +258,9 @@ fn circulation_gets_the_base_round_a_wide_obstacle() {
         opts.obstacles = vec![wall];
         opts.controller.constraints.forbidden_region = false;
         opts.controller.constraints.circulation = circulation;
+        // the paper's fixed sense: heading towards a target straight behind the
+        // wall, the default's sense flips from step to step and stalls there
+        opts.controller.circulation_toward_target = false;
         opts.limits.time_limit_s = 200.0;
         goto::run(&opts).unwrap().0
     };
@@ -273,8 +276,9 @@ fn circulation_gets_the_base_round_a_wide_obstacle() {
 /// camera turning to the target direction early would lose; returns per step
 /// (position error, smallest plane distance of the focus point).
 fn visibility_run(with_constraint: bool) -> Vec<(f64, f64)> {
-    // near the object axis: in view at the start and at the target
-    visibility_run_to(with_constraint, 60.0, Point3::new(0.5, -0.5, 0.45))
+    // on the object axis: in view at the start and at the target (measured
+    // without the constraint: 0.59 m outside a FoV plane on the way)
+    visibility_run_to(with_constraint, 60.0, Point3::new(0.0, 0.0, 0.45))
 }
 
 fn visibility_run_to(with_constraint: bool, deg: f64, focus: Point3<f64>) -> Vec<(f64, f64)> {
@@ -346,4 +350,71 @@ fn the_legged_trunk_oscillates_and_the_controller_converges() {
     assert!(range(&rolls) > 0.02, "trunk roll oscillation {}", range(&rolls));
     assert!(stats.converged, "{:?}", stats.termination);
     assert!(stats.max_joint_limit_violation_rad < 1e-3);
+}
+
+/// Every 10th candidate view, from home or chained: how each drive ended.
+fn sweep(kind: RobotKind, scene: &str, chained: bool) -> Vec<focusnbv::bench::SweepRow> {
+    let obstacles = focusnbv::sim::scene::load_obstacles(scene).unwrap();
+    focusnbv::bench::sweep(kind, obstacles, chained, 10, &[], |_| {}).unwrap()
+}
+
+#[test]
+fn both_robots_reach_every_tenth_view_of_the_free_scene_from_home_and_chained() {
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        for chained in [false, true] {
+            let rows = sweep(kind, "free", chained);
+            assert_eq!(rows.len(), 20);
+            for r in &rows {
+                assert_eq!(
+                    r.termination,
+                    focusnbv::motion::Termination::Converged,
+                    "{kind:?} chained {chained}: {r:?}"
+                );
+                assert!(r.position_error_m < 0.01 && r.direction_error < 0.01, "{kind:?}: {r:?}");
+                assert_eq!(r.contacts, 0);
+            }
+        }
+    }
+}
+
+#[test]
+fn in_the_cluttered_scene_the_robots_touch_nothing_and_reach_nearly_every_view() {
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        for chained in [false, true] {
+            let rows = sweep(kind, "cluttered", chained);
+            let reached = rows.iter().filter(|r| r.termination == focusnbv::motion::Termination::Converged).count();
+            // measured: 19 or 20 of 20 (wheeled view 10 next to the 15 deg box
+            // and legged view 90 stall from home); see the README
+            assert!(reached >= 19, "{kind:?} chained {chained}: {reached} of 20: {rows:?}");
+            assert_eq!(rows.iter().map(|r| r.contacts).sum::<usize>(), 0, "{kind:?}: {rows:?}");
+        }
+    }
+}
+
+#[test]
+fn a_target_inside_the_forbidden_cylinder_is_reported_unreachable_with_its_residual() {
+    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(2.0, 0.0, 0.45), Vector3::new(-1.0, 0.0, 0.0));
+    opts.limits.time_limit_s = 30.0;
+    let dir = tempfile::tempdir().unwrap();
+    let r = focusnbv::goto::run_to_dir(&opts, dir.path()).unwrap();
+    assert_eq!(r.stats.termination, focusnbv::motion::Termination::Unreachable, "{:?}", r.stats);
+    assert!(r.stats.unreachable.as_deref().unwrap().contains("forbidden"));
+    // the camera stops at the cylinder (2.75 m + its 0.12 m sphere): 0.87 m short
+    assert!((r.stats.final_position_error_m - 0.87).abs() < 0.05, "{}", r.stats.final_position_error_m);
+}
+
+#[test]
+fn the_turn_target_steps_towards_the_goal_and_breaks_the_180_degree_saddle() {
+    use focusnbv::control::turn_target;
+    let l = Vector3::new(-1.0, 0.0, 0.0);
+    // within the step: the goal itself
+    let d = Vector3::new(-1.0, 1.0, 0.0).normalize();
+    assert_eq!(turn_target(&l, &d, std::f64::consts::FRAC_PI_2), d);
+    // exactly opposite: a level turn by the step, about world z
+    let t = turn_target(&l, &Vector3::new(1.0, 0.0, 0.0), std::f64::consts::FRAC_PI_2);
+    assert!((t.norm() - 1.0).abs() < 1e-12 && t.z.abs() < 1e-12 && t.dot(&l).abs() < 1e-12, "{t:?}");
+    // otherwise by the step towards the goal, in their plane
+    let d = Vector3::new(0.8, 0.6, 0.0);
+    let t = turn_target(&l, &d, 0.5);
+    assert!((t.dot(&l).acos() - 0.5).abs() < 1e-9 && t.cross(&l).dot(&d.cross(&l)) > 0.0);
 }

@@ -62,7 +62,7 @@ pub fn combine(ds: &[ConfigDistance], h: f64) -> Option<ConfigDistance> {
 /// With `toward` (a desired planar direction of the base), the sense of `T`
 /// is the one that goes that way (`-Omega` when `Omega` would go back);
 /// without it, `Omega`'s fixed sense as in the paper.
-pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, toward: Option<[f64; 2]>) -> Option<([f64; 3], f64)> {
+pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, sense: f64) -> Option<([f64; 3], f64)> {
     let g = &d.gradient;
     // Omega = [[0, 1, 0], [-1, 0, 0], [0, 0, 0]]
     let t = [g[1], -g[0], 0.0];
@@ -70,11 +70,18 @@ pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, toward: Option<[f64;
     if norm < 1e-9 {
         return None;
     }
-    let sense = match toward {
-        Some(v) if t[0] * v[0] + t[1] * v[1] < 0.0 => -1.0,
-        _ => 1.0,
-    };
     let t = [sense * t[0] / norm, sense * t[1] / norm, 0.0];
     let beta = b * (1.0 - d.value / d0);
     Some(([-t[0], -t[1], -t[2]], -beta))
+}
+
+/// The circulation sense (+1: the paper's Omega, -1: the other way) whose
+/// tangent heads towards `v` (the camera-to-target vector in the plane).
+pub fn sense_towards(d: &ConfigDistance, v: [f64; 2]) -> f64 {
+    let g = &d.gradient;
+    if g[1] * v[0] - g[0] * v[1] < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
 }

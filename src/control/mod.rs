@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::geometry::Solid;
 use crate::robot::KinematicState;
-use avoidance::{circulation_row, combine, forbidden_distance, obstacle_distance, ConfigDistance};
+use avoidance::{circulation_row, combine, forbidden_distance, obstacle_distance, sense_towards, ConfigDistance};
 use qp::{Qp, QpStatus};
 
 /// Which constraint groups are in the QP.
@@ -60,6 +60,23 @@ pub struct ControllerConfig {
     /// Task gain lambda and damping lambda_q.
     pub lambda: f64,
     pub lambda_q: f64,
+    /// Weight w of the arm's posture term w ||qdot_arm + lambda (q_arm - q_home)||^2,
+    /// faded out as (||p~|| / 1 m)^2 within a metre of the target so that it
+    /// never biases where the task settles. Not in the paper: without it the
+    /// arm folds against its limits while the base is held at the forbidden
+    /// cylinder, and the camera cannot rise again (issue 9). 0: off.
+    pub posture_weight: f64,
+    /// The task's reference velocity -lambda x~ is scaled down, per part, to at
+    /// most this camera speed (m/s) and axis turn rate (rad/s): far from the
+    /// target, lambda x~ asks tens of m/s of joints limited to 0.1, and the
+    /// least-squares compromise between saturated joints drops the camera to
+    /// gain on the rest. 0: not scaled (the paper's law as written).
+    pub task_speed_limit_m_s: f64,
+    pub task_turn_limit_rad_s: f64,
+    /// The optical axis is steered towards the target direction by at most
+    /// this angle (the target itself within it): l - d has no gradient at
+    /// 180 deg. 180: the paper's error as written.
+    pub direction_step_deg: f64,
     /// Soft-visibility weight lambda_kappa = alpha ||p~||^gamma.
     pub alpha: f64,
     pub gamma: f64,
@@ -80,10 +97,16 @@ pub struct ControllerConfig {
     /// Circulation speed factor b (m/s) and activation distance D_0 (m).
     pub circulation_b: f64,
     pub circulation_d0_m: f64,
-    /// The forbidden region also counts for the circulation of the base.
+    /// The forbidden region (when on) also counts for the circulation of the
+    /// base: without it a view straight across the object stalls at the
+    /// cylinder (`bench sweep`).
     pub circulate_forbidden: bool,
     /// Circulate in the sense that heads for the target (T or -T) instead of
-    /// the fixed sense of the paper's Omega (which turns clockwise round obstacles).
+    /// the fixed sense of the paper's Omega (which turns clockwise round
+    /// obstacles). On by default: with the fixed sense the wheeled robot
+    /// reached 5 of 20 views of the cluttered scene, with this 19 (`bench
+    /// sweep --scene cluttered --every 10`). It cannot pass a wide wall with
+    /// the target straight behind it (the sense flips there).
     pub circulation_toward_target: bool,
     /// Radius of the forbidden vertical cylinder around the object axis (m).
     pub forbidden_radius_m: f64,
@@ -98,6 +121,10 @@ impl Default for ControllerConfig {
         Self {
             lambda: 5.0,
             lambda_q: 0.01,
+            posture_weight: 0.05,
+            task_speed_limit_m_s: 0.2,
+            task_turn_limit_rad_s: 0.2,
+            direction_step_deg: 90.0,
             alpha: 2.0,
             gamma: 1.2,
             d_th_m: 0.75,
@@ -110,8 +137,8 @@ impl Default for ControllerConfig {
             influence_distance_m: 1.0,
             circulation_b: 0.044,
             circulation_d0_m: 0.14,
-            circulate_forbidden: false,
-            circulation_toward_target: false,
+            circulate_forbidden: true,
+            circulation_toward_target: true,
             forbidden_radius_m: 2.75,
             base_velocity_limit: 0.1,
             arm_velocity_limit: 0.1,
@@ -142,10 +169,19 @@ impl ControllerConfig {
                 return Err(Error::Input(format!("{k} = {v}: expected a positive number")));
             }
         }
+        if !(self.direction_step_deg > 0.0 && self.direction_step_deg <= 180.0) {
+            return Err(Error::Input(format!(
+                "controller.direction_step_deg = {}: expected 0 < angle <= 180",
+                self.direction_step_deg
+            )));
+        }
         for (k, v) in [
             ("controller.d_th_m", self.d_th_m),
             ("controller.delta_m", self.delta_m),
             ("controller.circulation_b", self.circulation_b),
+            ("controller.posture_weight", self.posture_weight),
+            ("controller.task_speed_limit_m_s", self.task_speed_limit_m_s),
+            ("controller.task_turn_limit_rad_s", self.task_turn_limit_rad_s),
             ("controller.forbidden_radius_m", self.forbidden_radius_m),
         ] {
             if !(v.is_finite() && v >= 0.0) {
@@ -170,6 +206,32 @@ pub fn task_error(st: &KinematicState, task: &Task) -> DVector<f64> {
     let ep = st.camera.position - task.position;
     let el = st.l - task.direction;
     DVector::from_vec(vec![ep.x, ep.y, ep.z, el.x, el.y, el.z])
+}
+
+/// The direction the controller turns the unit optical axis `l` towards: the
+/// unit target `d` itself within `max_step` (radians) of it, else `l` turned
+/// by `max_step` towards `d`. The error l - d has no gradient when d = -l
+/// (J_l^T l = 0: a saddle at 180 deg); when l x d vanishes the turn is about
+/// world z (a fixed sense, as the circulation's).
+pub fn turn_target(l: &Vector3<f64>, d: &Vector3<f64>, max_step: f64) -> Vector3<f64> {
+    let angle = l.dot(d).clamp(-1.0, 1.0).acos();
+    if angle <= max_step {
+        return *d;
+    }
+    let axis = l.cross(d);
+    let axis = if axis.norm() > 1e-6 {
+        axis.normalize()
+    } else {
+        // world z made orthogonal to l: a turn about it stays as level as l is
+        let z = Vector3::z() - l * l.z;
+        if z.norm() > 1e-6 {
+            z.normalize()
+        } else {
+            l.cross(&Vector3::x()).normalize()
+        }
+    };
+    // l rotated by max_step about the axis (Rodrigues; the axis is orthogonal to l)
+    l * max_step.cos() + axis.cross(l) * max_step.sin()
 }
 
 /// One control step's answer and what it saw.
@@ -198,6 +260,8 @@ pub struct Controller {
     pub hfov: f64,
     pub vfov: f64,
     pub arm_limits: Vec<(f64, f64)>,
+    /// The arm's home posture, for the posture term (empty: no term).
+    pub arm_home: Vec<f64>,
 }
 
 impl Controller {
@@ -209,7 +273,40 @@ impl Controller {
         arm_limits: Vec<(f64, f64)>,
     ) -> Result<Self> {
         cfg.validate()?;
-        Ok(Self { cfg, obstacles, hfov, vfov, arm_limits })
+        Ok(Self { cfg, obstacles, hfov, vfov, arm_limits, arm_home: vec![] })
+    }
+
+    /// Sets the arm posture the posture term pulls towards.
+    pub fn with_arm_home(mut self, home: &[f64]) -> Self {
+        self.arm_home = home.to_vec();
+        self
+    }
+
+    /// Why no motion can bring the camera (a sphere of `ee_radius`) to the
+    /// task's position under this controller's constraints: inside the
+    /// forbidden cylinder or an obstacle. None when it may be reachable.
+    pub fn unreachable_reason(&self, ee_radius: f64, task: &Task) -> Option<String> {
+        let c = &self.cfg;
+        let p = task.position;
+        if c.constraints.forbidden_region && c.forbidden_radius_m > 0.0 {
+            let d = p.x.hypot(p.y) - c.forbidden_radius_m - ee_radius;
+            if d < 0.0 {
+                return Some(format!(
+                    "the target is {:.3} m inside the forbidden cylinder for the camera's sphere",
+                    -d
+                ));
+            }
+        }
+        if c.constraints.ee_obstacles {
+            let inf = c.influence_distance_m;
+            if let Some(d) = crate::geometry::obstacles_distance(&self.obstacles, &p, ee_radius, c.h_m, c.delta_m, inf)
+            {
+                if d.value < 0.0 {
+                    return Some(format!("the target is {:.3} m inside an obstacle's margin", -d.value));
+                }
+            }
+        }
+        None
     }
 
     /// Builds the QP for a state and task.
@@ -227,6 +324,13 @@ impl Controller {
             }
         }
         let err = task_error(st, task);
+        let mut steer = err.clone();
+        if c.direction_step_deg < 180.0 {
+            let t = turn_target(&st.l, &task.direction, c.direction_step_deg.to_radians());
+            for i in 0..3 {
+                steer[3 + i] = st.l[i] - t[i];
+            }
+        }
         let vis = if g.visibility { task.focus } else { None };
         let nk = if vis.is_some() { 4 } else { 0 };
         let p_err = (st.camera.position - task.position).norm();
@@ -234,7 +338,17 @@ impl Controller {
         let mut qp = Qp::new(n + nk);
         // objective: (J qdot + lambda e)^T (J qdot + lambda e) + lambda_q |qdot|^2 + lambda_kappa |kappa|^2
         let jtj = jt.transpose() * &jt;
-        let lin = jt.transpose() * &err * (2.0 * c.lambda);
+        // the task's reference velocity -lambda x~, each part (position,
+        // direction) scaled down to what the robot can do
+        let mut reference = &steer * c.lambda;
+        for (start, lim) in [(0, c.task_speed_limit_m_s), (3, c.task_turn_limit_rad_s)] {
+            let nrm = reference.rows(start, 3).norm();
+            if lim > 0.0 && nrm > lim {
+                let f = lim / nrm;
+                reference.rows_mut(start, 3).scale_mut(f);
+            }
+        }
+        let lin = jt.transpose() * &reference * 2.0;
         for a in 0..n {
             for b in 0..n {
                 qp.p[(a, b)] = 2.0 * jtj[(a, b)] + if a == b { 2.0 * c.lambda_q } else { 0.0 };
@@ -243,6 +357,15 @@ impl Controller {
         }
         for k in 0..nk {
             qp.p[(n + k, n + k)] = 2.0 * lambda_kappa;
+        }
+        // fades out near the target, so that it never biases where the task settles
+        let w = c.posture_weight * p_err.min(1.0).powi(2);
+        if w > 0.0 && self.arm_home.len() + nb == n {
+            for (a, &h) in self.arm_home.iter().enumerate() {
+                let k = nb + a;
+                qp.p[(k, k)] += 2.0 * w;
+                qp.q[k] += 2.0 * w * c.lambda * (st.q[k] - h);
+            }
         }
         let mut info = ControlInfo { error: err, ..Default::default() };
         let base_row = |grad: &DVector<f64>| {
@@ -280,7 +403,7 @@ impl Controller {
         }
         // forbidden vertical cylinder around the object, for every sphere
         let mut base_forbidden = vec![];
-        if c.forbidden_radius_m > 0.0 && (g.forbidden_region || (g.circulation && c.circulate_forbidden)) {
+        if c.forbidden_radius_m > 0.0 && g.forbidden_region {
             for s in &st.base_spheres {
                 let d = forbidden_distance(s, c.forbidden_radius_m);
                 if g.forbidden_region {
@@ -303,11 +426,16 @@ impl Controller {
                 all.extend(base_forbidden);
             }
             if let Some(d) = combine(&all, c.h_m) {
-                let toward = c.circulation_toward_target.then(|| {
+                // the paper's fixed sense, or the one heading towards the target
+                // (re-chosen at every step: holding it once chosen was measured
+                // worse round the cluttered scene's posts, 8 of 20 views against 19)
+                let sense = if c.circulation_toward_target {
                     let v = task.position - st.camera.position;
-                    [v.x, v.y]
-                });
-                if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, toward) {
+                    sense_towards(&d, [v.x, v.y])
+                } else {
+                    1.0
+                };
+                if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, sense) {
                     let mut r = vec![0.0; n + nk];
                     r[..3].copy_from_slice(&row);
                     qp.push(r, bound, "circulation");

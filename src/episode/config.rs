@@ -243,7 +243,8 @@ impl LoadedConfig {
     }
 
     /// Robot-specific defaults for what the user did not set: view height,
-    /// RRT* height band and clearances, circulation; then validated.
+    /// RRT* height band and clearances, circulation, posture weight and task
+    /// speed limit; then validated.
     pub fn for_robot(mut self, spec: &RobotSpec) -> Result<Self> {
         let c = &mut self.config;
         if !self.user_keys.contains("views.height_m") {
@@ -257,6 +258,12 @@ impl LoadedConfig {
         }
         if !self.user_keys.contains("controller.constraints.circulation") {
             c.controller.constraints.circulation = spec.circulation;
+        }
+        if !self.user_keys.contains("controller.posture_weight") {
+            c.controller.posture_weight = spec.posture_weight;
+        }
+        if !self.user_keys.contains("controller.task_speed_limit_m_s") {
+            c.controller.task_speed_limit_m_s = spec.task_speed_limit_m_s;
         }
         // the camera keeps out of the controller's forbidden region by its sphere
         if !self.user_keys.contains("rrt.forbidden_radius_m") {

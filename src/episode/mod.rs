@@ -120,6 +120,11 @@ pub struct StepRecord {
     pub focus_points: u32,
     pub views_evaluated: u32,
     pub termination: Option<Termination>,
+    /// Camera position and direction errors, and the task-error norm (the
+    /// residual), when the NBV segment ended.
+    pub final_position_error_m: Option<f64>,
+    pub final_direction_error: Option<f64>,
+    pub residual: Option<f64>,
     pub camera_travel_m: f64,
     pub base_travel_m: f64,
     pub frames: u32,
@@ -165,6 +170,8 @@ pub struct EpisodeResult {
     pub min_obstacle_distance_m: f64,
     pub robot_obstacle_contacts: usize,
     pub contact_pairs: Vec<String>,
+    /// NBV segments by how they ended.
+    pub terminations: std::collections::BTreeMap<&'static str, usize>,
     /// Voxels of the ground truth `coverage` counts (`config.gt.mode`).
     pub ground_truth_voxels: usize,
     pub surface_voxels: usize,
@@ -292,13 +299,13 @@ fn robot_links(scene: &Scene) -> Vec<(Point3<f64>, nalgebra::UnitQuaternion<f64>
 }
 
 fn csv_header() -> &'static str {
-    "nbv,view,gain,coverage,map_coverage,surface_coverage,entropy,covered_volume_m3,occupied,free,unknown,t_comp_s,t_exec_s,t_nbv_s,focus_points,views_evaluated,termination,camera_travel_m,base_travel_m,frames,rays_cast,voxels_visited,qp_failures,robot_obstacle_contacts\n"
+    "nbv,view,gain,coverage,map_coverage,surface_coverage,entropy,covered_volume_m3,occupied,free,unknown,t_comp_s,t_exec_s,t_nbv_s,focus_points,views_evaluated,termination,final_position_error_m,final_direction_error,residual,camera_travel_m,base_travel_m,frames,rays_cast,voxels_visited,qp_failures,robot_obstacle_contacts\n"
 }
 
 fn csv_row(s: &StepRecord) -> String {
     let opt = |v: Option<String>| v.unwrap_or_default();
     format!(
-        "{},{},{},{:.6},{:.6},{:.6},{:.3},{:.6},{},{},{},{:.6},{:.3},{:.6},{},{},{},{:.4},{:.4},{},{},{},{},{}\n",
+        "{},{},{},{:.6},{:.6},{:.6},{:.3},{:.6},{},{},{},{:.6},{:.3},{:.6},{},{},{},{},{},{},{:.4},{:.4},{},{},{},{},{}\n",
         s.nbv,
         opt(s.view.map(|v| v.to_string())),
         opt(s.gain.map(|v| v.to_string())),
@@ -315,9 +322,10 @@ fn csv_row(s: &StepRecord) -> String {
         s.t_nbv_s,
         s.focus_points,
         s.views_evaluated,
-        opt(s
-            .termination
-            .map(|t| serde_json::to_value(t).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default())),
+        opt(s.termination.map(|t| t.name().to_string())),
+        opt(s.final_position_error_m.map(|v| format!("{v:.5}"))),
+        opt(s.final_direction_error.map(|v| format!("{v:.5}"))),
+        opt(s.residual.map(|v| format!("{v:.5}"))),
         s.camera_travel_m,
         s.base_travel_m,
         s.frames,
@@ -336,6 +344,7 @@ struct Segment {
     focus_points: u32,
     views_evaluated: u32,
     termination: Option<Termination>,
+    final_errors: Option<(f64, f64, f64)>,
     camera_travel: f64,
     base_travel: f64,
     qp_failures: usize,
@@ -349,6 +358,7 @@ impl Segment {
     fn add_motion(&mut self, s: &MotionStats) {
         self.t_exec += s.sim_time_s;
         self.termination = Some(s.termination);
+        self.final_errors = Some((s.final_position_error_m, s.final_direction_error, s.final_error));
         self.camera_travel += s.camera_travel_m;
         self.base_travel += s.base_travel_m;
         self.qp_failures += s.qp_failures;
@@ -405,7 +415,8 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
     let mut views = ViewSet::new(view_space::generate(&cfg.views));
     let mut ccfg = cfg.controller;
     ccfg.constraints.visibility = ccfg.constraints.visibility && opts.method.uses_visibility();
-    let controller = Controller::new(ccfg, solids.clone(), fov.h, fov.v, robot.arm_limits.clone())?;
+    let controller = Controller::new(ccfg, solids.clone(), fov.h, fov.v, robot.arm_limits.clone())?
+        .with_arm_home(robot.spec.home_arm);
     let watch = Watch::new(&scene, obstacles.len());
     let mut log = if cfg.log.mcap { Some(EpisodeLog::create(&out.join("episode.mcap"))?) } else { None };
     let mut img = camera.placeholder();
@@ -446,6 +457,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         min_obstacle_distance_m: 2.0,
         robot_obstacle_contacts: 0,
         contact_pairs: vec![],
+        terminations: Default::default(),
         ground_truth_voxels: gt.len(),
         surface_voxels: gt.surface.len(),
         observable_voxels: gt.observable_len,
@@ -469,6 +481,9 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
                     .map_err(|e| Error::io(out.join("steps.csv"), e))?;
                 if let Some(log) = log {
                     log.metrics(t, &serde_json::to_value(&rec).unwrap_or_default());
+                }
+                if let Some(t) = rec.termination {
+                    *result.terminations.entry(t.name()).or_insert(0) += 1;
                 }
                 result.steps.push(rec);
                 let cov: Vec<f64> = result.steps.iter().map(|s| s.coverage).collect();
@@ -735,6 +750,9 @@ fn step_record(
         focus_points: seg.focus_points,
         views_evaluated: seg.views_evaluated,
         termination: seg.termination,
+        final_position_error_m: seg.final_errors.map(|e| e.0),
+        final_direction_error: seg.final_errors.map(|e| e.1),
+        residual: seg.final_errors.map(|e| e.2),
         camera_travel_m: seg.camera_travel,
         base_travel_m: seg.base_travel,
         frames,
