@@ -39,11 +39,15 @@ pub struct LogConfig {
     pub mcap: bool,
     pub depth_images: bool,
     pub clouds: bool,
+    /// Depth images and clouds are logged at every n-th pixel of each row
+    /// and column: at 640 x 480 full frames make 4.8 MB a frame, gigabytes
+    /// for a short episode; 4 logs 160 x 120 (the map gets every pixel).
+    pub pixel_stride: u32,
 }
 
 impl Default for LogConfig {
     fn default() -> Self {
-        Self { mcap: true, depth_images: true, clouds: true }
+        Self { mcap: true, depth_images: true, clouds: true, pixel_stride: 4 }
     }
 }
 
@@ -311,6 +315,9 @@ impl EpisodeConfig {
         self.views.validate()?;
         self.controller.validate()?;
         self.motion.validate()?;
+        if !(1..=64).contains(&self.log.pixel_stride) {
+            return Err(bad(format!("log.pixel_stride = {}: expected 1..64", self.log.pixel_stride)));
+        }
         let r = &self.rays;
         if !(r.angular_step_deg > 0.1 && r.angular_step_deg <= 45.0) {
             return Err(bad(format!("rays.angular_step_deg = {}: expected 0.1..45", r.angular_step_deg)));

@@ -220,6 +220,7 @@ struct Sensing {
     integrate_s: f64,
     log_depth: bool,
     log_cloud: bool,
+    log_stride: usize,
 }
 
 impl Sensing {
@@ -257,11 +258,18 @@ impl Sensing {
             let q = robot.q(scene);
             log.transforms(t, [q[0], q[1], q[2]], &self.img.pose);
             log.robot(t, &robot_links(scene));
+            let k = self.log_stride.max(1);
             if self.log_depth {
-                log.depth(t, self.img.width, self.img.height, &self.img.depth);
+                let (w, h) = (self.img.width.div_ceil(k), self.img.height.div_ceil(k));
+                let mut d = Vec::with_capacity(w * h);
+                for row in (0..self.img.height).step_by(k) {
+                    d.extend(self.img.depth[row * self.img.width..(row + 1) * self.img.width].iter().step_by(k));
+                }
+                log.depth(t, w, h, &d);
             }
             if self.log_cloud {
-                log.cloud(t, &self.cloud.hits);
+                let pts: Vec<f32> = self.cloud.hits.chunks_exact(3).step_by(k * k).flatten().copied().collect();
+                log.cloud(t, &pts);
             }
             let c = self.camera.config();
             log.frustum(t, &self.img.pose, c.hfov_deg().to_radians(), c.vfov_deg.to_radians(), 0.5);
@@ -436,6 +444,7 @@ pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool
         integrate_s: 0.0,
         log_depth: cfg.log.depth_images,
         log_cloud: cfg.log.clouds,
+        log_stride: cfg.log.pixel_stride as usize,
     };
     let mut result = EpisodeResult {
         robot: opts.robot.name(),
