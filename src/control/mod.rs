@@ -67,8 +67,8 @@ pub struct ControllerConfig {
     /// cylinder, and the camera cannot rise again (issue 9). 0: off.
     pub posture_weight: f64,
     /// The task's reference velocity -lambda x~ is scaled down, per part, to at
-    /// most this camera speed (m/s) and axis turn rate (rad/s; divided by
-    /// ||p~|| / 1 m within a metre of the target): far from the
+    /// most this camera speed (m/s) and axis turn rate (rad/s), both divided
+    /// by (||p~|| / 1 m)^3 within a metre of the target: far from the
     /// target, lambda x~ asks tens of m/s of joints limited to 0.1, and the
     /// least-squares compromise between saturated joints drops the camera to
     /// gain on the rest. 0: not scaled (the paper's law as written).
@@ -342,11 +342,12 @@ impl Controller {
         // the task's reference velocity -lambda x~, each part (position,
         // direction) scaled down to what the robot can do
         let mut reference = &steer * c.lambda;
-        // the turn-rate cap opens within a metre of the target (as lambda_kappa
-        // relaxes the visibility there): capped, the turn loses to the soft
-        // visibility constraint and the camera settles 0.5 off the direction
-        let turn_limit = c.task_turn_limit_rad_s / p_err.clamp(1e-3, 1.0);
-        for (start, lim) in [(0, c.task_speed_limit_m_s), (3, turn_limit)] {
+        // the caps open within a metre of the target (as lambda_kappa relaxes
+        // the visibility there), as (||p~|| / 1 m)^-3: capped there, the pull
+        // lost to the soft visibility constraint and the focus method stopped
+        // 0.3 m short or 0.5 off the view's direction
+        let open = p_err.clamp(1e-3, 1.0).powi(3);
+        for (start, lim) in [(0, c.task_speed_limit_m_s / open), (3, c.task_turn_limit_rad_s / open)] {
             let nrm = reference.rows(start, 3).norm();
             if lim > 0.0 && nrm > lim {
                 let f = lim / nrm;
