@@ -242,6 +242,14 @@ fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
     }
     let csv = std::fs::read_to_string(out.join("steps.csv")).unwrap();
     assert!(csv.lines().count() > steps.len(), "steps.csv has the header and every finished step");
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for line in csv.lines().skip(1) {
+        assert_eq!(line.split(',').count(), header.len(), "{line}");
+    }
+    for k in ["coverage", "map_coverage", "surface_coverage", "termination", "final_position_error_m", "residual"] {
+        assert!(header.contains(&k), "{k} in {header:?}");
+    }
+    assert!(v["terminations"].as_object().is_some_and(|t| !t.is_empty()), "{}", v["terminations"]);
 }
 
 #[test]
