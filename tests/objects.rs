@@ -27,7 +27,7 @@ fn obj_meshes_are_scaled_centred_and_on_the_floor() {
     let p = dir.path().join("box.obj");
     std::fs::write(&p, CUBE_OBJ).unwrap();
     let o = import_mesh(&p, 3.0).unwrap();
-    let (lo, hi) = o.bounds();
+    let (lo, hi) = o.extent();
     assert!((hi.x - lo.x - 3.0).abs() < 1e-9, "longest side scaled to 3 m");
     assert!((hi.y - lo.y - 1.5).abs() < 1e-9 && (hi.z - 0.75).abs() < 1e-9 && lo.z.abs() < 1e-9);
     assert!((hi.x + lo.x).abs() < 1e-9 && (hi.y + lo.y).abs() < 1e-9, "centred on the axis");
@@ -61,7 +61,7 @@ fn stl_meshes_binary_and_ascii() {
     let p = dir.path().join("tet.stl");
     std::fs::write(&p, stl_binary(&tris)).unwrap();
     let o = import_mesh(&p, 2.5).unwrap();
-    let (lo, hi) = o.bounds();
+    let (lo, hi) = o.extent();
     assert!((hi.z - lo.z - 2.5).abs() < 1e-6);
     let mut ascii = String::from("solid tet\n");
     for t in &tris {
@@ -75,7 +75,7 @@ fn stl_meshes_binary_and_ascii() {
     let q = dir.path().join("tet_ascii.STL");
     std::fs::write(&q, ascii).unwrap();
     let oa = import_mesh(&q, 2.5).unwrap();
-    assert_eq!(oa.bounds(), o.bounds());
+    assert_eq!(oa.extent(), o.extent());
 }
 
 #[test]

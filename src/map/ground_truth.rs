@@ -151,7 +151,7 @@ impl GroundTruth {
     ) -> Result<Self> {
         let surface = surface_keys(object, resolution, z_min);
         let key = cache_key(object, resolution, z_min, scan);
-        let file = cache_dir.map(|d| d.join("gt").join(format!("{}-{key:016x}.json", sanitize(&object.name))));
+        let file = cache_dir.map(|d| cache_file(d, object, key));
         let cached = file.as_deref().and_then(|f| read_cache(f, key));
         let observed = match cached {
             Some(keys) => keys,
@@ -180,8 +180,7 @@ impl GroundTruth {
         cache_dir: &Path,
     ) -> Option<usize> {
         let key = cache_key(object, resolution, z_min, scan);
-        let f = cache_dir.join("gt").join(format!("{}-{key:016x}.json", sanitize(&object.name)));
-        let observed = read_cache(&f, key)?;
+        let observed = read_cache(&cache_file(cache_dir, object, key), key)?;
         Some(surface_keys(object, resolution, z_min).iter().filter(|k| observed.contains(k)).count())
     }
 
@@ -262,6 +261,11 @@ fn cache_key(object: &Object, resolution: f64, z_min: f64, scan: &ReferenceScan)
     h.f64s(&[resolution, z_min]);
     scan.hash(&mut h);
     h.finish()
+}
+
+/// `DIR/gt/<object>-<key>.json`.
+fn cache_file(dir: &Path, object: &Object, key: u64) -> PathBuf {
+    dir.join("gt").join(format!("{}-{key:016x}.json", sanitize(&object.name)))
 }
 
 fn sanitize(name: &str) -> String {

@@ -614,16 +614,6 @@ impl Object {
         h.finish()
     }
 
-    /// Axis-aligned bounds of the object in the world.
-    pub fn bounds(&self) -> (Point3<f64>, Point3<f64>) {
-        bounds(&self.surface_samples(0.05))
-    }
-
-    /// Radius of the smallest vertical cylinder about the z axis holding it.
-    pub fn footprint_radius(&self) -> f64 {
-        self.surface_samples(0.05).iter().map(|p| p.x.hypot(p.y)).fold(0.0, f64::max)
-    }
-
     /// Dense samples of the object's outer surface, at most `spacing` apart.
     /// Samples strictly inside another part (joints between parts) are left out:
     /// no sensor can see them.
