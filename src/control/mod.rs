@@ -412,17 +412,13 @@ impl Controller {
         if c.forbidden_radius_m > 0.0 && g.forbidden_region {
             for s in &st.base_spheres {
                 let d = forbidden_distance(s, c.forbidden_radius_m);
-                if g.forbidden_region {
-                    qp.push(base_row(&d.gradient), c.lambda_d * d.value, "forbidden_region");
-                }
+                qp.push(base_row(&d.gradient), c.lambda_d * d.value, "forbidden_region");
                 base_forbidden.push(d);
             }
-            if g.forbidden_region {
-                for s in &arm_spheres {
-                    let d = forbidden_distance(s, c.forbidden_radius_m);
-                    let r = full_row(&d.gradient, n + nk);
-                    qp.push(r, c.lambda_e * d.value, "forbidden_region");
-                }
+            for s in &arm_spheres {
+                let d = forbidden_distance(s, c.forbidden_radius_m);
+                let r = full_row(&d.gradient, n + nk);
+                qp.push(r, c.lambda_e * d.value, "forbidden_region");
             }
         }
         // 3. circulation of the base around what is near it

@@ -156,7 +156,10 @@ impl GroundTruth {
         let observed = match cached {
             Some(keys) => keys,
             // surface mode needs no reference scan: report it only when cached
-            None if gt.mode == GtMode::Surface => return Ok(Self::surface(object, resolution, z_min)),
+            None if gt.mode == GtMode::Surface => {
+                let observable = vec![true; surface.len()];
+                return Ok(Self { resolution, mode: GtMode::Surface, surface, observable, observable_len: None });
+            }
             None => {
                 let keys = observed_keys(object, resolution, scan, progress)?;
                 if let Some(f) = &file {
