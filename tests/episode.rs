@@ -68,10 +68,51 @@ fn check_steps(r: &EpisodeResult, nbvs: usize) {
     assert!(r.auc > 0.0 && r.auc <= 1.0);
 }
 
+/// What an episode must reproduce exactly: per step the view, the map's
+/// counts, coverage, entropy, the segment's simulated time and how it ended.
+fn fingerprint(r: &EpisodeResult) -> Vec<String> {
+    r.steps
+        .iter()
+        .map(|s| {
+            format!(
+                "view={:?} occupied={} free={} coverage={:.9} entropy={:.3} t_exec={:.4} focus_points={} views_evaluated={} termination={:?}",
+                s.view,
+                s.occupied,
+                s.free,
+                s.coverage,
+                s.entropy,
+                s.t_exec_s,
+                s.focus_points,
+                s.views_evaluated,
+                s.termination.map(|t| t.name())
+            )
+        })
+        .collect()
+}
+
+const PINS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/episode_pins.json");
+
+/// Compares with the metrics recorded before the episode loop was split into
+/// stages and methods (`FOCUSNBV_REPIN=1` rewrites them after a change that is
+/// meant to change behaviour; say why in the commit).
+fn check_pins(got: &std::collections::BTreeMap<String, Vec<String>>) {
+    if std::env::var_os("FOCUSNBV_REPIN").is_some() {
+        std::fs::write(PINS, serde_json::to_string_pretty(got).unwrap() + "\n").unwrap();
+        return;
+    }
+    let want: std::collections::BTreeMap<String, Vec<String>> =
+        serde_json::from_str(&std::fs::read_to_string(PINS).unwrap()).unwrap();
+    for (method, steps) in &want {
+        assert_eq!(got.get(method), Some(steps), "{method}: the pinned metrics changed");
+    }
+    assert_eq!(got.len(), want.len());
+}
+
 #[test]
 fn the_five_methods_complete_short_episodes() {
     let dir = tempfile::tempdir().unwrap();
     let mut comp = std::collections::BTreeMap::new();
+    let mut pins = std::collections::BTreeMap::new();
     for m in Method::ALL {
         let r = small(RobotKind::Wheeled, m, 3, &dir.path().join(m.name()), false);
         check_steps(&r, 3);
@@ -86,7 +127,9 @@ fn the_five_methods_complete_short_episodes() {
         for f in ["result.json", "steps.csv", "map.bt"] {
             assert!(dir.path().join(m.name()).join(f).exists(), "{f}");
         }
+        pins.insert(m.name().to_string(), fingerprint(&r));
     }
+    check_pins(&pins);
     assert_eq!(comp["no_path"].0, 0.0, "no_path computes nothing");
     assert_eq!(comp["only_visibility"].0, 0.0);
     assert!(comp["focus"].2 > 0 && comp["only_focus"].2 > 0, "focus points computed");

@@ -93,6 +93,8 @@ class Tree : public octomap::OcTree {
   void write_binary_file(rust::Str path);
   void update_inner();
   std::size_t num_leaves() const;
+  // After readBinary changed the tree's resolution: the embedded tracer follows.
+  void sync_tracer_resolution();
 
  private:
   FrameStats apply_updates(const std::vector<Update> &updates, bool lazy_eval, bool track);

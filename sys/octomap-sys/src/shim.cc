@@ -226,6 +226,8 @@ Tree::Tree(double resolution) : octomap::OcTree(resolution), keyray_(), tracer_(
 
 Tracer::Tracer(double resolution) : keys_(resolution) {}
 
+void Tree::sync_tracer_resolution() { tracer_.keys_.setResolution(getResolution()); }
+
 std::unique_ptr<Tracer> new_tracer(double resolution) {
   if (!std::isfinite(resolution) || resolution <= 0.0) throw std::invalid_argument("resolution must be > 0");
   return std::make_unique<Tracer>(resolution);
@@ -247,6 +249,8 @@ std::unique_ptr<Tree> read_binary_file(rust::Str path) {
   // The header carries the resolution; the tree made here is replaced by it.
   auto tree = std::make_unique<Tree>(0.1);
   if (!tree->readBinary(in)) throw std::runtime_error(p + " is not a valid OctoMap binary (.bt) file");
+  // readBinary set the tree's resolution from the file; the tracer must trace on that grid too
+  tree->sync_tracer_resolution();
   return tree;
 }
 

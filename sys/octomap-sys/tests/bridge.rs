@@ -247,3 +247,29 @@ fn discretized_integration_equals_octomap_discretize() {
         assert_eq!(all_leaves(&a), all_leaves(&b), "frame {frame}");
     }
 }
+
+/// A tree read from a `.bt` of resolution 0.05 must trace new frames on the
+/// 0.05 grid (the shim builds the tree before it knows the file's resolution).
+#[test]
+fn a_tree_read_from_a_file_integrates_at_the_file_resolution() {
+    let mut rng = Lcg(11);
+    let first: Vec<f32> = (0..600).map(|_| rng.range(-1.0, 1.0) as f32).collect();
+    let second: Vec<f32> = (0..600).map(|_| rng.range(-1.0, 1.0) as f32).collect();
+    let origin = [0.0, 0.0, 2.0];
+    let mut fresh = OcTree::new(0.05).unwrap();
+    fresh.integrate_frame(&first, &[], origin, 5.0, false, false).unwrap();
+    let dir = std::env::temp_dir().join(format!("octomap-sys-ri-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("t.bt");
+    fresh.write_binary(&path).unwrap();
+    // the file keeps maximum-likelihood values: compare against a fresh tree read the same way
+    let mut loaded = OcTree::read_binary(&path).unwrap();
+    let mut reference = OcTree::read_binary(&path).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    loaded.integrate_frame(&second, &[], origin, 5.0, false, false).unwrap();
+    reference.insert_point_cloud(&second, origin, 5.0, false, false).unwrap();
+    assert_eq!(loaded.resolution(), 0.05);
+    let (a, b) = (all_leaves(&loaded), all_leaves(&reference));
+    let first_difference = a.iter().zip(&b).position(|(x, y)| x != y);
+    assert!(a == b, "{} vs {} leaves, first difference at {first_difference:?}", a.len(), b.len());
+}
