@@ -135,7 +135,6 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
 pub fn run_to_dir(opts: &GotoOptions, out: &Path) -> Result<GotoReport> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let (report, _, _) = run(opts)?;
-    let json = serde_json::to_vec_pretty(&report).map_err(|e| Error::Runtime(e.to_string()))?;
-    crate::util::write_atomic(&out.join("goto.json"), &json)?;
+    crate::util::write_json_atomic(&out.join("goto.json"), &report)?;
     Ok(report)
 }

@@ -12,7 +12,11 @@ use crate::error::{Error, Result};
 use crate::robot::Robot;
 use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
 
-/// Convergence and time limits (DESIGN.md defaults).
+/// Obstacle distances are measured up to this (m): MuJoCo's geom distance
+/// needs a cap, and nothing farther matters to the controller.
+pub const DISTANCE_CAP_M: f64 = 2.0;
+
+/// Convergence and time limits (the architecture note's defaults).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotionLimits {
@@ -85,7 +89,7 @@ pub struct MotionStats {
     /// Why the target is unreachable (with `Termination::Unreachable`).
     pub unreachable: Option<String>,
     /// Smallest distance between a robot geom and an obstacle geom (MuJoCo's
-    /// geom distance, capped at 2 m; 2 m without obstacles).
+    /// geom distance, capped at [`DISTANCE_CAP_M`]; the cap without obstacles).
     pub min_obstacle_distance_m: f64,
     /// MuJoCo contacts between robot geoms and obstacle or object geoms,
     /// summed over all physics steps.
@@ -160,19 +164,16 @@ impl Watch {
             };
             n += 1;
             let name = |g: i32| scene.model.id_to_name(MjtObjBase::mjOBJ_GEOM, g as usize).unwrap_or("?").to_string();
-            let pair = format!("{}/{}", name(r), name(o));
-            if !pairs.contains(&pair) {
-                pairs.push(pair);
-            }
+            crate::util::extend_unique(pairs, &[format!("{}/{}", name(r), name(o))]);
         }
         n
     }
 
     fn min_distance(&self, scene: &mut Scene) -> f64 {
-        let mut best: f64 = 2.0;
+        let mut best = DISTANCE_CAP_M;
         for &r in &self.robot {
             for &o in &self.obstacles {
-                let d = scene.data.geom_distance(r, o, 2.0, None);
+                let d = scene.data.geom_distance(r, o, DISTANCE_CAP_M, None);
                 best = best.min(d);
             }
         }
@@ -207,7 +208,7 @@ pub fn drive(
         final_position_error_m: f64::NAN,
         final_direction_error: f64::NAN,
         unreachable: None,
-        min_obstacle_distance_m: 2.0,
+        min_obstacle_distance_m: DISTANCE_CAP_M,
         robot_obstacle_contacts: 0,
         contact_pairs: vec![],
         max_visibility_violation_m: 0.0,

@@ -1,4 +1,4 @@
-//! Small utilities every command uses: atomic file writes and medians.
+//! Small utilities every command uses: atomic file writes, medians, sets kept in vectors.
 
 use std::io::Write as _;
 use std::path::Path;
@@ -45,9 +45,26 @@ pub fn write_json_atomic(path: &Path, value: &impl serde::Serialize) -> Result<(
     write_atomic(path, &json)
 }
 
+/// Appends the items of `items` that `v` does not hold yet, in order (for
+/// short lists such as contact pairs, where a set would lose the order).
+pub fn extend_unique<T: PartialEq + Clone>(v: &mut Vec<T>, items: &[T]) {
+    for it in items {
+        if !v.contains(it) {
+            v.push(it.clone());
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn extend_unique_keeps_first_seen_order_without_repeats() {
+        let mut v = vec!["a", "b"];
+        extend_unique(&mut v, &["b", "c", "a", "c", "d"]);
+        assert_eq!(v, ["a", "b", "c", "d"]);
+    }
 
     #[test]
     fn median_of_odd_and_even_counts() {

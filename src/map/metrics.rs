@@ -62,7 +62,7 @@ impl KeyBox {
 }
 
 /// Metrics of a map.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct Metrics {
     /// Fraction of ground-truth voxels occupied at this or any earlier
     /// measurement (the paper's coverage: it never decreases).

@@ -1,0 +1,340 @@
+//! What an episode writes: a [`StepRecord`] per NBV step, appended to
+//! `steps.csv` (the CSV columns are `StepRecord`'s fields, by serde) and the
+//! MCAP log, and `result.json` ([`EpisodeResult`]) rewritten atomically after
+//! every step, so an interrupted episode leaves everything it finished.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::config::EpisodeConfig;
+use super::methods::{Method, PlanCost};
+use super::timing::WallBreakdown;
+use crate::error::{Error, Result};
+use crate::log::EpisodeLog;
+use crate::map::metrics::Metrics;
+use crate::motion::{MotionStats, Termination, DISTANCE_CAP_M};
+use crate::util::{extend_unique, write_json_atomic};
+
+/// One row of the results: step 0 is the initial view.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepRecord {
+    pub nbv: usize,
+    /// Candidate view id (none for step 0).
+    pub view: Option<usize>,
+    pub gain: Option<u32>,
+    /// Cumulative coverage of the ground truth (the paper's).
+    pub coverage: f64,
+    /// Ground-truth voxels occupied in the map now.
+    pub map_coverage: f64,
+    /// Cumulative coverage of every surface voxel.
+    pub surface_coverage: f64,
+    pub entropy: f64,
+    pub covered_volume_m3: f64,
+    pub occupied: u64,
+    pub free: u64,
+    pub unknown: u64,
+    pub t_comp_s: f64,
+    pub t_exec_s: f64,
+    pub t_nbv_s: f64,
+    pub focus_points: u32,
+    pub views_evaluated: u32,
+    pub termination: Option<Termination>,
+    /// Camera position and direction errors, and the task-error norm (the
+    /// residual), when the NBV segment ended.
+    pub final_position_error_m: Option<f64>,
+    pub final_direction_error: Option<f64>,
+    pub residual: Option<f64>,
+    pub camera_travel_m: f64,
+    pub base_travel_m: f64,
+    pub frames: u32,
+    pub rays_cast: u64,
+    pub voxels_visited: u64,
+    pub qp_failures: usize,
+    pub robot_obstacle_contacts: usize,
+}
+
+/// An episode's results: its settings, every step, and the paper's metrics
+/// at the last one (`result.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct EpisodeResult {
+    pub robot: &'static str,
+    pub object: String,
+    pub method: Method,
+    pub seed: u64,
+    pub scene: String,
+    pub config: EpisodeConfig,
+    pub steps: Vec<StepRecord>,
+    pub coverage: f64,
+    pub auc: f64,
+    pub entropy: f64,
+    pub t_comp_s: f64,
+    pub t_exec_s: f64,
+    pub t_nbv_s: f64,
+    pub t_total_s: f64,
+    pub wall_s: f64,
+    pub real_time_factor: f64,
+    pub min_obstacle_distance_m: f64,
+    pub robot_obstacle_contacts: usize,
+    pub contact_pairs: Vec<String>,
+    /// NBV segments by how they ended.
+    pub terminations: BTreeMap<&'static str, usize>,
+    /// Voxels of the ground truth `coverage` counts (`config.gt.mode`).
+    pub ground_truth_voxels: usize,
+    pub surface_voxels: usize,
+    /// Surface voxels the reference scan hits (None: no reference scan).
+    pub observable_voxels: Option<usize>,
+    pub wall_breakdown: WallBreakdown,
+    pub complete: bool,
+}
+
+impl EpisodeResult {
+    /// An empty result for an episode about to start.
+    pub fn new(robot: &'static str, object: &str, method: Method, scene: &str, config: &EpisodeConfig) -> Self {
+        Self {
+            robot,
+            object: object.to_string(),
+            method,
+            seed: config.seed,
+            scene: scene.to_string(),
+            config: config.clone(),
+            steps: vec![],
+            coverage: 0.0,
+            auc: 0.0,
+            entropy: 0.0,
+            t_comp_s: 0.0,
+            t_exec_s: 0.0,
+            t_nbv_s: 0.0,
+            t_total_s: 0.0,
+            wall_s: 0.0,
+            real_time_factor: 0.0,
+            min_obstacle_distance_m: DISTANCE_CAP_M,
+            robot_obstacle_contacts: 0,
+            contact_pairs: vec![],
+            terminations: BTreeMap::new(),
+            ground_truth_voxels: 0,
+            surface_voxels: 0,
+            observable_voxels: None,
+            wall_breakdown: WallBreakdown::default(),
+            complete: false,
+        }
+    }
+
+    /// Appends a step and brings the episode's totals up to date.
+    pub fn push(&mut self, rec: StepRecord, wall_s: f64) {
+        if let Some(t) = rec.termination {
+            *self.terminations.entry(t.name()).or_insert(0) += 1;
+        }
+        self.steps.push(rec);
+        let cov: Vec<f64> = self.steps.iter().map(|s| s.coverage).collect();
+        self.coverage = *cov.last().unwrap_or(&0.0);
+        self.auc = auc(&cov);
+        self.entropy = self.steps.last().map_or(0.0, |s| s.entropy);
+        self.t_comp_s = self.steps.iter().map(|s| s.t_comp_s).sum();
+        self.t_exec_s = self.steps.iter().map(|s| s.t_exec_s).sum();
+        self.t_nbv_s = self.steps.iter().map(|s| s.t_nbv_s).sum();
+        self.t_total_s = self.t_comp_s + self.t_exec_s;
+        self.wall_s = wall_s;
+        self.real_time_factor = self.t_exec_s / wall_s.max(1e-9);
+    }
+
+    /// Adds a segment's contacts and obstacle distance.
+    pub fn add_contacts(&mut self, seg: &Segment) {
+        self.robot_obstacle_contacts += seg.contacts;
+        extend_unique(&mut self.contact_pairs, &seg.contact_pairs);
+        self.min_obstacle_distance_m = self.min_obstacle_distance_m.min(seg.min_distance);
+    }
+}
+
+/// AUC: trapezoid of coverage over NBV steps 0..N, divided by N.
+pub fn auc(coverage: &[f64]) -> f64 {
+    if coverage.len() < 2 {
+        return 0.0;
+    }
+    let n = (coverage.len() - 1) as f64;
+    coverage.windows(2).map(|w| (w[0] + w[1]) / 2.0).sum::<f64>() / n
+}
+
+/// What one NBV segment measured: its planning cost and its motions.
+#[derive(Debug)]
+pub struct Segment {
+    pub cost: PlanCost,
+    pub t_exec: f64,
+    pub termination: Option<Termination>,
+    /// Position error, direction error and residual of the last motion.
+    pub final_errors: Option<(f64, f64, f64)>,
+    pub camera_travel: f64,
+    pub base_travel: f64,
+    pub qp_failures: usize,
+    pub contacts: usize,
+    pub contact_pairs: Vec<String>,
+    pub min_distance: f64,
+    /// QP solve time (s).
+    pub control_s: f64,
+    /// Frames integrated during the segment.
+    pub frames: u32,
+}
+
+impl Default for Segment {
+    fn default() -> Self {
+        Self {
+            cost: PlanCost::default(),
+            t_exec: 0.0,
+            termination: None,
+            final_errors: None,
+            camera_travel: 0.0,
+            base_travel: 0.0,
+            qp_failures: 0,
+            contacts: 0,
+            contact_pairs: vec![],
+            min_distance: DISTANCE_CAP_M,
+            control_s: 0.0,
+            frames: 0,
+        }
+    }
+}
+
+impl Segment {
+    /// Adds one motion (a leg); the last one's ending is the segment's.
+    pub fn add_motion(&mut self, s: &MotionStats) {
+        self.t_exec += s.sim_time_s;
+        self.termination = Some(s.termination);
+        self.final_errors = Some((s.final_position_error_m, s.final_direction_error, s.final_error));
+        self.camera_travel += s.camera_travel_m;
+        self.base_travel += s.base_travel_m;
+        self.qp_failures += s.qp_failures;
+        self.contacts += s.robot_obstacle_contacts;
+        extend_unique(&mut self.contact_pairs, &s.contact_pairs);
+        self.min_distance = self.min_distance.min(s.min_obstacle_distance_m);
+    }
+
+    /// The step's row: NBV `nbv` at candidate `view` (with its gain), the map's metrics after it.
+    pub fn record(&self, nbv: usize, view: Option<(usize, u32)>, m: &Metrics, t_nbv: f64) -> StepRecord {
+        StepRecord {
+            nbv,
+            view: view.map(|v| v.0),
+            gain: view.map(|v| v.1),
+            coverage: m.coverage,
+            map_coverage: m.map_coverage,
+            surface_coverage: m.surface_coverage,
+            entropy: m.entropy,
+            covered_volume_m3: m.covered_volume_m3,
+            occupied: m.occupied,
+            free: m.free,
+            unknown: m.unknown,
+            t_comp_s: self.cost.t_comp_s,
+            t_exec_s: self.t_exec,
+            t_nbv_s: t_nbv,
+            focus_points: self.cost.focus_points,
+            views_evaluated: self.cost.views_evaluated,
+            termination: self.termination,
+            final_position_error_m: self.final_errors.map(|e| e.0),
+            final_direction_error: self.final_errors.map(|e| e.1),
+            residual: self.final_errors.map(|e| e.2),
+            camera_travel_m: self.camera_travel,
+            base_travel_m: self.base_travel,
+            frames: self.frames,
+            rays_cast: self.cost.rays.rays_cast,
+            voxels_visited: self.cost.rays.voxels_visited,
+            qp_failures: self.qp_failures,
+            robot_obstacle_contacts: self.contacts,
+        }
+    }
+}
+
+/// Writes the steps as they finish: `steps.csv`, the log's metrics, `result.json`.
+pub struct Recorder {
+    dir: PathBuf,
+    csv: csv::Writer<File>,
+    started: Instant,
+    pub result: EpisodeResult,
+}
+
+impl Recorder {
+    /// Starts `steps.csv` in `dir` for an episode that began at `started`;
+    /// `result.json` is written with the first step.
+    pub fn create(dir: &Path, result: EpisodeResult, started: Instant) -> Result<Self> {
+        let path = dir.join("steps.csv");
+        let file = File::create(&path).map_err(|e| Error::io(&path, e))?;
+        Ok(Self { dir: dir.to_path_buf(), csv: csv::Writer::from_writer(file), started, result })
+    }
+
+    /// The output folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Wall time since the episode started (s).
+    pub fn wall_s(&self) -> f64 {
+        self.started.elapsed().as_secs_f64()
+    }
+
+    /// Appends a step everywhere it goes.
+    pub fn step(&mut self, rec: StepRecord, log: Option<&EpisodeLog>, t: f64) -> Result<()> {
+        let path = self.dir.join("steps.csv");
+        self.csv.serialize(&rec).map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
+        self.csv.flush().map_err(|e| Error::io(&path, e))?;
+        if let Some(log) = log {
+            log.metrics(t, &serde_json::to_value(&rec).unwrap_or_default());
+        }
+        let wall = self.wall_s();
+        self.result.push(rec, wall);
+        self.write()
+    }
+
+    /// Rewrites `result.json` (atomically).
+    pub fn write(&self) -> Result<()> {
+        write_json_atomic(&self.dir.join("result.json"), &self.result)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn auc_is_the_trapezoid_over_steps_divided_by_their_number() {
+        assert_eq!(auc(&[]), 0.0);
+        assert_eq!(auc(&[0.7]), 0.0);
+        assert!((auc(&[0.0, 1.0]) - 0.5).abs() < 1e-12);
+        // (0.2+0.4)/2 + (0.4+1.0)/2 = 1.0, over 2 steps
+        assert!((auc(&[0.2, 0.4, 1.0]) - 0.5).abs() < 1e-12);
+    }
+
+    fn metrics(coverage: f64) -> Metrics {
+        Metrics { coverage, map_coverage: coverage, entropy: 10.0, ..Default::default() }
+    }
+
+    #[test]
+    fn steps_csv_has_one_column_per_field_and_empty_cells_for_none() {
+        let dir = tempfile::tempdir().unwrap();
+        let result = EpisodeResult::new("wheeled", "table", Method::Focus, "free", &EpisodeConfig::default());
+        let mut r = Recorder::create(dir.path(), result, Instant::now()).unwrap();
+        r.step(Segment::default().record(0, None, &metrics(0.1), 0.0), None, 0.0).unwrap();
+        let seg = Segment {
+            termination: Some(Termination::Stalled),
+            final_errors: Some((0.2, 0.01, 0.25)),
+            ..Default::default()
+        };
+        r.step(seg.record(1, Some((7, 42)), &metrics(0.3), 0.5), None, 1.0).unwrap();
+        let text = std::fs::read_to_string(dir.path().join("steps.csv")).unwrap();
+        let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+        let fields = serde_json::to_value(&r.result.steps[0]).unwrap().as_object().unwrap().len();
+        assert_eq!(rows.len(), 3);
+        assert!(rows.iter().all(|r| r.len() == fields), "{text}");
+        let col = |name: &str| rows[0].iter().position(|h| *h == name).unwrap();
+        assert_eq!(rows[1][col("view")], "");
+        assert_eq!(rows[2][col("view")], "7");
+        assert_eq!(rows[2][col("termination")], "stalled");
+        assert_eq!(rows[2][col("residual")], "0.25");
+        // result.json follows every step
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap()).unwrap();
+        assert_eq!(v["steps"].as_array().unwrap().len(), 2);
+        assert_eq!(v["terminations"]["stalled"], 1);
+        assert!((v["auc"].as_f64().unwrap() - 0.2).abs() < 1e-12);
+    }
+}

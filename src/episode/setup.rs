@@ -1,0 +1,129 @@
+//! Everything an episode needs before its first view, built in one place:
+//! scene, robot, controller, camera, map, ground truth, views, log and the
+//! output files.
+
+use std::time::Instant;
+
+use super::methods::Strategy;
+use super::record::{EpisodeResult, Recorder};
+use super::sensing::Sensing;
+use super::timing::StageTimer;
+use super::{EpisodeOptions, Progress};
+use crate::control::Controller;
+use crate::error::{Error, Result};
+use crate::geometry::Solid;
+use crate::log::EpisodeLog;
+use crate::map::ground_truth::GroundTruth;
+use crate::map::metrics::{Covered, KeyBox};
+use crate::map::pipeline::PipelinedMap;
+use crate::map::Map;
+use crate::motion::Watch;
+use crate::planning::nbv::ViewSet;
+use crate::planning::rays::{Fov, RsvGain};
+use crate::planning::view_space;
+use crate::robot::Robot;
+use crate::sim::camera::DepthCamera;
+use crate::sim::objects;
+use crate::sim::scene::{load_obstacles, Scene, SceneSpec};
+
+use super::config::EpisodeConfig;
+
+/// A running episode's state.
+pub struct Episode {
+    pub cfg: EpisodeConfig,
+    pub scene: Scene,
+    pub robot: Robot,
+    pub controller: Controller,
+    pub watch: Watch,
+    pub sensing: Sensing,
+    pub map: PipelinedMap,
+    pub gt: GroundTruth,
+    /// Ground-truth voxels covered so far.
+    pub covered: Covered,
+    /// The candidate views not visited yet.
+    pub views: ViewSet,
+    /// The metrics box in keys, and the box the RSV gain counts in.
+    pub bounds: KeyBox,
+    pub rsv_bounds: KeyBox,
+    pub fov: Fov,
+    /// The obstacles as solids (for RRT*).
+    pub obstacles: Vec<Solid>,
+    pub log: Option<EpisodeLog>,
+    pub timer: StageTimer,
+    pub recorder: Recorder,
+}
+
+/// Builds the episode of `opts` for `method`; `started` is when the episode
+/// began (its wall time counts from there).
+pub fn setup(
+    opts: &EpisodeOptions,
+    method: &dyn Strategy,
+    progress: &mut dyn Progress,
+    started: Instant,
+) -> Result<Episode> {
+    let cfg = opts.config.clone();
+    cfg.validate()?;
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let object = objects::resolve(&opts.object, &cfg.object, &cfg.fit())?;
+    let obstacles = load_obstacles(&opts.scene)?;
+    let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
+    let spec = SceneSpec {
+        object: &object,
+        robot: Some(opts.robot),
+        obstacles: obstacles.clone(),
+        camera: cfg.camera,
+        scan_rig: false,
+    };
+    let mut scene = Scene::build(&spec)?;
+    let robot = Robot::resolve(&scene, opts.robot)?;
+    robot.set_home(&mut scene);
+    let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
+    let map = PipelinedMap::new(Map::new(&cfg.map, &cfg.camera)?, cfg.threaded_integration)?;
+    let gt = GroundTruth::build(
+        &object,
+        cfg.map.resolution_m,
+        cfg.map.gt_z_min_m,
+        &cfg.gt,
+        &cfg.reference_scan(),
+        opts.cache_dir.as_deref(),
+        &mut |d, t| progress.ground_truth(d, t),
+    )?;
+    let bounds = KeyBox::from_config(&cfg.map);
+    // the authors' RSV test sees the floor layer too
+    let rsv_bounds = match cfg.rays.rsv_gain {
+        RsvGain::RearSide => bounds,
+        RsvGain::AnyOccupied => bounds.with_floor(cfg.map.resolution_m),
+    };
+    let fov = Fov { h: cfg.camera.hfov_deg().to_radians(), v: cfg.camera.vfov_deg.to_radians() };
+    let mut ccfg = cfg.controller;
+    ccfg.constraints.visibility = ccfg.constraints.visibility && method.keeps_focus_in_view();
+    let controller = Controller::new(ccfg, solids.clone(), fov.h, fov.v, robot.arm_limits.clone())?
+        .with_arm_home(robot.spec.home_arm);
+    let watch = Watch::new(&scene, obstacles.len());
+    let log = if cfg.log.mcap { Some(EpisodeLog::create(&out.join("episode.mcap"))?) } else { None };
+    let mut result = EpisodeResult::new(opts.robot.name(), &object.name, opts.method, &opts.scene, &cfg);
+    result.ground_truth_voxels = gt.len();
+    result.surface_voxels = gt.surface.len();
+    result.observable_voxels = gt.observable_len;
+    let recorder = Recorder::create(out, result, started)?;
+    Ok(Episode {
+        sensing: Sensing::new(camera, &cfg),
+        views: ViewSet::new(view_space::generate(&cfg.views)),
+        cfg,
+        scene,
+        robot,
+        controller,
+        watch,
+        map,
+        gt,
+        covered: Covered::new(),
+        bounds,
+        rsv_bounds,
+        fov,
+        obstacles: solids,
+        log,
+        timer: StageTimer::default(),
+        recorder,
+    })
+}
