@@ -102,9 +102,8 @@ pub fn perception(frames: usize) -> Result<BenchResults> {
 /// Control benchmark: median QP build + solve per control step, all constraint
 /// groups on (cluttered scene, a focus point), along a motion of each robot.
 pub fn control() -> Result<BenchResults> {
-    use crate::control::{Controller, Task};
-    use crate::goto::{goto_scene, GotoOptions};
-    use crate::motion::{drive, MotionLimits, Watch};
+    use crate::control::Task;
+    use crate::motion::{controller_for, drive, robot_scene, MotionLimits, Watch};
     use crate::sim::scene::{cluttered, RobotKind};
     use nalgebra::{Point3, Vector3};
     let mut out = BenchResults::new();
@@ -112,20 +111,15 @@ pub fn control() -> Result<BenchResults> {
         let a = 60f64.to_radians();
         let z = kind.spec().view_height_m;
         let target = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), z);
-        let mut opts = GotoOptions::new(kind, target, Vector3::new(-a.cos(), -a.sin(), 0.0));
-        opts.obstacles = cluttered();
-        opts.controller.constraints = Default::default(); // every group on
-        let (mut scene, robot) = goto_scene(&opts)?;
-        let cam = CameraConfig::default();
-        let solids = opts.obstacles.iter().map(|o| o.solid()).collect();
-        let c = Controller::new(
-            opts.controller,
-            solids,
-            cam.hfov_deg().to_radians(),
-            cam.vfov_deg.to_radians(),
-            robot.arm_limits.clone(),
-        )?;
-        let mut task = Task { position: target, direction: opts.direction, focus: Some(Point3::new(0.0, 0.0, 1.0)) };
+        let direction = Vector3::new(-a.cos(), -a.sin(), 0.0);
+        let cfg = crate::episode::LoadedConfig::load(None, &[])?.for_robot(kind.spec())?.config;
+        let obstacles = cluttered();
+        let mut ccfg = cfg.controller;
+        ccfg.constraints = Default::default(); // every group on
+        let (mut scene, robot) = robot_scene(kind, &obstacles, cfg.camera, None)?;
+        let solids = obstacles.iter().map(|o| o.solid()).collect();
+        let c = controller_for(&robot, ccfg, solids, &cfg.camera)?;
+        let mut task = Task { position: target, direction, focus: Some(Point3::new(0.0, 0.0, 1.0)) };
         let limits = MotionLimits { time_limit_s: 20.0, ..Default::default() };
         let watch = Watch::new(&scene, 0);
         let mut times = vec![];
@@ -245,28 +239,21 @@ pub fn sweep(
     sets: &[String],
     mut progress: impl FnMut(&SweepRow),
 ) -> Result<Vec<SweepRow>> {
-    use crate::control::{Controller, Task};
-    use crate::goto::{goto_scene, GotoOptions};
-    use crate::motion::{drive, Watch};
+    use crate::control::Task;
+    use crate::motion::{controller_for, drive, robot_scene, Watch};
     let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(kind.spec())?.config;
     let views = view_space::generate(&cfg.views);
-    let mut opts = GotoOptions::new(kind, views[0].pose.position, views[0].pose.optical_axis());
-    opts.obstacles = obstacles;
-    opts.controller = cfg.controller;
-    opts.limits = cfg.motion;
-    let (mut scene, robot) = goto_scene(&opts)?;
-    let solids = opts.obstacles.iter().map(|o| o.solid()).collect();
-    let fov = (cfg.camera.hfov_deg().to_radians(), cfg.camera.vfov_deg.to_radians());
-    let c = Controller::new(opts.controller, solids, fov.0, fov.1, robot.arm_limits.clone())?
-        .with_arm_home(robot.spec.home_arm);
-    let watch = Watch::new(&scene, opts.obstacles.len());
+    let (mut scene, robot) = robot_scene(kind, &obstacles, cfg.camera, None)?;
+    let solids = obstacles.iter().map(|o| o.solid()).collect();
+    let c = controller_for(&robot, cfg.controller, solids, &cfg.camera)?;
+    let watch = Watch::new(&scene, obstacles.len());
     let mut rows = vec![];
     for v in views.iter().step_by(every.max(1)) {
         if !chained || rows.is_empty() {
             robot.set_home(&mut scene);
         }
         let mut task = Task { position: v.pose.position, direction: v.pose.optical_axis(), focus: None };
-        let st = drive(&mut scene, &robot, &c, &mut task, &opts.limits, &watch, |_, _, _| Ok(()))?;
+        let st = drive(&mut scene, &robot, &c, &mut task, &cfg.motion, &watch, |_, _, _| Ok(()))?;
         let row = SweepRow {
             view: v.id,
             termination: st.termination,

@@ -7,12 +7,11 @@ use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use crate::config::CameraConfig;
-use crate::control::{Controller, ControllerConfig, Task};
+use crate::control::{ControllerConfig, Task};
 use crate::error::{Error, Result};
 use crate::motion::{self, MotionLimits, MotionStats, Watch};
 use crate::robot::Robot;
-use crate::sim::objects::Object;
-use crate::sim::scene::{Obstacle, RobotKind, Scene, SceneSpec};
+use crate::sim::scene::{Obstacle, RobotKind, Scene};
 
 #[derive(Debug, Clone)]
 pub struct GotoOptions {
@@ -66,26 +65,9 @@ pub struct GotoReport {
     pub real_time_factor: f64,
 }
 
-/// The object-free scene of a goto: the robot and the obstacles.
+/// The object-free scene of a goto: the robot (at its start) and the obstacles.
 pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
-    let empty = Object { name: "none".into(), parts: vec![] };
-    let spec = SceneSpec {
-        object: &empty,
-        robot: Some(opts.robot),
-        obstacles: opts.obstacles.clone(),
-        camera: opts.camera,
-        scan_rig: false,
-    };
-    let mut scene = Scene::build(&spec)?;
-    let robot = Robot::resolve(&scene, opts.robot)?;
-    match &opts.start {
-        Some(q) if q.len() == robot.n => robot.set_q(&mut scene, q),
-        Some(q) => {
-            return Err(Error::Input(format!("start configuration has {} values, expected {}", q.len(), robot.n)))
-        }
-        None => robot.set_home(&mut scene),
-    }
-    Ok((scene, robot))
+    motion::robot_scene(opts.robot, &opts.obstacles, opts.camera, opts.start.as_deref())
 }
 
 /// Runs a goto; returns the report (and the final scene for inspection).
@@ -99,14 +81,7 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
     }
     let (mut scene, robot) = goto_scene(opts)?;
     let solids = opts.obstacles.iter().map(|o| o.solid()).collect();
-    let controller = Controller::new(
-        opts.controller,
-        solids,
-        opts.camera.hfov_deg().to_radians(),
-        opts.camera.vfov_deg.to_radians(),
-        robot.arm_limits.clone(),
-    )?
-    .with_arm_home(robot.spec.home_arm);
+    let controller = motion::controller_for(&robot, opts.controller, solids, &opts.camera)?;
     let mut task = Task { position: opts.target, direction: opts.direction / n, focus: opts.focus };
     let watch = Watch::new(&scene, opts.obstacles.len());
     let t = std::time::Instant::now();

@@ -316,23 +316,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             opts.obstacles = load_obstacles(&scene)?;
             opts.limits.time_limit_s = time_limit;
             for w in &without {
-                let c = &mut opts.controller.constraints;
-                let flag = match w.as_str() {
-                    "ee_obstacles" => &mut c.ee_obstacles,
-                    "base_obstacles" => &mut c.base_obstacles,
-                    "forbidden_region" => &mut c.forbidden_region,
-                    "circulation" => &mut c.circulation,
-                    "velocity_limits" => &mut c.velocity_limits,
-                    "joint_limits" => &mut c.joint_limits,
-                    "visibility" => &mut c.visibility,
-                    other => {
-                        return Err(focusnbv::Error::Input(format!(
-                            "--without {other}: expected ee_obstacles, base_obstacles, forbidden_region, circulation, velocity_limits, joint_limits or visibility"
-                        ))
-                        .into())
-                    }
-                };
-                *flag = false;
+                *opts.controller.constraints.flag(focusnbv::control::Constraint::parse(w)?) = false;
             }
             let r = goto::run_to_dir(&opts, &out)?;
             println!("robot              {}", r.robot);

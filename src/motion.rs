@@ -7,10 +7,48 @@ use mujoco_rs::prelude::*;
 use nalgebra::Point3;
 use serde::Serialize;
 
-use crate::control::{task_error, ControlOutput, Controller, Task};
+use crate::config::CameraConfig;
+use crate::control::{task_error, ControlOutput, Controller, ControllerConfig, Task};
 use crate::error::{Error, Result};
+use crate::geometry::Solid;
 use crate::robot::Robot;
-use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
+use crate::sim::objects::Object;
+use crate::sim::scene::{Obstacle, RobotKind, Scene, SceneSpec, ROBOT_GEOM_GROUP};
+
+/// A scene of the robot among `obstacles`, without an object (goto, sweeps,
+/// benchmarks), the robot at `start` (base x, y, yaw, arm...) or at home.
+pub fn robot_scene(
+    kind: RobotKind,
+    obstacles: &[Obstacle],
+    camera: CameraConfig,
+    start: Option<&[f64]>,
+) -> Result<(Scene, Robot)> {
+    let empty = Object { name: "none".into(), parts: vec![] };
+    let spec = SceneSpec { object: &empty, robot: Some(kind), obstacles: obstacles.to_vec(), camera, scan_rig: false };
+    let mut scene = Scene::build(&spec)?;
+    let robot = Robot::resolve(&scene, kind)?;
+    match start {
+        Some(q) if q.len() == robot.n => robot.set_q(&mut scene, q),
+        Some(q) => {
+            return Err(Error::Input(format!("start configuration has {} values, expected {}", q.len(), robot.n)))
+        }
+        None => robot.set_home(&mut scene),
+    }
+    Ok((scene, robot))
+}
+
+/// The controller of `robot` among `obstacles`, for a camera of `camera`'s
+/// field of view (the visibility constraint's planes), pulled towards the
+/// robot's home arm posture.
+pub fn controller_for(
+    robot: &Robot,
+    cfg: ControllerConfig,
+    obstacles: Vec<Solid>,
+    camera: &CameraConfig,
+) -> Result<Controller> {
+    let (h, v) = (camera.hfov_deg().to_radians(), camera.vfov_deg.to_radians());
+    Ok(Controller::new(cfg, obstacles, h, v, robot.arm_limits.clone())?.with_arm_home(robot.spec.home_arm))
+}
 
 /// Obstacle distances are measured up to this (m): MuJoCo's geom distance
 /// needs a cap, and nothing farther matters to the controller.
@@ -239,7 +277,7 @@ pub fn drive(
             stats.min_visibility_distance_m = Some(stats.min_visibility_distance_m.map_or(raw, |v: f64| v.min(raw)));
         }
         for (k, &(lo, hi)) in robot.arm_limits.iter().enumerate() {
-            let q = st.q[3 + k];
+            let q = st.q[robot.n_base() + k];
             stats.max_joint_limit_violation_rad = stats.max_joint_limit_violation_rad.max(lo - q).max(q - hi);
         }
         if !watch.obstacles.is_empty() {

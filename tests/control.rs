@@ -6,22 +6,15 @@ use focusnbv::control::visibility::visibility_distances;
 use focusnbv::control::{Controller, ControllerConfig, Task};
 use focusnbv::goto::{self, goto_scene, GotoOptions};
 use focusnbv::motion::{self, MotionLimits, Termination, Watch};
+use focusnbv::planning::rng::Rng;
 use focusnbv::robot::Robot;
 use focusnbv::sim::scene::{cluttered, Obstacle, RobotKind, Scene};
 use nalgebra::{DMatrix, Point3, Vector3};
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn random_q(robot: &Robot, rng: &mut Lcg) -> Vec<f64> {
-    let mut q = vec![3.0 * rng.next() - 1.5, 3.0 * rng.next() - 1.5, 6.0 * rng.next() - 3.0];
+fn random_q(robot: &Robot, rng: &mut Rng) -> Vec<f64> {
+    let mut q = vec![3.0 * rng.uniform() - 1.5, 3.0 * rng.uniform() - 1.5, 6.0 * rng.uniform() - 3.0];
     for &(lo, hi) in &robot.arm_limits {
-        q.push(lo + (hi - lo) * (0.1 + 0.8 * rng.next()));
+        q.push(lo + (hi - lo) * (0.1 + 0.8 * rng.uniform()));
     }
     q
 }
@@ -35,7 +28,7 @@ fn jacobians_match_finite_differences() {
     let h = 1e-6;
     for kind in [RobotKind::Wheeled, RobotKind::Legged] {
         let (mut scene, robot) = scene_for(kind);
-        let mut rng = Lcg(5);
+        let mut rng = Rng::new(5);
         for _ in 0..8 {
             let q = random_q(&robot, &mut rng);
             robot.set_q(&mut scene, &q);
@@ -122,21 +115,21 @@ fn qp_answers_satisfy_their_constraints() {
         let (mut scene, robot) = scene_for(kind);
         let solids: Vec<_> = cluttered().iter().map(|o| o.solid()).collect();
         let c = Controller::new(ControllerConfig::default(), solids, hfov, vfov, robot.arm_limits.clone()).unwrap();
-        let mut rng = Lcg(17);
+        let mut rng = Rng::new(17);
         let mut checked = 0;
         let mut feasible = 0;
         for _ in 0..60 {
             // states around the view ring, near obstacles and the forbidden region
-            let a = rng.next() * std::f64::consts::TAU;
-            let r = 3.45 + 0.3 * rng.next();
+            let a = rng.uniform() * std::f64::consts::TAU;
+            let r = 3.45 + 0.3 * rng.uniform();
             let mut q = random_q(&robot, &mut rng);
             q[0] = r * a.cos();
             q[1] = r * a.sin();
-            q[2] = a + std::f64::consts::PI + 0.4 * (rng.next() - 0.5);
+            q[2] = a + std::f64::consts::PI + 0.4 * (rng.uniform() - 0.5);
             robot.set_q(&mut scene, &q);
             let st = robot.state(&scene);
-            let (p, l) = view(kind, rng.next() * 360.0);
-            let focus = Point3::new(rng.next() - 0.5, rng.next() - 0.5, 0.5 + rng.next());
+            let (p, l) = view(kind, rng.uniform() * 360.0);
+            let focus = Point3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, 0.5 + rng.uniform());
             let task = Task { position: p, direction: l, focus: Some(focus) };
             let (qp, info) = c.build(&st, &task);
             // states already inside an obstacle or the forbidden region can make
@@ -158,8 +151,14 @@ fn qp_answers_satisfy_their_constraints() {
             checked += 1;
             let viol = qp.max_violation(&z);
             assert!(viol < 1e-6, "{kind:?}: constraint violated by {viol}");
-            for g in ["velocity_limits", "joint_limits", "visibility", "forbidden_region"] {
-                assert!(qp.groups.contains(&g), "{g} rows present");
+            use focusnbv::control::Constraint;
+            for g in [
+                Constraint::VelocityLimits,
+                Constraint::JointLimits,
+                Constraint::Visibility,
+                Constraint::ForbiddenRegion,
+            ] {
+                assert!(qp.groups.contains(&g), "{g:?} rows present");
             }
             let out = c.compute(&st, &task);
             assert!(out.qdot.iter().all(|v| v.is_finite()));

@@ -26,6 +26,58 @@ use crate::robot::KinematicState;
 use avoidance::{circulation_row, combine, forbidden_distance, obstacle_distance, sense_towards, ConfigDistance};
 use qp::{Qp, QpStatus};
 
+/// A group of the QP's inequality rows, switchable as a whole.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Constraint {
+    /// The camera's sphere away from obstacles (VFI, paper Eq. 10).
+    EeObstacles,
+    /// The base's spheres away from obstacles.
+    BaseObstacles,
+    /// Base and camera outside the cylinder around the object.
+    ForbiddenRegion,
+    /// Circulation around obstacles (paper Eq. 12).
+    Circulation,
+    VelocityLimits,
+    JointLimits,
+    /// The focus point inside the camera's FoV planes (soft, with slacks).
+    Visibility,
+}
+
+impl Constraint {
+    /// Every group, in the order the QP adds them.
+    pub const ALL: [Constraint; 7] = [
+        Constraint::EeObstacles,
+        Constraint::BaseObstacles,
+        Constraint::ForbiddenRegion,
+        Constraint::Circulation,
+        Constraint::VelocityLimits,
+        Constraint::JointLimits,
+        Constraint::Visibility,
+    ];
+
+    /// The group's name in settings and on the command line.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Constraint::EeObstacles => "ee_obstacles",
+            Constraint::BaseObstacles => "base_obstacles",
+            Constraint::ForbiddenRegion => "forbidden_region",
+            Constraint::Circulation => "circulation",
+            Constraint::VelocityLimits => "velocity_limits",
+            Constraint::JointLimits => "joint_limits",
+            Constraint::Visibility => "visibility",
+        }
+    }
+
+    /// The group of a name (an input error listing the valid ones otherwise).
+    pub fn parse(s: &str) -> Result<Self> {
+        Constraint::ALL.into_iter().find(|c| c.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Constraint::ALL.iter().map(|c| c.name()).collect();
+            Error::Input(format!("unknown constraint group '{s}': expected one of {}", names.join(", ")))
+        })
+    }
+}
+
 /// Which constraint groups are in the QP.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -37,6 +89,21 @@ pub struct ConstraintSet {
     pub velocity_limits: bool,
     pub joint_limits: bool,
     pub visibility: bool,
+}
+
+impl ConstraintSet {
+    /// The switch of group `c`.
+    pub fn flag(&mut self, c: Constraint) -> &mut bool {
+        match c {
+            Constraint::EeObstacles => &mut self.ee_obstacles,
+            Constraint::BaseObstacles => &mut self.base_obstacles,
+            Constraint::ForbiddenRegion => &mut self.forbidden_region,
+            Constraint::Circulation => &mut self.circulation,
+            Constraint::VelocityLimits => &mut self.velocity_limits,
+            Constraint::JointLimits => &mut self.joint_limits,
+            Constraint::Visibility => &mut self.visibility,
+        }
+    }
 }
 
 impl Default for ConstraintSet {
@@ -389,7 +456,7 @@ impl Controller {
             for s in &arm_spheres {
                 if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
                     let r = full_row(&d.gradient, n + nk);
-                    qp.push(r, c.lambda_e * d.value, "ee_obstacles");
+                    qp.push(r, c.lambda_e * d.value, Constraint::EeObstacles);
                     info.ee_distance = Some(info.ee_distance.map_or(d.value, |v: f64| v.min(d.value)));
                 }
             }
@@ -400,7 +467,7 @@ impl Controller {
             for s in &st.base_spheres {
                 if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
                     if g.base_obstacles {
-                        qp.push(base_row(&d.gradient), c.lambda_d * d.value, "base_obstacles");
+                        qp.push(base_row(&d.gradient), c.lambda_d * d.value, Constraint::BaseObstacles);
                     }
                     info.base_distance = Some(info.base_distance.map_or(d.value, |v: f64| v.min(d.value)));
                     base_ds.push(d);
@@ -412,13 +479,13 @@ impl Controller {
         if c.forbidden_radius_m > 0.0 && g.forbidden_region {
             for s in &st.base_spheres {
                 let d = forbidden_distance(s, c.forbidden_radius_m);
-                qp.push(base_row(&d.gradient), c.lambda_d * d.value, "forbidden_region");
+                qp.push(base_row(&d.gradient), c.lambda_d * d.value, Constraint::ForbiddenRegion);
                 base_forbidden.push(d);
             }
             for s in &arm_spheres {
                 let d = forbidden_distance(s, c.forbidden_radius_m);
                 let r = full_row(&d.gradient, n + nk);
-                qp.push(r, c.lambda_e * d.value, "forbidden_region");
+                qp.push(r, c.lambda_e * d.value, Constraint::ForbiddenRegion);
             }
         }
         // 3. circulation of the base around what is near it
@@ -440,7 +507,7 @@ impl Controller {
                 if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, sense) {
                     let mut r = vec![0.0; n + nk];
                     r[..3].copy_from_slice(&row);
-                    qp.push(r, bound, "circulation");
+                    qp.push(r, bound, Constraint::Circulation);
                 }
             }
         }
@@ -450,9 +517,9 @@ impl Controller {
                 let lim = if k < nb { c.base_velocity_limit } else { c.arm_velocity_limit };
                 let mut r = vec![0.0; n + nk];
                 r[k] = 1.0;
-                qp.push(r.clone(), lim, "velocity_limits");
+                qp.push(r.clone(), lim, Constraint::VelocityLimits);
                 r[k] = -1.0;
-                qp.push(r, lim, "velocity_limits");
+                qp.push(r, lim, Constraint::VelocityLimits);
             }
         }
         // 5. arm joint position limits
@@ -461,9 +528,9 @@ impl Controller {
                 let k = nb + a;
                 let mut r = vec![0.0; n + nk];
                 r[k] = 1.0;
-                qp.push(r.clone(), -c.lambda_phi * (st.q[k] - hi), "joint_limits");
+                qp.push(r.clone(), -c.lambda_phi * (st.q[k] - hi), Constraint::JointLimits);
                 r[k] = -1.0;
-                qp.push(r, c.lambda_phi * (st.q[k] - lo), "joint_limits");
+                qp.push(r, c.lambda_phi * (st.q[k] - lo), Constraint::JointLimits);
             }
         }
         // 6. soft visibility
@@ -475,10 +542,10 @@ impl Controller {
                     r[a] = -jv[(k, a)];
                 }
                 r[n + k] = -1.0;
-                qp.push(r, c.lambda_v * d[k], "visibility");
+                qp.push(r, c.lambda_v * d[k], Constraint::Visibility);
                 let mut s = vec![0.0; n + nk];
                 s[n + k] = -1.0;
-                qp.push(s, 0.0, "visibility_slack");
+                qp.push(s, 0.0, Constraint::Visibility);
             }
             info.visibility = Some(d);
         }

@@ -6,6 +6,8 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 use nalgebra::{DMatrix, DVector};
 
+use super::Constraint;
+
 /// Solver outcome, as clarabel reports it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum QpStatus {
@@ -46,7 +48,7 @@ pub struct Qp {
     pub a: Vec<Vec<f64>>,
     pub b: Vec<f64>,
     /// Constraint group of each row (for checks and logs).
-    pub groups: Vec<&'static str>,
+    pub groups: Vec<Constraint>,
 }
 
 impl Qp {
@@ -59,7 +61,7 @@ impl Qp {
     }
 
     /// Adds `row . z <= bound`; a row with a non-finite entry is left out.
-    pub fn push(&mut self, row: Vec<f64>, bound: f64, group: &'static str) {
+    pub fn push(&mut self, row: Vec<f64>, bound: f64, group: Constraint) {
         debug_assert_eq!(row.len(), self.n());
         if bound.is_finite() && row.iter().all(|v| v.is_finite()) {
             self.a.push(row);
@@ -79,35 +81,13 @@ impl Qp {
 
     pub fn solve(&self) -> Result<(Vec<f64>, QpStatus), String> {
         let n = self.n();
-        // upper triangle of P, column by column
-        let mut colptr = vec![0usize];
-        let mut rowval = vec![];
-        let mut nzval = vec![];
-        for j in 0..n {
-            for i in 0..=j {
-                let v = 0.5 * (self.p[(i, j)] + self.p[(j, i)]);
-                if v != 0.0 {
-                    rowval.push(i);
-                    nzval.push(v);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        let p = CscMatrix::new(n, n, colptr, rowval, nzval);
+        // clarabel takes the upper triangle of P
+        let sym: Vec<Vec<f64>> =
+            (0..n).map(|i| (0..n).map(|j| 0.5 * (self.p[(i, j)] + self.p[(j, i)])).collect()).collect();
+        let p = CscMatrix::from(&sym).to_triu();
         let m = self.a.len();
-        let mut colptr = vec![0usize];
-        let mut rowval = vec![];
-        let mut nzval = vec![];
-        for j in 0..n {
-            for (i, r) in self.a.iter().enumerate() {
-                if r[j] != 0.0 {
-                    rowval.push(i);
-                    nzval.push(r[j]);
-                }
-            }
-            colptr.push(rowval.len());
-        }
-        let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+        // (from rows, an empty A would lose its column count)
+        let a = if m > 0 { CscMatrix::from(&self.a) } else { CscMatrix::zeros((0, n)) };
         let settings =
             DefaultSettingsBuilder::default().verbose(false).max_iter(100).build().map_err(|e| format!("{e:?}"))?;
         let cones = if m > 0 { vec![NonnegativeConeT(m)] } else { vec![] };

@@ -17,7 +17,7 @@ use crate::map::ground_truth::GroundTruth;
 use crate::map::metrics::{Covered, KeyBox};
 use crate::map::pipeline::PipelinedMap;
 use crate::map::Map;
-use crate::motion::Watch;
+use crate::motion::{self, Watch};
 use crate::planning::nbv::ViewSet;
 use crate::planning::rays::{Fov, RsvGain};
 use crate::planning::view_space;
@@ -98,8 +98,7 @@ pub fn setup(
     let fov = Fov { h: cfg.camera.hfov_deg().to_radians(), v: cfg.camera.vfov_deg.to_radians() };
     let mut ccfg = cfg.controller;
     ccfg.constraints.visibility = ccfg.constraints.visibility && method.keeps_focus_in_view();
-    let controller = Controller::new(ccfg, solids.clone(), fov.h, fov.v, robot.arm_limits.clone())?
-        .with_arm_home(robot.spec.home_arm);
+    let controller = motion::controller_for(&robot, ccfg, solids.clone(), &cfg.camera)?;
     let watch = Watch::new(&scene, obstacles.len());
     let log = if cfg.log.mcap { Some(EpisodeLog::create(&out.join("episode.mcap"))?) } else { None };
     let mut result = EpisodeResult::new(opts.robot.name(), &object.name, opts.method, &opts.scene, &cfg);
