@@ -318,10 +318,10 @@ pub fn drive(
         }
         let qdot: Vec<f64> = out.qdot.iter().cloned().collect();
         robot.command(scene, &qdot);
-        // the legged robot trots at full amplitude from 2 cm/s or 0.05 rad/s of
-        // base command, and eases in and out over about a second
-        let speed = (qdot[0].hypot(qdot[1]) / 0.02 + qdot[2].abs() / 0.05).min(1.0);
-        moving += (speed - moving) * 0.2;
+        // the legged robot trots in proportion to its base command
+        if let Some(g) = robot.spec.gait {
+            moving += (g.amplitude_for(qdot[0], qdot[1], qdot[2]) - moving) * g.ease_per_step;
+        }
         for _ in 0..substeps {
             robot.drive_gait(scene, scene.data.time(), moving);
             scene.data.step();

@@ -28,7 +28,27 @@ pub struct GaitSpec {
     /// Thigh swing and knee lift amplitudes, rad.
     pub thigh_swing_rad: f64,
     pub knee_lift_rad: f64,
+    /// Base speed and turn rate from which the robot trots at full amplitude.
+    pub full_trot_speed_m_s: f64,
+    pub full_trot_turn_rad_s: f64,
+    /// Fraction of the way to the commanded amplitude per control step (the
+    /// trot eases in and out over about a second at 0.05 s steps).
+    pub ease_per_step: f64,
 }
+
+impl GaitSpec {
+    /// The trot's amplitude (0..1) for a base command (vx, vy, yaw rate).
+    pub fn amplitude_for(&self, vx: f64, vy: f64, yaw_rate: f64) -> f64 {
+        (vx.hypot(vy) / self.full_trot_speed_m_s + yaw_rate.abs() / self.full_trot_turn_rad_s).min(1.0)
+    }
+}
+
+/// Base degrees of freedom: x, y, yaw (the controller's first three).
+pub const BASE_DOF: usize = 3;
+/// Gait joints that move the trunk (z, roll, pitch) before the legs' joints.
+const TRUNK_GAIT_JOINTS: usize = 3;
+/// Joints of one leg (hip, thigh, calf).
+const LEG_JOINTS: usize = 3;
 
 /// Everything focusnbv needs to know about a robot model.
 #[derive(Debug, Clone, PartialEq)]
@@ -124,6 +144,9 @@ pub const LEGGED: RobotSpec = RobotSpec {
         pitch_amplitude_rad: 0.015,
         thigh_swing_rad: 0.15,
         knee_lift_rad: 0.35,
+        full_trot_speed_m_s: 0.02,
+        full_trot_turn_rad_s: 0.05,
+        ease_per_step: 0.2,
     }),
     circulation: false,
     posture_weight: 0.0,
@@ -262,12 +285,14 @@ impl Robot {
         })
     }
 
+    /// Base degrees of freedom (x, y, yaw).
     pub fn n_base(&self) -> usize {
-        3
+        BASE_DOF
     }
 
+    /// Arm joints.
     pub fn n_arm(&self) -> usize {
-        self.n - 3
+        self.n - BASE_DOF
     }
 
     /// Puts the robot at its home pose (legs standing) and computes the kinematics.
@@ -385,11 +410,11 @@ impl Robot {
             g.pitch_amplitude_rad * m * (2.0 * w + 0.5).sin(),
         ];
         for (k, &a) in self.gait_actuators.iter().enumerate() {
-            ctrl[a] = if k < 3 {
+            ctrl[a] = if k < TRUNK_GAIT_JOINTS {
                 targets[k]
             } else {
-                let leg = (k - 3) / 3;
-                let joint = (k - 3) % 3;
+                let leg = (k - TRUNK_GAIT_JOINTS) / LEG_JOINTS;
+                let joint = (k - TRUNK_GAIT_JOINTS) % LEG_JOINTS;
                 // diagonal pairs FL+RR and FR+RL in anti-phase
                 let phase = if leg == 0 || leg == 3 { w } else { w + std::f64::consts::PI };
                 let swing = phase.sin();
@@ -410,10 +435,10 @@ impl Robot {
 
 /// Standing target of gait joint `k` (trunk z, roll, pitch, then legs).
 fn stand_target(k: usize) -> f64 {
-    if k < 3 {
+    if k < TRUNK_GAIT_JOINTS {
         0.0
     } else {
-        match (k - 3) % 3 {
+        match (k - TRUNK_GAIT_JOINTS) % LEG_JOINTS {
             0 => 0.0,
             1 => STAND_THIGH,
             _ => STAND_CALF,
