@@ -1,4 +1,4 @@
-//! Parameters with the paper's defaults (Table I) and DESIGN.md's conventions.
+//! Parameters with the paper's defaults (Table I) and the conventions of docs/architecture.md.
 
 use serde::{Deserialize, Serialize};
 

@@ -54,7 +54,7 @@ pub fn controller_for(
 /// needs a cap, and nothing farther matters to the controller.
 pub const DISTANCE_CAP_M: f64 = 2.0;
 
-/// Convergence and time limits (the architecture note's defaults).
+/// Convergence and time limits (docs/architecture.md's defaults).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotionLimits {
@@ -65,7 +65,7 @@ pub struct MotionLimits {
     /// `stall_steps` control steps.
     pub stall_delta: f64,
     pub stall_steps: usize,
-    /// Simulated seconds. DESIGN.md said 120 s; the wheeled robot needs
+    /// Simulated seconds. The paper says 120 s; the wheeled robot needs
     /// 133-138 s for the views on the far side of the object at its 0.1 m/s
     /// base limit (`focusnbv bench sweep`), so 300 s.
     pub time_limit_s: f64,

@@ -113,7 +113,7 @@ fn the_five_methods_complete_short_episodes() {
     let dir = tempfile::tempdir().unwrap();
     let mut comp = std::collections::BTreeMap::new();
     let mut pins = std::collections::BTreeMap::new();
-    for m in Method::ALL {
+    for &m in Method::ALL {
         let r = small(RobotKind::Wheeled, m, 3, &dir.path().join(m.name()), false);
         check_steps(&r, 3);
         comp.insert(

@@ -120,7 +120,7 @@ impl Default for ConstraintSet {
     }
 }
 
-/// Controller parameters (paper Table I and DESIGN.md defaults).
+/// Controller parameters (paper Table I; ours where docs/architecture.md says so).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerConfig {

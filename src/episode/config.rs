@@ -1,4 +1,4 @@
-//! Episode configuration: every default of DESIGN.md in one TOML document,
+//! Episode configuration: every default (docs/architecture.md) in one TOML document,
 //! overridable from a file (`--config`) and single values (`--set KEY=VALUE`).
 //! Unknown keys and out-of-range values are errors naming the key.
 
@@ -346,5 +346,79 @@ impl EpisodeConfig {
             return Err(bad("rrt: expected 0 <= sample_radius_min_m < sample_radius_max_m"));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sets(s: &[&str]) -> Vec<String> {
+        s.iter().map(|v| v.to_string()).collect()
+    }
+
+    #[test]
+    fn set_values_reach_nested_keys_with_their_toml_types() {
+        let l = LoadedConfig::load(
+            None,
+            &sets(&[
+                "map.resolution_m=0.05",
+                "controller.constraints.circulation=false",
+                "nbvs=3",
+                "gt.mode=\"surface\"",
+            ]),
+        )
+        .unwrap();
+        assert_eq!(l.config.map.resolution_m, 0.05);
+        assert!(!l.config.controller.constraints.circulation);
+        assert_eq!(l.config.nbvs, 3);
+        assert_eq!(l.config.gt.mode, crate::map::ground_truth::GtMode::Surface);
+        for k in ["map.resolution_m", "controller.constraints.circulation", "nbvs", "gt.mode"] {
+            assert!(l.user_keys.contains(k), "{k} in {:?}", l.user_keys);
+        }
+        // a bare word is read as a string
+        let l = LoadedConfig::load(None, &sets(&["gt.mode=surface"])).unwrap();
+        assert_eq!(l.config.gt.mode, crate::map::ground_truth::GtMode::Surface);
+    }
+
+    #[test]
+    fn bad_sets_name_the_key_and_what_was_expected() {
+        for (s, want) in [
+            ("nbvs", "KEY=VALUE"),
+            ("controller.lamda=3", "controller.lamda"),
+            ("map.resolution_m=fine", "resolution_m"),
+            ("nbvs.deep=3", "nbvs"),
+        ] {
+            let e = LoadedConfig::load(None, &sets(&[s])).unwrap_err();
+            assert!(e.is_input() && e.to_string().contains(want), "{s}: {e}");
+        }
+    }
+
+    #[test]
+    fn validation_rejects_out_of_range_values_by_name() {
+        assert!(EpisodeConfig::default().validate().is_ok());
+        for (s, key) in [
+            ("nbvs=0", "nbvs"),
+            ("log.pixel_stride=0", "log.pixel_stride"),
+            ("rays.angular_step_deg=0.01", "rays.angular_step_deg"),
+            ("focus.focus_distance_m=-1", "focus.focus_distance_m"),
+            ("gt.scan_width=4", "gt.scan_width"),
+            ("map.resolution_m=-1", "map.resolution_m"),
+        ] {
+            let c = LoadedConfig::load(None, &sets(&[s])).unwrap().config;
+            let e = c.validate().unwrap_err();
+            assert!(e.is_input() && e.to_string().contains(key), "{s}: {e}");
+        }
+    }
+
+    #[test]
+    fn robot_defaults_fill_only_what_the_user_left_unset() {
+        let spec = crate::sim::scene::RobotKind::Legged.spec();
+        let l = LoadedConfig::load(None, &[]).unwrap().for_robot(spec).unwrap();
+        assert_eq!(l.config.views.height_m, spec.view_height_m);
+        assert!((l.config.rrt.z_min_m - (spec.view_height_m - 0.2)).abs() < 1e-12);
+        let l = LoadedConfig::load(None, &sets(&["views.height_m=0.6"])).unwrap().for_robot(spec).unwrap();
+        assert_eq!(l.config.views.height_m, 0.6);
+        assert!((l.config.rrt.z_max_m - 0.85).abs() < 1e-12);
     }
 }

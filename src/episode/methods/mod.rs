@@ -3,8 +3,8 @@
 //! The episode loop owns sensing, metrics and recording; a strategy decides
 //! the legs of a segment (the NBV, or intermediate views before it) and what
 //! happens to the task's focus point before each leg and after every control
-//! step. Adding a method: a file here with a type implementing [`Strategy`],
-//! a variant of [`Method`], and its line in [`Method::strategy`].
+//! step. Adding a method: a file here with a type implementing [`Strategy`]
+//! (and its `mod` line), and one line in the `methods!` list below.
 
 mod focus;
 mod no_path;
@@ -29,55 +29,58 @@ use crate::map::pipeline::PipelinedMap;
 use crate::motion::MotionLimits;
 use crate::planning::rays::{Fov, RayCounters};
 
-/// How the robot moves between NBVs (the name a user gives).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Method {
+/// The list of methods: each line is a variant of [`Method`], its name on the
+/// command line and in results, and the strategy that carries it out.
+macro_rules! methods {
+    ($($(#[doc = $doc:literal])* $variant:ident = $name:literal => $strategy:expr;)+) => {
+        /// How the robot moves between NBVs (the name a user gives).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+        #[serde(rename_all = "snake_case")]
+        pub enum Method {
+            $($(#[doc = $doc])* $variant,)+
+        }
+
+        impl Method {
+            /// Every method, in the order reports list them.
+            pub const ALL: &'static [Method] = &[$(Method::$variant),+];
+
+            /// The name on the command line and in results.
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(Method::$variant => $name,)+
+                }
+            }
+
+            /// The strategy that carries the method out.
+            pub fn strategy(&self) -> Box<dyn Strategy> {
+                match self {
+                    $(Method::$variant => Box::new($strategy),)+
+                }
+            }
+        }
+    };
+}
+
+methods! {
     /// Focus point recomputed every metre, kept in view by the soft visibility constraint.
-    Focus,
+    Focus = "focus" => FocusMethod::new(FocusSource::Computed, true);
     /// The same controller, no visibility constraint.
-    NoPath,
+    NoPath = "no_path" => NoPath;
     /// RRT* path, sampled views around its nodes, best by ENT, visited in turn.
-    Sampling,
+    Sampling = "sampling" => Sampling::default();
     /// Ablation 1: focus points computed, no visibility constraint.
-    OnlyFocus,
+    OnlyFocus = "only_focus" => FocusMethod::new(FocusSource::Computed, false);
     /// Ablation 2: visibility constraint on the search-space centre.
-    OnlyVisibility,
+    OnlyVisibility = "only_visibility" => FocusMethod::new(FocusSource::SearchCentre, true);
 }
 
 impl Method {
-    /// Every method, in the order reports list them.
-    pub const ALL: [Method; 5] =
-        [Method::Focus, Method::NoPath, Method::Sampling, Method::OnlyFocus, Method::OnlyVisibility];
-
-    /// The name on the command line and in results.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Method::Focus => "focus",
-            Method::NoPath => "no_path",
-            Method::Sampling => "sampling",
-            Method::OnlyFocus => "only_focus",
-            Method::OnlyVisibility => "only_visibility",
-        }
-    }
-
     /// The method of a name (an input error naming the valid ones otherwise).
     pub fn parse(s: &str) -> Result<Self> {
-        Method::ALL.into_iter().find(|m| m.name() == s).ok_or_else(|| {
+        Method::ALL.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
             let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
             Error::Input(format!("unknown method '{s}': expected one of {}", names.join(", ")))
         })
-    }
-
-    /// The strategy that carries the method out.
-    pub fn strategy(&self) -> Box<dyn Strategy> {
-        match self {
-            Method::Focus => Box::new(FocusMethod::new(FocusSource::Computed, true)),
-            Method::NoPath => Box::new(NoPath),
-            Method::Sampling => Box::new(Sampling::default()),
-            Method::OnlyFocus => Box::new(FocusMethod::new(FocusSource::Computed, false)),
-            Method::OnlyVisibility => Box::new(FocusMethod::new(FocusSource::SearchCentre, true)),
-        }
     }
 }
 
@@ -159,7 +162,7 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_unknown_names_list_the_valid_ones() {
-        for m in Method::ALL {
+        for &m in Method::ALL {
             assert_eq!(Method::parse(m.name()).unwrap(), m);
         }
         let e = Method::parse("teleport").unwrap_err().to_string();
