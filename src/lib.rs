@@ -6,6 +6,7 @@
 //! [`geometry`], parameters in [`config`].
 
 pub mod bench;
+pub mod campaign;
 pub mod config;
 pub mod control;
 pub mod episode;

@@ -87,11 +87,19 @@ fn entity(t: f64, id: &str) -> SceneEntity {
 
 impl EpisodeLog {
     pub fn create(path: &Path) -> Result<Self> {
+        Self::create_with(path, true)
+    }
+
+    /// A log at `path`, its chunks zstd-compressed or not. Compression runs on
+    /// the writing thread: the episode's two threads are busy already.
+    pub fn create_with(path: &Path, zstd: bool) -> Result<Self> {
         let ctx = Context::new();
         // a rerun into the same folder replaces the old log
         let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+        let compression = zstd.then_some(mcap::Compression::Zstd);
+        let options = foxglove::McapWriteOptions::new().compression(compression).compression_threads(0);
         let writer = ctx
-            .mcap_writer()
+            .mcap_writer_with_options(options)
             .create(std::io::BufWriter::new(file))
             .map_err(|e| Error::Runtime(format!("cannot write {}: {e}", path.display())))?;
         let schema = serde_json::json!({

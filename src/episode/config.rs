@@ -43,11 +43,23 @@ pub struct LogConfig {
     /// and column: at 640 x 480 full frames make 4.8 MB a frame, gigabytes
     /// for a short episode; 4 logs 160 x 120 (the map gets every pixel).
     pub pixel_stride: u32,
+    /// MCAP chunk compression: `zstd` (default) or `none`.
+    pub compression: Compression,
+}
+
+/// How MCAP chunks are stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Compression {
+    /// zstd at its default level (Foxglove reads it).
+    Zstd,
+    /// Uncompressed.
+    None,
 }
 
 impl Default for LogConfig {
     fn default() -> Self {
-        Self { mcap: true, depth_images: true, clouds: true, pixel_stride: 4 }
+        Self { mcap: true, depth_images: true, clouds: true, pixel_stride: 4, compression: Compression::Zstd }
     }
 }
 

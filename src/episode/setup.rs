@@ -26,7 +26,7 @@ use crate::sim::camera::DepthCamera;
 use crate::sim::objects;
 use crate::sim::scene::{load_obstacles, Scene, SceneSpec};
 
-use super::config::EpisodeConfig;
+use super::config::{Compression, EpisodeConfig};
 
 /// A running episode's state.
 pub struct Episode {
@@ -100,7 +100,11 @@ pub fn setup(
     ccfg.constraints.visibility = ccfg.constraints.visibility && method.keeps_focus_in_view();
     let controller = motion::controller_for(&robot, ccfg, solids.clone(), &cfg.camera)?;
     let watch = Watch::new(&scene, obstacles.len());
-    let log = if cfg.log.mcap { Some(EpisodeLog::create(&out.join("episode.mcap"))?) } else { None };
+    let log = if cfg.log.mcap {
+        Some(EpisodeLog::create_with(&out.join("episode.mcap"), cfg.log.compression == Compression::Zstd)?)
+    } else {
+        None
+    };
     let mut result = EpisodeResult::new(opts.robot.name(), &object.name, opts.method, &opts.scene, &cfg);
     result.ground_truth_voxels = gt.len();
     result.surface_voxels = gt.surface.len();

@@ -1,0 +1,438 @@
+//! Running a campaign's episodes as child processes of the same binary (one
+//! crash cannot take the campaign down), a few at a time, with their state
+//! on disk: a run is complete when its `result.json` says so, failed when it
+//! has a `failed.json`, running while its `run.lock` names a live process.
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use super::spec::{CampaignSpec, Run};
+use crate::error::{Error, Result};
+use crate::util::write_json_atomic;
+
+/// Where a run stands, from its folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunState {
+    /// Its `result.json` is complete.
+    Complete,
+    /// A live process holds its lock.
+    Running,
+    /// It ended with an error (`failed.json`).
+    Failed,
+    /// Started and stopped before the end (interrupted or killed with its campaign).
+    Incomplete,
+    /// Never started.
+    Pending,
+}
+
+impl RunState {
+    /// Every state, in the order status lists them.
+    pub const ALL: [RunState; 5] =
+        [RunState::Complete, RunState::Running, RunState::Failed, RunState::Incomplete, RunState::Pending];
+
+    /// The state's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            RunState::Complete => "complete",
+            RunState::Running => "running",
+            RunState::Failed => "failed",
+            RunState::Incomplete => "incomplete",
+            RunState::Pending => "pending",
+        }
+    }
+}
+
+/// What a failed run left: how it ended and the last lines it printed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// The exit code (None: killed by a signal).
+    pub exit_code: Option<i32>,
+    /// The signal that killed it.
+    pub signal: Option<i32>,
+    /// The last lines of its `episode.log`.
+    pub last_lines: Vec<String>,
+    /// Wall time until it ended (s).
+    pub wall_s: f64,
+}
+
+/// A campaign folder: its resolved spec and runs.
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    /// The campaign folder.
+    pub root: PathBuf,
+    /// The resolved spec (`campaign.toml`).
+    pub spec: CampaignSpec,
+    /// Every run, in index order.
+    pub runs: Vec<Run>,
+}
+
+const SPEC_FILE: &str = "campaign.toml";
+const RESULT: &str = "result.json";
+const FAILED: &str = "failed.json";
+const LOCK: &str = "run.lock";
+const LOG: &str = "episode.log";
+
+impl Campaign {
+    /// Creates or reopens `root` for `spec` (resolved): writes `campaign.toml`
+    /// first; a folder made for another spec is an error naming what changed
+    /// (unless `force`, which replaces the spec and keeps the runs' folders).
+    pub fn create(root: &Path, spec: &CampaignSpec, force: bool) -> Result<Self> {
+        std::fs::create_dir_all(root).map_err(|e| Error::io(root, e))?;
+        let path = root.join(SPEC_FILE);
+        if path.exists() && !force {
+            let old = CampaignSpec::load(&path)?;
+            let changed = old.differences(spec);
+            if !changed.is_empty() {
+                return Err(Error::Input(format!(
+                    "{} holds a campaign with another spec (changed: {}); use a new --out folder, or --force to replace it",
+                    root.display(),
+                    changed.join(", ")
+                )));
+            }
+        }
+        crate::util::write_atomic(&path, spec.to_toml()?.as_bytes())?;
+        Ok(Self { root: root.to_path_buf(), runs: spec.runs(), spec: spec.clone() })
+    }
+
+    /// Opens an existing campaign folder.
+    pub fn open(root: &Path) -> Result<Self> {
+        let path = root.join(SPEC_FILE);
+        if !path.exists() {
+            return Err(Error::input_file(&path, "not a campaign folder (no campaign.toml)"));
+        }
+        let spec = CampaignSpec::load(&path)?;
+        Ok(Self { root: root.to_path_buf(), runs: spec.runs(), spec })
+    }
+
+    /// The run of an index (an input error when there is none).
+    pub fn run(&self, index: usize) -> Result<&Run> {
+        self.runs
+            .get(index)
+            .ok_or_else(|| Error::Input(format!("--index {index}: the campaign has runs 0..{}", self.runs.len())))
+    }
+
+    /// The state of a run, from its folder.
+    pub fn state(&self, run: &Run) -> RunState {
+        let dir = run.dir(&self.root);
+        if read_result(&dir).is_some_and(|r| r.complete) {
+            RunState::Complete
+        } else if lock_alive(&dir.join(LOCK)) {
+            RunState::Running
+        } else if dir.join(FAILED).exists() {
+            RunState::Failed
+        } else if dir.join(RESULT).exists() || dir.join(LOG).exists() {
+            RunState::Incomplete
+        } else {
+            RunState::Pending
+        }
+    }
+
+    /// The failure record of a failed run.
+    pub fn failure(&self, run: &Run) -> Option<Failure> {
+        let text = std::fs::read_to_string(run.dir(&self.root).join(FAILED)).ok()?;
+        serde_json::from_str(&text).ok()
+    }
+
+    /// The runs still to do: incomplete and pending ones, failed ones with `retry_failed`.
+    pub fn todo(&self, retry_failed: bool) -> Vec<usize> {
+        self.runs
+            .iter()
+            .filter(|r| match self.state(r) {
+                RunState::Incomplete | RunState::Pending => true,
+                RunState::Failed => retry_failed,
+                RunState::Complete | RunState::Running => false,
+            })
+            .map(|r| r.index)
+            .collect()
+    }
+}
+
+/// What the progress display is told.
+pub trait Monitor {
+    /// Every second or so: the runs now running (with their NBV step and
+    /// total), how many are done, failed and left, and the ETA (s) when known.
+    fn update(&mut self, _progress: &Progress) {}
+    /// A run ended.
+    fn finished(&mut self, _run: &Run, _outcome: &Outcome) {}
+}
+
+/// A snapshot of the campaign for the display.
+#[derive(Debug, Clone, Default)]
+pub struct Progress {
+    /// Runs of this invocation.
+    pub total: usize,
+    /// Finished complete, and failed, in this invocation.
+    pub done: usize,
+    pub failed: usize,
+    /// Running: short name, NBV steps done, NBVs in all.
+    pub running: Vec<(String, usize, usize)>,
+    /// Estimated seconds to the end.
+    pub eta_s: Option<f64>,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Complete, after this much wall time (s), with its final coverage.
+    Complete { wall_s: f64, coverage: f64 },
+    /// Failed (recorded in `failed.json`).
+    Failed(Failure),
+    /// Stopped by Ctrl-C: its finished steps stay, it reruns next time.
+    Interrupted,
+}
+
+/// The part of `result.json` a campaign reads.
+#[derive(Debug, Deserialize)]
+struct ResultHead {
+    complete: bool,
+    #[serde(default)]
+    coverage: f64,
+    #[serde(default)]
+    wall_s: f64,
+    #[serde(default)]
+    steps: Vec<serde::de::IgnoredAny>,
+    #[serde(default)]
+    config: Option<NbvsOnly>,
+}
+
+#[derive(Debug, Deserialize)]
+struct NbvsOnly {
+    nbvs: usize,
+}
+
+fn read_result(dir: &Path) -> Option<ResultHead> {
+    serde_json::from_str(&std::fs::read_to_string(dir.join(RESULT)).ok()?).ok()
+}
+
+fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default()
+}
+
+/// True when the lock names a live process of this host (a lock of another
+/// host is not checked: Slurm requeues a run's task only after it ended).
+fn lock_alive(path: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else { return false };
+    let mut it = text.split_whitespace();
+    let (Some(pid), Some(host)) = (it.next().and_then(|p| p.parse::<u32>().ok()), it.next()) else { return false };
+    if host != hostname() {
+        return false;
+    }
+    // a zombie is dead: the third field of /proc/PID/stat is its state
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Ok(stat) => stat.rsplit(')').next().and_then(|s| s.split_whitespace().next()).is_some_and(|s| s != "Z"),
+        Err(_) => false,
+    }
+}
+
+fn last_lines(path: &Path, n: usize) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    // progress bars redraw with carriage returns: keep what a terminal would show
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| l.rsplit('\r').next().unwrap_or("").trim_end().to_string())
+        .filter(|l| !l.is_empty())
+        .collect();
+    lines[lines.len().saturating_sub(n)..].to_vec()
+}
+
+/// One child episode.
+struct Running {
+    run: Run,
+    child: Child,
+    started: Instant,
+    dir: PathBuf,
+}
+
+fn spawn(c: &Campaign, run: &Run, exe: &Path) -> Result<Running> {
+    let dir = run.dir(&c.root);
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    // a rerun starts the episode over: the old failure no longer stands
+    let _ = std::fs::remove_file(dir.join(FAILED));
+    write_json_atomic(&dir.join("run.json"), run)?;
+    let log = File::create(dir.join(LOG)).map_err(|e| Error::io(dir.join(LOG), e))?;
+    let err = log.try_clone().map_err(|e| Error::io(dir.join(LOG), e))?;
+    let child = Command::new(exe)
+        .args(run.episode_args(&c.spec, &dir))
+        .stdin(Stdio::null())
+        .stdout(log)
+        .stderr(err)
+        .spawn()
+        .map_err(|e| Error::io(exe, e))?;
+    crate::util::write_atomic(&dir.join(LOCK), format!("{} {}\n", child.id(), hostname()).as_bytes())?;
+    Ok(Running { run: run.clone(), child, started: Instant::now(), dir })
+}
+
+fn outcome(r: &Running, status: ExitStatus, stopping: bool) -> Result<Outcome> {
+    use std::os::unix::process::ExitStatusExt;
+    let _ = std::fs::remove_file(r.dir.join(LOCK));
+    let wall_s = r.started.elapsed().as_secs_f64();
+    if let Some(res) = read_result(&r.dir).filter(|res| res.complete && status.success()) {
+        return Ok(Outcome::Complete { wall_s, coverage: res.coverage });
+    }
+    if stopping {
+        return Ok(Outcome::Interrupted);
+    }
+    let f = Failure {
+        exit_code: status.code(),
+        signal: status.signal(),
+        last_lines: last_lines(&r.dir.join(LOG), 20),
+        wall_s,
+    };
+    write_json_atomic(&r.dir.join(FAILED), &f)?;
+    Ok(Outcome::Failed(f))
+}
+
+/// Sends SIGINT (the episode's clean stop) to a child.
+fn interrupt(child: &Child) {
+    // SAFETY: kill(2) on a pid this process spawned and has not reaped yet.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGINT);
+    }
+}
+
+/// Runs `todo` (run indices) with up to `jobs` episodes at once, the binary
+/// `exe` for each. `stop` (Ctrl-C) interrupts the running episodes, which keep
+/// their finished steps, and starts no more. Returns the outcomes in order of
+/// completion.
+pub fn execute(
+    c: &Campaign,
+    exe: &Path,
+    todo: &[usize],
+    jobs: usize,
+    stop: &AtomicBool,
+    monitor: &mut dyn Monitor,
+) -> Result<Vec<(usize, Outcome)>> {
+    let jobs = jobs.max(1);
+    let mut queue: std::collections::VecDeque<usize> = todo.iter().copied().collect();
+    let mut running: Vec<Running> = vec![];
+    let mut outcomes = vec![];
+    // earlier complete runs' wall times seed the ETA
+    let mut walls: Vec<f64> =
+        c.runs.iter().filter_map(|r| read_result(&r.dir(&c.root)).filter(|h| h.complete).map(|h| h.wall_s)).collect();
+    let mut interrupted_sent = false;
+    let mut last_update = Instant::now() - Duration::from_secs(10);
+    loop {
+        let stopping = stop.load(Ordering::Relaxed);
+        if stopping && !interrupted_sent {
+            for r in &running {
+                interrupt(&r.child);
+            }
+            interrupted_sent = true;
+        }
+        while !stopping && running.len() < jobs {
+            let Some(i) = queue.pop_front() else { break };
+            running.push(spawn(c, &c.runs[i], exe)?);
+        }
+        let mut k = 0;
+        while k < running.len() {
+            match running[k].child.try_wait().map_err(|e| Error::io(exe, e))? {
+                Some(status) => {
+                    let r = running.swap_remove(k);
+                    let o = outcome(&r, status, stopping)?;
+                    if let Outcome::Complete { wall_s, .. } = o {
+                        walls.push(wall_s);
+                    }
+                    monitor.finished(&r.run, &o);
+                    outcomes.push((r.run.index, o));
+                }
+                None => k += 1,
+            }
+        }
+        if running.is_empty() && (queue.is_empty() || stopping) {
+            break;
+        }
+        if last_update.elapsed() >= Duration::from_secs(1) {
+            last_update = Instant::now();
+            let mut p = Progress {
+                total: todo.len(),
+                done: outcomes.iter().filter(|o| matches!(o.1, Outcome::Complete { .. })).count(),
+                failed: outcomes.iter().filter(|o| matches!(o.1, Outcome::Failed(_))).count(),
+                ..Default::default()
+            };
+            let mut left_s = 0.0;
+            let mean = (!walls.is_empty()).then(|| crate::util::median(&walls));
+            for r in &running {
+                let head = read_result(&r.dir);
+                let nbvs = head.as_ref().and_then(|h| h.config.as_ref()).map_or(0, |c| c.nbvs);
+                let steps = head.as_ref().map_or(0, |h| h.steps.len().saturating_sub(1));
+                p.running.push((r.run.short(), steps, nbvs));
+                if let Some(m) = mean {
+                    left_s += (m - r.started.elapsed().as_secs_f64()).max(0.0);
+                }
+            }
+            p.eta_s = mean.map(|m| (left_s + m * queue.len() as f64) / jobs as f64);
+            monitor.update(&p);
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    Ok(outcomes)
+}
+
+/// Runs one run (Slurm's array task): skipped when complete, otherwise run
+/// from the start. Returns its outcome (None: it was complete already).
+pub fn run_one(c: &Campaign, index: usize, exe: &Path, stop: &AtomicBool) -> Result<Option<Outcome>> {
+    let run = c.run(index)?;
+    match c.state(run) {
+        RunState::Complete => return Ok(None),
+        RunState::Running => {
+            return Err(Error::Runtime(format!("run {index} ({}) is running in another process", run.short())))
+        }
+        _ => {}
+    }
+    let out = execute(c, exe, &[index], 1, stop, &mut Silent)?;
+    Ok(out.into_iter().next().map(|o| o.1))
+}
+
+/// A monitor that shows nothing.
+pub struct Silent;
+impl Monitor for Silent {}
+
+/// Counts of runs by state, and the failures.
+#[derive(Debug, Clone, Serialize)]
+pub struct Status {
+    /// Runs by state name.
+    pub counts: std::collections::BTreeMap<&'static str, usize>,
+    /// Failed runs: folder and failure.
+    pub failures: Vec<(String, Failure)>,
+    /// Wall time of the complete runs (s).
+    pub used_s: f64,
+    /// Estimated wall time of the rest, one at a time (s): the median complete run's times the runs left.
+    pub left_s: Option<f64>,
+}
+
+impl Campaign {
+    /// Where the campaign stands.
+    pub fn status(&self) -> Status {
+        let mut counts: std::collections::BTreeMap<&'static str, usize> =
+            RunState::ALL.iter().map(|s| (s.name(), 0)).collect();
+        let mut failures = vec![];
+        let mut walls = vec![];
+        for r in &self.runs {
+            let s = self.state(r);
+            *counts.entry(s.name()).or_default() += 1;
+            match s {
+                RunState::Complete => {
+                    if let Some(h) = read_result(&r.dir(&self.root)) {
+                        walls.push(h.wall_s);
+                    }
+                }
+                RunState::Failed => {
+                    if let Some(f) = self.failure(r) {
+                        let rel = r.dir(&self.root).strip_prefix(&self.root).map(Path::to_path_buf).unwrap_or_default();
+                        failures.push((rel.to_string_lossy().into_owned(), f));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let left = self.runs.len() - counts["complete"];
+        let left_s = (!walls.is_empty()).then(|| crate::util::median(&walls) * left as f64);
+        Status { counts, failures, used_s: walls.iter().sum(), left_s }
+    }
+}

@@ -1,0 +1,401 @@
+//! A campaign's specification: robots, objects, methods, seeds, scenes and
+//! named variants (each a list of `--set` values), the presets of the
+//! paper's experiments, and the run list it expands to.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::episode::Method;
+use crate::error::{Error, Result};
+use crate::sim::objects::BUILTIN;
+use crate::sim::scene::RobotKind;
+
+/// Mesh files an object folder may hold.
+pub const MESH_EXTENSIONS: [&str; 2] = ["obj", "stl"];
+
+/// What a campaign runs: every combination of its lists, per variant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CampaignSpec {
+    /// `wheeled`, `legged`.
+    pub robots: Vec<String>,
+    /// Object sources: `builtin` (every built-in), `builtin:chair,table`,
+    /// `dir:PATH` (every mesh file under PATH), a built-in name or a mesh path.
+    pub objects: Vec<String>,
+    /// Method names (`focus`, `no_path`, `sampling`, `only_focus`, `only_visibility`).
+    pub methods: Vec<String>,
+    /// Episode seeds.
+    pub seeds: Vec<u64>,
+    /// `free`, `cluttered` or scene files.
+    pub scenes: Vec<String>,
+    /// `--set` values for every run.
+    pub sets: Vec<String>,
+    /// Named variants: each a list of `--set` values on top of `sets`.
+    pub variants: BTreeMap<String, Vec<String>>,
+    /// `paper` or `authors` (see `focusnbv config --profile`).
+    pub profile: String,
+    /// What each episode logs: `light` (transforms, robot, focus points,
+    /// views, metrics: no depth images or clouds), `full`, or `none` (no MCAP).
+    pub log: String,
+}
+
+impl Default for CampaignSpec {
+    fn default() -> Self {
+        Self {
+            robots: vec!["wheeled".into()],
+            objects: vec!["builtin".into()],
+            methods: vec!["focus".into(), "no_path".into(), "sampling".into()],
+            seeds: vec![0],
+            scenes: vec!["free".into()],
+            sets: vec![],
+            variants: BTreeMap::from([("default".to_string(), vec![])]),
+            profile: "paper".into(),
+            log: "light".into(),
+        }
+    }
+}
+
+/// The presets: the paper's experiments on the objects at hand.
+pub const PRESETS: [&str; 5] = ["table2", "table3", "table4", "table5", "legged"];
+
+/// Square pixels: the image size whose FoV is `h` x `v` deg at 640 pixels wide.
+fn fov_sets(h_deg: f64, v_deg: f64) -> Vec<String> {
+    let aspect = (h_deg.to_radians() / 2.0).tan() / (v_deg.to_radians() / 2.0).tan();
+    let height = (640.0 / aspect).round() as u32;
+    vec![format!("camera.vfov_deg={v_deg}"), "camera.width=640".into(), format!("camera.height={height}")]
+}
+
+impl CampaignSpec {
+    /// A preset by name: Table II (three methods), Table III (FoV 60 x 48 and
+    /// 45 x 36 deg, resolution 0.12 m), Table IV (the ablations), Table V
+    /// (free and cluttered), and the legged robot.
+    pub fn preset(name: &str) -> Result<Self> {
+        let mut s = Self::default();
+        match name {
+            "table2" => {}
+            "table3" => {
+                s.variants = BTreeMap::from([
+                    ("default".to_string(), vec![]),
+                    ("fov60x48".to_string(), fov_sets(60.0, 48.0)),
+                    ("fov45x36".to_string(), fov_sets(45.0, 36.0)),
+                    ("res0.12".to_string(), vec!["map.resolution_m=0.12".to_string()]),
+                ]);
+            }
+            "table4" => {
+                s.methods = ["focus", "only_focus", "only_visibility", "no_path"].map(String::from).to_vec();
+            }
+            "table5" => s.scenes = vec!["free".into(), "cluttered".into()],
+            "legged" => s.robots = vec!["legged".into()],
+            _ => return Err(Error::Input(format!("unknown preset '{name}': expected one of {}", PRESETS.join(", ")))),
+        }
+        Ok(s)
+    }
+
+    /// Reads a spec file (unknown keys are errors naming the file).
+    pub fn load(path: &Path) -> Result<Self> {
+        let text =
+            std::fs::read_to_string(path).map_err(|e| Error::input_file(path, format!("cannot read the spec: {e}")))?;
+        toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid campaign spec: {e}")))
+    }
+
+    /// The spec as TOML.
+    pub fn to_toml(&self) -> Result<String> {
+        toml::to_string_pretty(self).map_err(|e| Error::Runtime(format!("serialising the spec: {e}")))
+    }
+
+    /// Checks every name and expands the object sources into objects (built-in
+    /// names and absolute mesh paths): the spec a campaign folder keeps.
+    pub fn resolve(&self) -> Result<Self> {
+        let mut r = self.clone();
+        for robot in &r.robots {
+            RobotKind::parse(robot)?;
+        }
+        for m in &r.methods {
+            Method::parse(m)?;
+        }
+        if !["paper", "authors"].contains(&r.profile.as_str()) {
+            return Err(Error::Input(format!("profile '{}': expected paper or authors", r.profile)));
+        }
+        if !["light", "full", "none"].contains(&r.log.as_str()) {
+            return Err(Error::Input(format!("log '{}': expected light, full or none", r.log)));
+        }
+        for (k, v) in [
+            ("robots", r.robots.len()),
+            ("objects", r.objects.len()),
+            ("methods", r.methods.len()),
+            ("seeds", r.seeds.len()),
+            ("scenes", r.scenes.len()),
+            ("variants", r.variants.len()),
+        ] {
+            if v == 0 {
+                return Err(Error::Input(format!("campaign spec: '{k}' is empty")));
+            }
+        }
+        for name in r.variants.keys() {
+            if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c)) {
+                return Err(Error::Input(format!("variant '{name}': use letters, digits, '.', '_' and '-' only")));
+            }
+        }
+        let mut objects = vec![];
+        for src in &self.objects {
+            for o in expand_objects(src)? {
+                if !objects.contains(&o) {
+                    objects.push(o);
+                }
+            }
+        }
+        r.objects = objects;
+        for s in &r.scenes {
+            if s != "free" && s != "cluttered" {
+                let p = std::path::absolute(s).map_err(|e| Error::io(s, e))?;
+                crate::sim::scene::load_obstacles(&p.to_string_lossy())?;
+            }
+        }
+        // every --set must parse and validate
+        for sets in r.variants.values() {
+            let all = [r.sets.clone(), sets.clone(), self.log_sets()].concat();
+            crate::episode::LoadedConfig::load(None, &all)?.config.validate()?;
+        }
+        Ok(r)
+    }
+
+    /// The `--set` values of the log level.
+    pub fn log_sets(&self) -> Vec<String> {
+        match self.log.as_str() {
+            "light" => vec!["log.depth_images=false".into(), "log.clouds=false".into()],
+            "none" => vec!["log.mcap=false".into()],
+            _ => vec![],
+        }
+    }
+
+    /// Every run, in a fixed order (variant, robot, scene, object, method, seed).
+    pub fn runs(&self) -> Vec<Run> {
+        let mut out = vec![];
+        for variant in self.variants.keys() {
+            for robot in &self.robots {
+                for scene in &self.scenes {
+                    for object in &self.objects {
+                        for method in &self.methods {
+                            for &seed in &self.seeds {
+                                out.push(Run {
+                                    index: out.len(),
+                                    variant: variant.clone(),
+                                    robot: robot.clone(),
+                                    scene: scene.clone(),
+                                    object: object.clone(),
+                                    method: method.clone(),
+                                    seed,
+                                });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The top-level keys whose values differ from `other`'s.
+    pub fn differences(&self, other: &Self) -> Vec<String> {
+        let (a, b) = (toml::Value::try_from(self).ok(), toml::Value::try_from(other).ok());
+        let (Some(toml::Value::Table(a)), Some(toml::Value::Table(b))) = (a, b) else { return vec!["?".into()] };
+        let mut keys: Vec<String> = a.keys().chain(b.keys()).cloned().collect();
+        keys.sort();
+        keys.dedup();
+        keys.into_iter().filter(|k| a.get(k) != b.get(k)).collect()
+    }
+}
+
+/// One episode of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Run {
+    /// Position in the run list (`campaign run DIR --index I`).
+    pub index: usize,
+    pub variant: String,
+    pub robot: String,
+    pub scene: String,
+    pub object: String,
+    pub method: String,
+    pub seed: u64,
+}
+
+/// A name safe as one folder: path separators and odd characters become '-'.
+fn folder_name(s: &str) -> String {
+    s.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '-' }).collect()
+}
+
+/// An object's or a scene's short name: a built-in's name, a file's stem.
+pub fn label(s: &str) -> String {
+    let p = Path::new(s);
+    if p.extension().is_some() {
+        folder_name(&p.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
+    } else {
+        folder_name(s)
+    }
+}
+
+impl Run {
+    /// `runs/<variant>/<robot>/<scene>/<object>/<method>/seed-<s>` under the campaign folder.
+    pub fn dir(&self, root: &Path) -> PathBuf {
+        root.join("runs")
+            .join(&self.variant)
+            .join(&self.robot)
+            .join(label(&self.scene))
+            .join(label(&self.object))
+            .join(&self.method)
+            .join(format!("seed-{}", self.seed))
+    }
+
+    /// A short name for progress lines.
+    pub fn short(&self) -> String {
+        format!("{}/{}/{}/{}/{}", self.variant, self.robot, label(&self.scene), label(&self.object), self.method)
+    }
+
+    /// The `focusnbv episode` arguments of this run.
+    pub fn episode_args(&self, spec: &CampaignSpec, out: &Path) -> Vec<String> {
+        let mut a: Vec<String> = [
+            "episode",
+            "--robot",
+            &self.robot,
+            "--object",
+            &self.object,
+            "--method",
+            &self.method,
+            "--scene",
+            &self.scene,
+            "--profile",
+            &spec.profile,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        a.extend(["--seed".to_string(), self.seed.to_string()]);
+        let variant = spec.variants.get(&self.variant).cloned().unwrap_or_default();
+        for s in spec.sets.iter().chain(&variant).chain(&spec.log_sets()) {
+            a.extend(["--set".to_string(), s.clone()]);
+        }
+        a.extend(["--out".to_string(), out.to_string_lossy().into_owned()]);
+        a
+    }
+}
+
+/// The objects of one source.
+fn expand_objects(src: &str) -> Result<Vec<String>> {
+    if src == "builtin" {
+        return Ok(BUILTIN.iter().map(|s| s.to_string()).collect());
+    }
+    if let Some(list) = src.strip_prefix("builtin:") {
+        let names: Vec<String> = list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+        for n in &names {
+            if !BUILTIN.contains(&n.as_str()) {
+                return Err(Error::Input(format!(
+                    "objects '{src}': '{n}' is not a built-in (expected {})",
+                    BUILTIN.join(", ")
+                )));
+            }
+        }
+        return Ok(names);
+    }
+    if let Some(dir) = src.strip_prefix("dir:") {
+        let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
+        let mut found = vec![];
+        collect_meshes(&root, &mut found)?;
+        if found.is_empty() {
+            return Err(Error::input_file(&root, format!("no mesh files ({}) under it", MESH_EXTENSIONS.join(", "))));
+        }
+        found.sort();
+        return Ok(found.into_iter().map(|p| p.to_string_lossy().into_owned()).collect());
+    }
+    if src.starts_with("shapenet:") {
+        return Err(Error::Input(format!(
+            "objects '{src}': ShapeNet folders are not supported yet; use dir:PATH for a folder of meshes"
+        )));
+    }
+    if BUILTIN.contains(&src) {
+        return Ok(vec![src.to_string()]);
+    }
+    let p = Path::new(src);
+    if p.is_file() {
+        let abs = std::path::absolute(p).map_err(|e| Error::io(p, e))?;
+        return Ok(vec![abs.to_string_lossy().into_owned()]);
+    }
+    Err(Error::Input(format!(
+        "objects '{src}': expected builtin, builtin:NAME,..., dir:PATH, a built-in name or a mesh file"
+    )))
+}
+
+fn collect_meshes(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for e in entries {
+        let p = e.map_err(|e| Error::io(dir, e))?.path();
+        if p.is_dir() {
+            collect_meshes(&p, out)?;
+        } else if p
+            .extension()
+            .and_then(|x| x.to_str())
+            .is_some_and(|x| MESH_EXTENSIONS.iter().any(|m| m.eq_ignore_ascii_case(x)))
+        {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_resolve_and_expand_to_their_run_counts() {
+        let n = |p: &str| CampaignSpec::preset(p).unwrap().resolve().unwrap().runs().len();
+        assert_eq!(n("table2"), 4 * 3);
+        assert_eq!(n("table3"), 4 * 4 * 3);
+        assert_eq!(n("table4"), 4 * 4);
+        assert_eq!(n("table5"), 2 * 4 * 3);
+        assert_eq!(n("legged"), 4 * 3);
+        assert!(CampaignSpec::preset("table9").unwrap_err().to_string().contains("table2"));
+    }
+
+    #[test]
+    fn fov_variants_give_the_requested_angles_with_square_pixels() {
+        for (h, v) in [(60.0, 48.0), (45.0, 36.0)] {
+            let sets = fov_sets(h, v);
+            let c = crate::episode::LoadedConfig::load(None, &sets).unwrap().config.camera;
+            assert!((c.hfov_deg() - h).abs() < 0.1, "{h}: {}", c.hfov_deg());
+            assert_eq!(c.vfov_deg, v);
+        }
+    }
+
+    #[test]
+    fn runs_have_distinct_folders_and_bad_names_are_input_errors() {
+        let spec = CampaignSpec { seeds: vec![0, 1], ..CampaignSpec::preset("table5").unwrap() }.resolve().unwrap();
+        let runs = spec.runs();
+        let mut dirs: Vec<PathBuf> = runs.iter().map(|r| r.dir(Path::new("/c"))).collect();
+        dirs.sort();
+        dirs.dedup();
+        assert_eq!(dirs.len(), runs.len());
+        assert!(runs.iter().enumerate().all(|(i, r)| r.index == i));
+        let args = runs[0].episode_args(&spec, Path::new("/c/x"));
+        assert!(args.windows(2).any(|w| w[0] == "--set" && w[1] == "log.clouds=false"), "{args:?}");
+        for bad in [
+            CampaignSpec { robots: vec!["hexapod".into()], ..Default::default() },
+            CampaignSpec { methods: vec!["teleport".into()], ..Default::default() },
+            CampaignSpec { objects: vec!["builtin:chair,sofa".into()], ..Default::default() },
+            CampaignSpec { sets: vec!["map.resolution_m=-1".into()], ..Default::default() },
+            CampaignSpec { seeds: vec![], ..Default::default() },
+            CampaignSpec { log: "verbose".into(), ..Default::default() },
+        ] {
+            assert!(bad.resolve().unwrap_err().is_input());
+        }
+    }
+
+    #[test]
+    fn differences_name_the_changed_keys() {
+        let a = CampaignSpec::default();
+        let b = CampaignSpec { seeds: vec![0, 1], methods: vec!["focus".into()], ..Default::default() };
+        assert_eq!(a.differences(&b), ["methods", "seeds"]);
+        assert!(a.differences(&a).is_empty());
+    }
+}

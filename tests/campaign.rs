@@ -1,0 +1,136 @@
+//! Campaigns end to end on tiny episodes: runs as child processes, resumed
+//! from their folders, a changed spec refused, failures recorded without
+//! stopping the others, a run killed with SIGKILL rerun.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const TINY: &str = r#"sets = ["map.resolution_m=0.06", "camera.width=96", "camera.height=74", "views.positions=20",
+        "motion.time_limit_s=30", "gt.scan_width=160", "gt.scan_height=120", "nbvs=1"]
+"#;
+
+fn focusnbv(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .env("FOCUSNBV_CACHE_DIR", Path::new(env!("CARGO_TARGET_TMPDIR")).join("cache"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn result(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap()
+}
+
+fn run_dir(root: &Path, object: &str, method: &str) -> PathBuf {
+    root.join("runs/default/wheeled/free").join(object).join(method).join("seed-0")
+}
+
+#[test]
+fn a_campaign_runs_resumes_refuses_another_spec_and_records_failures() {
+    let dir = tempfile::tempdir().unwrap();
+    // a mesh that cannot load: its run fails, the others go on
+    let broken = dir.path().join("broken.obj");
+    std::fs::write(&broken, "v 0 0 0\nv 1 0 0\nf 1 2 7\n").unwrap();
+    let spec = dir.path().join("spec.toml");
+    std::fs::write(
+        &spec,
+        format!("objects = [\"builtin:table,barrier\", {:?}]\nmethods = [\"focus\", \"no_path\"]\n{TINY}", broken),
+    )
+    .unwrap();
+    let out = dir.path().join("c");
+    let (spec_s, out_s) = (spec.to_str().unwrap(), out.to_str().unwrap());
+    let o = focusnbv(&["campaign", spec_s, "--out", out_s, "--jobs", "2"]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("6 runs, 6 to run"), "{}", text(&o));
+    for obj in ["table", "barrier"] {
+        for m in ["focus", "no_path"] {
+            let r = result(&run_dir(&out, obj, m));
+            assert_eq!(r["complete"], true, "{obj}/{m}");
+            assert_eq!(r["method"], m);
+            assert!(run_dir(&out, obj, m).join("run.json").exists());
+        }
+    }
+    let failed = run_dir(&out, "broken", "focus").join("failed.json");
+    let f: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&failed).unwrap()).unwrap();
+    assert_eq!(f["exit_code"], 2, "bad input: {f}");
+    assert!(f["last_lines"].to_string().contains("broken.obj"), "{f}");
+    assert!(out.join("campaign.toml").exists());
+
+    // status: counts and the failures
+    let o = focusnbv(&["campaign", "status", out_s, "--json"]);
+    let st: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(st["counts"]["complete"], 4, "{st}");
+    assert_eq!(st["counts"]["failed"], 2, "{st}");
+    assert_eq!(st["failures"].as_array().unwrap().len(), 2);
+
+    // rerun: complete runs and failed ones are skipped
+    let table = run_dir(&out, "table", "focus").join("result.json");
+    let before = std::fs::metadata(&table).unwrap().modified().unwrap();
+    let o = focusnbv(&["campaign", spec_s, "--out", out_s]);
+    assert!(text(&o).contains("0 to run (2 failed ones skipped"), "{}", text(&o));
+    assert_eq!(std::fs::metadata(&table).unwrap().modified().unwrap(), before);
+
+    // an interrupted run (complete = false) runs again
+    let barrier = run_dir(&out, "barrier", "no_path");
+    let mut r = result(&barrier);
+    r["complete"] = serde_json::Value::Bool(false);
+    std::fs::write(barrier.join("result.json"), r.to_string()).unwrap();
+    let o = focusnbv(&["campaign", spec_s, "--out", out_s]);
+    assert!(text(&o).contains("1 to run"), "{}", text(&o));
+    assert_eq!(result(&barrier)["complete"], true);
+
+    // another spec for the same folder is refused, naming what changed
+    std::fs::write(&spec, format!("objects = [\"builtin:table\"]\nmethods = [\"focus\"]\n{TINY}")).unwrap();
+    let o = focusnbv(&["campaign", spec_s, "--out", out_s]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("changed: methods, objects"), "{}", text(&o));
+}
+
+#[test]
+fn a_run_killed_mid_episode_is_recorded_and_reruns_with_retry_failed() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("spec.toml");
+    let sets = TINY.replace("nbvs=1", "nbvs=4");
+    std::fs::write(&spec, format!("objects = [\"builtin:barrier\"]\nmethods = [\"no_path\"]\n{sets}")).unwrap();
+    let out = dir.path().join("c");
+    let (spec_s, out_s) = (spec.to_str().unwrap(), out.to_str().unwrap());
+    let mut campaign = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .env("FOCUSNBV_CACHE_DIR", Path::new(env!("CARGO_TARGET_TMPDIR")).join("cache"))
+        .args(["campaign", spec_s, "--out", out_s, "--jobs", "1"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let run = run_dir(&out, "barrier", "no_path");
+    let t0 = std::time::Instant::now();
+    // wait for the first NBV, then SIGKILL the episode (its pid is in run.lock)
+    loop {
+        let steps = std::fs::read_to_string(run.join("result.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .map_or(0, |v| v["steps"].as_array().map_or(0, |s| s.len()));
+        if steps >= 2 {
+            break;
+        }
+        assert!(t0.elapsed().as_secs() < 240, "no first NBV in 240 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let lock = std::fs::read_to_string(run.join("run.lock")).unwrap();
+    let pid = lock.split_whitespace().next().unwrap();
+    assert!(Command::new("kill").args(["-9", pid]).status().unwrap().success());
+    let status = campaign.wait().unwrap();
+    assert_eq!(status.code(), Some(1));
+    let f: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("failed.json")).unwrap()).unwrap();
+    assert_eq!(f["signal"], 9, "{f}");
+    assert_eq!(result(&run)["complete"], false, "the finished steps stay");
+    let o = focusnbv(&["campaign", spec_s, "--out", out_s, "--retry-failed"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(result(&run)["complete"], true);
+    assert!(!run.join("failed.json").exists());
+    assert_eq!(result(&run)["steps"].as_array().unwrap().len(), 5);
+}
