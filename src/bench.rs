@@ -219,12 +219,19 @@ pub fn planning() -> Result<BenchResults> {
 /// One view of a reaching sweep.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct SweepRow {
+    /// Candidate view id.
     pub view: usize,
+    /// How the motion ended.
     pub termination: crate::motion::Termination,
+    /// Simulated duration of the motion (s).
     pub sim_time_s: f64,
+    /// Final camera position error (m).
     pub position_error_m: f64,
+    /// Final optical-axis error ||l - d||.
     pub direction_error: f64,
+    /// Robot-obstacle contacts, summed over physics steps.
     pub contacts: usize,
+    /// Why the view is unreachable, when it is.
     pub unreachable: Option<String>,
 }
 

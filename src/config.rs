@@ -12,8 +12,11 @@ use crate::error::{Error, Result};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CameraConfig {
+    /// Image width, pixels.
     pub width: u32,
+    /// Image height, pixels.
     pub height: u32,
+    /// Vertical field of view, degrees (MuJoCo's `fovy`; the horizontal one follows).
     pub vfov_deg: f64,
     /// Sensor range: returns beyond it (and no returns) only clear space up to it.
     pub max_range_m: f64,
@@ -21,9 +24,10 @@ pub struct CameraConfig {
     pub floor_z_m: f64,
     /// Simulated seconds between integrated frames while the robot moves.
     pub integration_period_s: f64,
-    /// A frame is integrated only when the camera moved more than this since
-    /// the last one (position, m; rotation, degrees): "while the robot moves".
+    /// A due frame is integrated only when the camera moved more than this (m)
+    /// or turned more than `min_rotation_deg` since the last one: "while the robot moves".
     pub min_motion_m: f64,
+    /// Rotation (degrees) above which a due frame is integrated even without `min_motion_m`.
     pub min_rotation_deg: f64,
 }
 
@@ -49,6 +53,8 @@ impl CameraConfig {
         2.0 * (aspect * (self.vfov_deg.to_radians() / 2.0).tan()).atan().to_degrees()
     }
 
+    /// Checks image size (8..4096 px), FoV (1..170 deg), range (0..50 m), floor
+    /// height and integration period; an input error naming the key otherwise.
     pub fn validate(&self) -> Result<()> {
         if !(8..=4096).contains(&self.width) || !(8..=4096).contains(&self.height) {
             return Err(Error::Input(format!(
@@ -79,14 +85,22 @@ impl CameraConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MapConfig {
+    /// Voxel edge length (m): the OctoMap's finest resolution, and the grid of every metric.
     pub resolution_m: f64,
+    /// Occupancy probability of a hit (OctoMap's sensor model; > 0.5).
     pub prob_hit: f64,
+    /// Occupancy probability of a miss, for the voxels a ray passes through (< 0.5).
     pub prob_miss: f64,
+    /// Lower clamping bound of a voxel's occupancy probability.
     pub clamping_min: f64,
+    /// Upper clamping bound of a voxel's occupancy probability.
     pub clamping_max: f64,
-    /// Metrics box (entropy, counts): x and y in +-size/2, z from z_min.
+    /// Metrics box (entropy, counts): its side in x and y (m), centred on the
+    /// object axis (x and y in +-size/2).
     pub box_size_xy_m: f64,
+    /// Height of the metrics box (m), from `box_z_min_m` up.
     pub box_height_m: f64,
+    /// Bottom of the metrics box (m): just above the floor, so the floor is not in it.
     pub box_z_min_m: f64,
     /// Ground-truth surface samples below this height are the object's hidden bottom.
     pub gt_z_min_m: f64,
@@ -113,6 +127,8 @@ impl Default for MapConfig {
 }
 
 impl MapConfig {
+    /// Checks the resolution (0.005..1 m), the box and the sensor model; an input error
+    /// naming the key otherwise.
     pub fn validate(&self) -> Result<()> {
         if !(self.resolution_m >= 0.005 && self.resolution_m <= 1.0) {
             return Err(Error::Input(format!("map.resolution_m = {}: expected 0.005..1.0 m", self.resolution_m)));
@@ -123,6 +139,7 @@ impl MapConfig {
         validate_sensor_model(&self.sensor_model())
     }
 
+    /// The OctoMap sensor model of these settings (occupancy threshold 0.5).
     pub fn sensor_model(&self) -> octomap_sys::SensorModel {
         octomap_sys::SensorModel {
             prob_hit: self.prob_hit,
@@ -156,8 +173,11 @@ fn validate_sensor_model(m: &octomap_sys::SensorModel) -> Result<()> {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ViewSpaceConfig {
+    /// Positions on the view cylinder, evenly spaced by angle (40: the paper's 200 views).
     pub positions: u32,
+    /// Radius of the view cylinder about the object axis (m).
     pub radius_m: f64,
+    /// Camera height of the views (m); in an episode the robot's `view_height_m` unless set.
     pub height_m: f64,
     /// Yaw (left, right) and pitch (up, down) offsets of the four extra orientations.
     pub offset_deg: f64,
@@ -170,6 +190,7 @@ impl Default for ViewSpaceConfig {
 }
 
 impl ViewSpaceConfig {
+    /// Checks the number of positions (1..10000), the radius and the height.
     pub fn validate(&self) -> Result<()> {
         if self.positions == 0 || self.positions > 10_000 {
             return Err(Error::Input(format!("views.positions = {}: expected 1..10000", self.positions)));

@@ -31,11 +31,14 @@ pub fn rotation_from_mujoco(m: &[f64; 9]) -> UnitQuaternion<f64> {
 /// A camera pose in the world.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CameraPose {
+    /// Optical centre of the camera, world frame (m).
     pub position: Point3<f64>,
+    /// Rotation from MuJoCo's camera frame to the world (see the module's convention).
     pub rotation: UnitQuaternion<f64>,
 }
 
 impl CameraPose {
+    /// Unit viewing direction `l` in the world.
     pub fn optical_axis(&self) -> Vector3<f64> {
         optical_axis(&self.rotation)
     }
@@ -67,7 +70,9 @@ pub fn smax(d: &[f64], h: f64) -> (f64, Vec<f64>) {
 /// A distance and its gradient with respect to a point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Distance {
+    /// The distance (m; negative inside, for signed distances).
     pub value: f64,
+    /// Its gradient with respect to the point, world frame.
     pub gradient: Vector3<f64>,
 }
 
@@ -90,14 +95,28 @@ pub fn line_distance(p: &Point3<f64>, point: &Point3<f64>, dir: &Vector3<f64>) -
 /// vertical cylinder (axis through `center`, from `z_min` to `z_max`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Solid {
-    Box { center: Point3<f64>, half: Vector3<f64>, yaw: f64 },
-    Cylinder { center: Point3<f64>, radius: f64, z_min: f64, z_max: f64 },
+    /// A box standing in the world, turned about the vertical.
+    Box {
+        /// Centre of the box (m).
+        center: Point3<f64>,
+        /// Half extents along the box's own axes (m).
+        half: Vector3<f64>,
+        /// Rotation about the world z axis (rad).
+        yaw: f64,
+    },
+    /// A vertical cylinder.
+    Cylinder {
+        /// A point on the axis (its x and y place the axis; z is not used).
+        center: Point3<f64>,
+        /// Radius (m).
+        radius: f64,
+        /// Height of the bottom face (m).
+        z_min: f64,
+        /// Height of the top face (m).
+        z_max: f64,
+    },
 }
 
-/// The lower bound of the distance between a sphere (centre `p`, radius `r`)
-/// and a solid of the paper: the smooth maximum of the distances to the
-/// half-spaces that make the solid (six planes of a box; two planes and the
-/// axis line of a cylinder), each less `r`, plus `delta` (smax <= max).
 /// Distances from `p` to the half-spaces whose intersection is the solid
 /// (six planes of a box; two planes and the axis line of a cylinder, less its
 /// radius): their maximum is a lower bound of the distance outside the solid.
@@ -134,6 +153,10 @@ pub fn solid_lower_bound(solid: &Solid, p: &Point3<f64>) -> f64 {
     solid_parts(solid, p).iter().map(|d| d.value).fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The lower bound of the distance between a sphere (centre `p`, radius `r`)
+/// and a solid of the paper: the smooth maximum (parameter `h`) of the distances
+/// to the half-spaces that make the solid (six planes of a box; two planes and
+/// the axis line of a cylinder), each less `r`, plus `delta` (smax <= max).
 pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64) -> Distance {
     let parts = solid_parts(solid, p);
     let values: Vec<f64> = parts.iter().map(|d| d.value - r).collect();

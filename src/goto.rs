@@ -13,15 +13,24 @@ use crate::motion::{self, MotionLimits, MotionStats, Watch};
 use crate::robot::Robot;
 use crate::sim::scene::{Obstacle, RobotKind, Scene};
 
+/// What a goto runs: the robot, the camera's target and the settings it runs under.
 #[derive(Debug, Clone)]
 pub struct GotoOptions {
+    /// Which robot drives.
     pub robot: RobotKind,
+    /// Target camera position, world frame (m).
     pub target: Point3<f64>,
+    /// Target optical axis (any non-zero length: normalised by `run`).
     pub direction: Vector3<f64>,
+    /// A point to keep in view on the way (soft visibility constraint); None: none.
     pub focus: Option<Point3<f64>>,
+    /// Static obstacles of the scene.
     pub obstacles: Vec<Obstacle>,
+    /// Controller parameters.
     pub controller: ControllerConfig,
+    /// Convergence and time limits.
     pub limits: MotionLimits,
+    /// The depth camera (its FoV sets the visibility planes).
     pub camera: CameraConfig,
     /// Start configuration (base x, y, yaw, arm...); the robot's home when None.
     pub start: Option<Vec<f64>>,
@@ -48,20 +57,32 @@ impl GotoOptions {
     }
 }
 
+/// The outcome of a goto (`goto.json`): the request, the motion's statistics and the
+/// final pose.
 #[derive(Debug, Clone, Serialize)]
 pub struct GotoReport {
+    /// The robot's name.
     pub robot: &'static str,
+    /// Target camera position (m).
     pub target: [f64; 3],
+    /// Target optical axis, normalised.
     pub direction: [f64; 3],
+    /// The focus point kept in view, if any (m).
     pub focus: Option<[f64; 3]>,
+    /// Number of obstacles in the scene.
     pub obstacles: usize,
+    /// What the motion measured (its fields appear at the top level of `goto.json`).
     #[serde(flatten)]
     pub stats: MotionStats,
+    /// Camera position at the end (m).
     pub final_position: [f64; 3],
+    /// Optical axis at the end (unit vector).
     pub final_direction: [f64; 3],
     /// Final base x, y (m) and yaw (rad).
     pub final_base: [f64; 3],
+    /// Wall time of the motion (s).
     pub wall_s: f64,
+    /// Simulated over wall time of the motion.
     pub real_time_factor: f64,
 }
 

@@ -1,9 +1,32 @@
+#![warn(missing_docs)]
 //! focusnbv: reconstruction-aware whole-body control of mobile manipulators.
 //!
-//! The pipeline, one module per stage: [`sim`] (MuJoCo scene, objects, depth
-//! camera) -> [`map`] (OctoMap and metrics) -> [`planning`] (view space) ->
-//! [`scan`] and [`bench`] drive them. Geometry shared by stages is in
-//! [`geometry`], parameters in [`config`].
+//! A mobile manipulator reconstructs an object with its depth camera: each
+//! next-best view is chosen by the rear-side-voxel gain, and a whole-body QP
+//! drives the camera there, keeping an informative focus point in view.
+//!
+//! The pipeline, one module per stage (sim -> map -> planning -> control -> motion -> episode -> log):
+//!
+//! - [`sim`]: the MuJoCo scene (robot, object, obstacles), the objects, the depth camera.
+//! - [`map`]: the OctoMap fed with depth clouds, the coverage ground truth, the metrics.
+//! - [`planning`]: the view space, RSV next-best view, the focus point and view entropy, RRT*.
+//! - [`control`]: the whole-body QP controller (clarabel).
+//! - [`motion`]: executes the controller on MuJoCo until a motion converges, stalls or times out.
+//! - [`episode`]: the episode loop, NBV by NBV; the methods in [`episode::methods`].
+//! - [`log`]: the episode's MCAP log (Foxglove schemas).
+//!
+//! Around it:
+//!
+//! - [`goto`]: the `goto` command: drive the camera to one target.
+//! - [`scan`]: the `scan` command (teleported views, no robot) and `objects list`.
+//! - [`bench`]: the `bench` command: median timings of the hot paths, and reaching sweeps.
+//! - [`config`]: camera, map and view-space parameters with the paper's defaults.
+//! - [`geometry`]: the camera-frame convention, poses, smooth min / max, distances.
+//! - [`robot`]: the robot descriptions and the kinematic state read from MuJoCo.
+//! - [`error`]: the library's [`Error`]: bad input or runtime failure.
+//! - [`util`]: atomic file writes, medians, order-keeping vectors.
+//!
+//! The architecture note is `docs/architecture.md`.
 
 pub mod bench;
 pub mod config;

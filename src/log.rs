@@ -20,18 +20,36 @@ use crate::geometry::CameraPose;
 
 /// Topic names (the test and the README rely on them).
 pub mod topics {
+    /// Frame transforms world -> base -> camera.
     pub const TF: &str = "/tf";
+    /// The robot's links as primitives.
     pub const ROBOT: &str = "/robot";
+    /// Depth images (32FC1, metres along the optical axis; thinned by `log.pixel_stride`).
     pub const DEPTH: &str = "/camera/depth";
+    /// Integrated returns (thinned by `log.pixel_stride`), world frame.
     pub const CLOUD: &str = "/camera/cloud";
+    /// Occupied voxels after each NBV step.
     pub const OCCUPIED: &str = "/map/occupied";
+    /// The focus point, each time it is computed.
     pub const FOCUS: &str = "/focus_point";
+    /// The NBV and the remaining candidate views, at each NBV choice.
     pub const VIEWS: &str = "/views";
+    /// The camera frustum, with each frame.
     pub const FRUSTUM: &str = "/camera/frustum";
+    /// The RRT* tree and path of the sampling baseline.
     pub const RRT: &str = "/rrt";
+    /// Each step's record (JSON).
     pub const METRICS: &str = "/metrics";
 }
 
+/// The episode's MCAP log (`episode.mcap`), one channel per topic of [`topics`].
+///
+/// Messages use Foxglove's protobuf schemas (the metrics channel is JSON) and are
+/// stamped with simulation time (s), so Foxglove's 3D panel plays the episode
+/// back: frame transforms, the robot's links, depth images and clouds per
+/// integrated frame, occupied voxels after each step, focus points, views,
+/// frustum and the RRT*. Every logging method takes the simulated time `t` first. The
+/// file is finished by [`EpisodeLog::close`] or on drop.
 pub struct EpisodeLog {
     _ctx: Arc<Context>,
     writer: Option<McapWriterHandle<std::io::BufWriter<std::fs::File>>>,
@@ -76,9 +94,23 @@ fn color(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
 /// A link of the robot, for the scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LinkShape {
-    Box { half: Vector3<f64> },
-    Cylinder { radius: f64, half_length: f64 },
-    Sphere { radius: f64 },
+    /// A box centred on the link's pose.
+    Box {
+        /// Half extents (m).
+        half: Vector3<f64>,
+    },
+    /// A cylinder along the link's local z (capsules are drawn as the cylinder that holds them).
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Half its length (m).
+        half_length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius (m).
+        radius: f64,
+    },
 }
 
 fn entity(t: f64, id: &str) -> SceneEntity {
@@ -86,6 +118,7 @@ fn entity(t: f64, id: &str) -> SceneEntity {
 }
 
 impl EpisodeLog {
+    /// Creates (or replaces) the log file at `path` and its channels.
     pub fn create(path: &Path) -> Result<Self> {
         let ctx = Context::new();
         // a rerun into the same folder replaces the old log
@@ -233,6 +266,7 @@ impl EpisodeLog {
         self.occupied.log_with_time(&SceneUpdate { deletions: vec![], entities: vec![e] }, ns(t));
     }
 
+    /// The focus point `p` (world frame, m) as a red sphere.
     pub fn focus(&self, t: f64, p: &Point3<f64>) {
         let mut e = entity(t, "focus");
         e.spheres.push(SpherePrimitive {
@@ -303,6 +337,7 @@ impl EpisodeLog {
         self.rrt.log_with_time(&SceneUpdate { deletions: vec![], entities: vec![e] }, ns(t));
     }
 
+    /// A JSON value on the metrics channel (the step records).
     pub fn metrics(&self, t: f64, value: &serde_json::Value) {
         let bytes = serde_json::to_vec(value).unwrap_or_default();
         self.metrics.log_with_meta(&bytes, PartialMetadata { log_time: Some(ns(t)) });

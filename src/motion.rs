@@ -58,14 +58,16 @@ pub const DISTANCE_CAP_M: f64 = 2.0;
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MotionLimits {
+    /// Simulated time between control steps (s); physics steps at the model's timestep in between.
     pub control_period_s: f64,
     /// Converged when the norm of the 6-vector task error is below this.
     pub tolerance: f64,
-    /// Stalled when the error norm changed less than `stall_delta` over
+    /// Stalled when the error norm stayed within `stall_delta` over
     /// `stall_steps` control steps.
     pub stall_delta: f64,
+    /// Length of the stall window, control steps.
     pub stall_steps: usize,
-    /// Simulated seconds. DESIGN.md said 120 s; the wheeled robot needs
+    /// Simulated-time limit of a motion (s). DESIGN.md said 120 s; the wheeled robot needs
     /// 133-138 s for the views on the far side of the object at its 0.1 m/s
     /// base limit (`focusnbv bench sweep`), so 300 s.
     pub time_limit_s: f64,
@@ -78,6 +80,7 @@ impl Default for MotionLimits {
 }
 
 impl MotionLimits {
+    /// Checks that the period, tolerance, time limit and stall window are positive.
     pub fn validate(&self) -> Result<()> {
         if !(self.control_period_s > 0.0 && self.tolerance > 0.0 && self.time_limit_s > 0.0 && self.stall_steps > 0) {
             return Err(Error::Input(
@@ -88,12 +91,15 @@ impl MotionLimits {
     }
 }
 
+/// How a motion ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Termination {
+    /// The task error fell below the tolerance.
     Converged,
     /// The error stopped changing short of the tolerance.
     Stalled,
+    /// The simulated-time limit ran out.
     TimeLimit,
     /// Stopped short of a target that the controller's own constraints rule
     /// out (inside the forbidden cylinder or an obstacle, for the camera's sphere).
@@ -101,9 +107,11 @@ pub enum Termination {
 }
 
 impl Termination {
+    /// Every termination.
     pub const ALL: [Termination; 4] =
         [Termination::Converged, Termination::Stalled, Termination::TimeLimit, Termination::Unreachable];
 
+    /// The termination's name in results (`time_limit`, ...).
     pub fn name(&self) -> &'static str {
         match self {
             Termination::Converged => "converged",
@@ -117,12 +125,19 @@ impl Termination {
 /// What a run measured.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MotionStats {
+    /// True when the motion converged.
     pub converged: bool,
+    /// How the motion ended.
     pub termination: Termination,
+    /// Simulated duration of the motion (s).
     pub sim_time_s: f64,
+    /// Control steps taken.
     pub control_steps: usize,
+    /// Norm of the 6-vector task error at the end.
     pub final_error: f64,
+    /// Camera position error at the end (m).
     pub final_position_error_m: f64,
+    /// Optical-axis error ||l - d|| at the end (unitless).
     pub final_direction_error: f64,
     /// Why the target is unreachable (with `Termination::Unreachable`).
     pub unreachable: Option<String>,
@@ -135,24 +150,31 @@ pub struct MotionStats {
     /// Names of the robot and obstacle geoms that touched ("robot/obstacle").
     pub contact_pairs: Vec<String>,
     /// Largest amount by which the focus point came closer than `d_th` to a
-    /// FoV plane (0 when it never did), and the smallest plane distance
-    /// itself (negative: the point was outside the real FoV).
+    /// FoV plane (m; 0 when it never did).
     pub max_visibility_violation_m: f64,
+    /// The smallest distance of the focus point to a FoV plane itself (m;
+    /// negative: the point was outside the real FoV; None: no focus point).
     pub min_visibility_distance_m: Option<f64>,
+    /// Control steps whose QP was not accepted (zero velocities sent).
     pub qp_failures: usize,
+    /// Median QP solve time (ms, wall).
     pub qp_solve_ms_median: f64,
     /// Largest excursion past an arm joint limit (rad; 0 when none).
     pub max_joint_limit_violation_rad: f64,
-    /// Camera path length.
+    /// Camera path length (m), summed over control steps.
     pub camera_travel_m: f64,
+    /// Base path length in the plane (m), summed over control steps.
     pub base_travel_m: f64,
 }
 
 /// Per-control-step record passed to the hook.
 #[derive(Debug, Clone)]
 pub struct StepRecord<'a> {
+    /// Simulated time since the motion started (s).
     pub time_s: f64,
+    /// The control step's output.
     pub output: &'a ControlOutput,
+    /// Camera position at the step (m).
     pub camera: Point3<f64>,
 }
 
@@ -165,6 +187,8 @@ pub struct Watch {
 }
 
 impl Watch {
+    /// The robot's colliding geoms, the scene's first `n_obstacles` obstacle geoms, and
+    /// the object's geoms (for contacts).
     pub fn new(scene: &Scene, n_obstacles: usize) -> Self {
         let m = &*scene.model;
         let ngeom = m.ffi().ngeom as usize;

@@ -13,7 +13,9 @@ use crate::sim::scene::{RobotKind, Scene};
 /// A collision sphere on the robot, centred on an MJCF site.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SphereSpec {
+    /// MJCF site at the sphere's centre.
     pub site: &'static str,
+    /// Radius (m).
     pub radius: f64,
 }
 
@@ -22,14 +24,19 @@ pub struct SphereSpec {
 pub struct GaitSpec {
     /// Trot frequency, Hz (one cycle: both diagonal pairs step once).
     pub frequency_hz: f64,
+    /// Amplitude of the trunk's height oscillation (m), at twice the trot frequency.
     pub height_amplitude_m: f64,
+    /// Amplitude of the trunk's roll (rad).
     pub roll_amplitude_rad: f64,
+    /// Amplitude of the trunk's pitch (rad), at twice the trot frequency.
     pub pitch_amplitude_rad: f64,
-    /// Thigh swing and knee lift amplitudes, rad.
+    /// Thigh swing amplitude about the standing angle (rad).
     pub thigh_swing_rad: f64,
+    /// Knee lift amplitude (rad): the calf bends this much more at the top of a swing.
     pub knee_lift_rad: f64,
-    /// Base speed and turn rate from which the robot trots at full amplitude.
+    /// Base speed (m/s) from which the robot trots at full amplitude.
     pub full_trot_speed_m_s: f64,
+    /// Base turn rate (rad/s) from which the robot trots at full amplitude.
     pub full_trot_turn_rad_s: f64,
     /// Fraction of the way to the commanded amplitude per control step (the
     /// trot eases in and out over about a second at 0.05 s steps).
@@ -53,37 +60,47 @@ const LEG_JOINTS: usize = 3;
 /// Everything focusnbv needs to know about a robot model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotSpec {
+    /// Which robot model this is.
     pub kind: RobotKind,
     /// Planar holonomic base: x, y (world frame) and yaw.
     pub base_joints: [&'static str; 3],
+    /// Arm joints, base to end effector. Velocity actuators are named
+    /// `<joint>_vel`, for these and the base joints.
     pub arm_joints: &'static [&'static str],
-    /// Velocity actuators are named `<joint>_vel`.
+    /// MJCF name of the depth camera.
     pub camera: &'static str,
+    /// MJCF body that carries the camera (its Jacobians are taken there).
     pub camera_body: &'static str,
+    /// Collision sphere of the end effector around the camera (VFIs, forbidden cylinder).
     pub ee_sphere: SphereSpec,
     /// More spheres on the arm, constrained like the end effector's.
     pub arm_spheres: &'static [SphereSpec],
+    /// Collision spheres of the base: their VFIs and circulation move only the base joints.
     pub base_spheres: &'static [SphereSpec],
     /// Default height of the candidate views for this robot's camera.
     pub view_height_m: f64,
-    /// Home pose: base x, y, yaw and arm joints.
+    /// Home pose of the base: x, y (m) and yaw (rad).
     pub home_base: [f64; 3],
+    /// Home pose of the arm joints (rad); also the posture term's target.
     pub home_arm: &'static [f64],
+    /// The legged robot's trot; None for the wheeled robot.
     pub gait: Option<GaitSpec>,
     /// Whether the base's circulation constraint is on by default. The paper
     /// circulates the wheeled base in clutter; its fixed sense (Omega) turns the
     /// long legged trunk the wrong way round posts as often as not.
     pub circulation: bool,
-    /// Defaults of the controller's posture weight and task speed limit
-    /// (`controller.posture_weight`, `controller.task_speed_limit_m_s`),
+    /// Default of the controller's posture weight (`controller.posture_weight`),
     /// measured by `bench sweep`: the wheeled robot's 5-DoF arm folds
     /// against its limits without the posture term; the legged robot's
     /// 6-DoF arm does not, and with it held near home its trotting legs
     /// touched the cluttered scene's obstacles (985 contact steps in 20 views).
     pub posture_weight: f64,
+    /// Default of the controller's task speed limit (m/s;
+    /// `controller.task_speed_limit_m_s`), measured by `bench sweep`.
     pub task_speed_limit_m_s: f64,
 }
 
+/// The wheeled mobile manipulator (`wheeled_manipulator.xml`): a holonomic base and a 5-DoF arm.
 pub const WHEELED: RobotSpec = RobotSpec {
     kind: RobotKind::Wheeled,
     base_joints: ["base_x", "base_y", "base_yaw"],
@@ -114,10 +131,13 @@ pub const LEGS: [[&str; 3]; 4] = [
     ["RL_hip_joint", "RL_thigh_joint", "RL_calf_joint"],
     ["RR_hip_joint", "RR_thigh_joint", "RR_calf_joint"],
 ];
-/// Standing thigh and calf angles (feet under the hips, trunk at 0.5 m).
+/// Standing thigh angle (rad): with [`STAND_CALF`], feet under the hips and the trunk at 0.5 m.
 pub const STAND_THIGH: f64 = 0.854;
+/// Standing calf angle (rad), with [`STAND_THIGH`].
 pub const STAND_CALF: f64 = -1.708;
 
+/// The legged manipulator (`legged_manipulator.xml`): a quadruped trunk, controlled as a
+/// planar holonomic base, with a Z1 6-DoF arm.
 pub const LEGGED: RobotSpec = RobotSpec {
     kind: RobotKind::Legged,
     base_joints: ["base_x", "base_y", "base_yaw"],
@@ -154,6 +174,7 @@ pub const LEGGED: RobotSpec = RobotSpec {
 };
 
 impl RobotKind {
+    /// The robot's description ([`WHEELED`] or [`LEGGED`]).
     pub fn spec(&self) -> &'static RobotSpec {
         match self {
             RobotKind::Wheeled => &WHEELED,
@@ -166,8 +187,11 @@ impl RobotKind {
 /// its centre with respect to the controlled joints (3 x n).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sphere {
+    /// Centre, world frame (m).
     pub center: Point3<f64>,
+    /// Radius (m).
     pub radius: f64,
+    /// Jacobian of the centre (3 x n; base spheres: 3 x 3, base joints only).
     pub jacobian: DMatrix<f64>,
 }
 
@@ -176,14 +200,19 @@ pub struct Sphere {
 pub struct KinematicState {
     /// Controlled joints: base x, y, yaw, then the arm.
     pub q: DVector<f64>,
+    /// The camera's pose.
     pub camera: CameraPose,
     /// Optical axis `l`.
     pub l: Vector3<f64>,
-    /// Position and rotational Jacobians of the camera (3 x n).
+    /// Position Jacobian of the camera (3 x n): `p_dot = J_p qdot`.
     pub jp: DMatrix<f64>,
+    /// Rotational Jacobian of the camera (3 x n): its angular velocity `w = J_r qdot`.
     pub jr: DMatrix<f64>,
+    /// The end effector's collision sphere.
     pub ee_sphere: Sphere,
+    /// The arm's further collision spheres.
     pub arm_spheres: Vec<Sphere>,
+    /// The base's collision spheres (Jacobians over the 3 base joints).
     pub base_spheres: Vec<Sphere>,
 }
 
@@ -199,13 +228,19 @@ impl KinematicState {
 /// A robot resolved in a loaded scene.
 #[derive(Debug, Clone)]
 pub struct Robot {
+    /// The robot's description.
     pub spec: &'static RobotSpec,
     /// Number of controlled joints.
     pub n: usize,
+    /// `qpos` address of each controlled joint.
     pub qpos_adr: Vec<usize>,
+    /// DoF (`qvel`, Jacobian column) address of each controlled joint.
     pub dof_adr: Vec<usize>,
+    /// Velocity actuator of each controlled joint.
     pub actuators: Vec<usize>,
+    /// MuJoCo id of the depth camera.
     pub camera_id: usize,
+    /// MuJoCo id of the body that carries the camera.
     pub camera_body_id: usize,
     ee_site: usize,
     arm_sites: Vec<(usize, usize)>,
@@ -213,9 +248,10 @@ pub struct Robot {
     site_bodies: Vec<usize>,
     /// Arm joint limits (lower, upper), rad, from the model.
     pub arm_limits: Vec<(f64, f64)>,
-    /// Gait joints (legged): trunk z, roll, pitch and the twelve leg joints,
-    /// with their position actuators.
+    /// Position actuators of the gait joints (legged robot; empty otherwise):
+    /// trunk z, roll, pitch and the twelve leg joints.
     pub gait_actuators: Vec<usize>,
+    /// `qpos` addresses of the same gait joints.
     pub gait_qpos: Vec<usize>,
 }
 
@@ -224,6 +260,8 @@ fn id(model: &MjModel, kind: MjtObjBase, what: &str, name: &str) -> Result<usize
 }
 
 impl Robot {
+    /// Resolves the robot's joints, actuators, sites and camera in `scene` by name;
+    /// a MuJoCo error names the first one missing.
     pub fn resolve(scene: &Scene, kind: RobotKind) -> Result<Self> {
         let spec = kind.spec();
         let m = &*scene.model;
@@ -321,11 +359,13 @@ impl Robot {
         scene.data.forward();
     }
 
+    /// The controlled joints' positions: base x, y (m), yaw (rad), then the arm (rad).
     pub fn q(&self, scene: &Scene) -> DVector<f64> {
         let qpos = scene.data.qpos();
         DVector::from_iterator(self.n, self.qpos_adr.iter().map(|&a| qpos[a]))
     }
 
+    /// The camera's current pose (positions must be current).
     pub fn camera_pose(&self, scene: &Scene) -> CameraPose {
         let p = scene.data.cam_xpos()[self.camera_id];
         let m = scene.data.cam_xmat()[self.camera_id];

@@ -19,19 +19,27 @@ use crate::sim::objects::{self, Fit, ObjectConfig};
 use crate::sim::scan_rig::ScanRig;
 use crate::util::{median, write_json_atomic};
 
+/// What a scan runs: the object, how many views, and the settings.
 #[derive(Debug, Clone)]
 pub struct ScanOptions {
+    /// Built-in object name or a path to an .obj / .stl mesh.
     pub object: String,
     /// Number of views, spread evenly over the view space (all when None).
     pub views: Option<usize>,
+    /// The depth camera.
     pub camera: CameraConfig,
+    /// The map and its metrics box.
     pub map: MapConfig,
+    /// The candidate view space the views come from.
     pub view_space: ViewSpaceConfig,
+    /// How the object is sized and placed.
     pub object_cfg: ObjectConfig,
+    /// The ground truth's settings (a scan always measures the observable surface).
     pub gt: GtConfig,
     /// The reference scan's lowest and highest camera heights (the wheeled
     /// robot's RRT* band by default: view height -0.2 and +0.25 m).
     pub gt_heights: [f64; 2],
+    /// Where the ground truth's reference scans are cached (None: not cached).
     pub cache_dir: Option<PathBuf>,
 }
 
@@ -51,42 +59,68 @@ impl Default for ScanOptions {
     }
 }
 
+/// One view of a scan (a row of `scan.json`'s `steps`): the view and the map after it.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScanStep {
+    /// Candidate view id.
     pub view: usize,
+    /// Camera position (m).
     pub position: [f64; 3],
+    /// Optical axis (unit vector).
     pub direction: [f64; 3],
+    /// The map's metrics after the frame (flattened into the step).
     #[serde(flatten)]
     pub metrics: Metrics,
+    /// Wall time of the render (ms).
     pub render_ms: f64,
+    /// Wall time of the cloud conversion and the integration (ms).
     pub integrate_ms: f64,
+    /// Free-space voxel updates of the frame.
     pub free_updates: usize,
+    /// Occupied voxel updates of the frame.
     pub occupied_updates: usize,
+    /// Time OctoMap spent tracing the frame's rays and de-duplicating keys (ms).
     pub trace_ms: f64,
+    /// Time OctoMap spent updating the tree (ms).
     pub update_ms: f64,
 }
 
+/// A scan's results (`scan.json`): settings, ground truth sizes, every view and the
+/// final metrics. Rewritten after every view; `complete` once `map.bt` is written.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScanReport {
+    /// The object's name.
     pub object: String,
+    /// Voxel edge length (m).
     pub resolution_m: f64,
+    /// The depth camera's settings.
     pub camera: CameraConfig,
+    /// The camera's horizontal FoV, as MuJoCo renders it (degrees).
     pub hfov_deg: f64,
-    /// Surface voxels the reference scan hits, and all surface voxels.
+    /// Surface voxels the reference scan hits (the ground truth `coverage` counts).
     pub observable_voxels: usize,
+    /// Every surface voxel of the object.
     pub surface_voxels: usize,
+    /// Size of the view space (the scan visits `steps.len()` of them).
     pub views_total: usize,
+    /// The views visited so far, in order.
     pub steps: Vec<ScanStep>,
     /// Cumulative coverage of the observable surface after the views so far
     /// (with all views: the ceiling).
     pub coverage: f64,
     /// The same against every surface voxel.
     pub surface_coverage: f64,
+    /// Map entropy over the metrics box after the views so far (nats).
     pub entropy: f64,
+    /// Known volume in the metrics box after the views so far (m^3).
     pub covered_volume_m3: f64,
+    /// Median `integrate_ms` of the steps.
     pub integrate_ms_median: f64,
+    /// Median `render_ms` of the steps.
     pub render_ms_median: f64,
+    /// Wall time since the scan started, ground truth included (s).
     pub wall_s: f64,
+    /// True once every view is done and `map.bt` is written.
     pub complete: bool,
 }
 
@@ -201,9 +235,13 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
 /// One row of `objects list`.
 #[derive(Debug, Clone, Serialize)]
 pub struct ObjectRow {
+    /// The object's name.
     pub name: String,
+    /// Bounding-box size in x, y, z as placed (m).
     pub size_m: [f64; 3],
+    /// Number of solid parts.
     pub parts: usize,
+    /// Surface voxels on the map's grid.
     pub surface_voxels: usize,
     /// From the ground-truth cache (None: not cached for these settings).
     pub observable_voxels: Option<usize>,

@@ -12,7 +12,9 @@ use crate::robot::Sphere;
 /// depends on (all n for the end effector, the 3 base joints for base spheres).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigDistance {
+    /// The distance (m).
     pub value: f64,
+    /// Its gradient over the joints (n, or 3 for a base sphere).
     pub gradient: DVector<f64>,
 }
 
@@ -59,9 +61,8 @@ pub fn combine(ds: &[ConfigDistance], h: f64) -> Option<ConfigDistance> {
 /// `T = Omega grad D_b / ||Omega grad D_b||`, `beta = b (1 - D_b / D_0)`.
 /// Returns (row over the 3 base joints, bound), or None where the tangent is undefined.
 ///
-/// With `toward` (a desired planar direction of the base), the sense of `T`
-/// is the one that goes that way (`-Omega` when `Omega` would go back);
-/// without it, `Omega`'s fixed sense as in the paper.
+/// `sense` (+1 or -1, see [`sense_towards`]) multiplies `T`: +1 is `Omega`'s
+/// fixed sense as in the paper, -1 the other way round.
 pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, sense: f64) -> Option<([f64; 3], f64)> {
     let g = &d.gradient;
     // Omega = [[0, 1, 0], [-1, 0, 0], [0, 0, 0]]

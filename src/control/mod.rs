@@ -38,7 +38,9 @@ pub enum Constraint {
     ForbiddenRegion,
     /// Circulation around obstacles (paper Eq. 12).
     Circulation,
+    /// Joint velocity limits, base and arm.
     VelocityLimits,
+    /// Arm joint position limits (as velocity bounds, gain lambda_phi).
     JointLimits,
     /// The focus point inside the camera's FoV planes (soft, with slacks).
     Visibility,
@@ -82,12 +84,19 @@ impl Constraint {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ConstraintSet {
+    /// The camera's (and the arm's) spheres away from obstacles.
     pub ee_obstacles: bool,
+    /// The base's spheres away from obstacles.
     pub base_obstacles: bool,
+    /// Every sphere outside the forbidden cylinder around the object.
     pub forbidden_region: bool,
+    /// The base circulates around what is near it (a robot default unless set).
     pub circulation: bool,
+    /// Joint velocity limits.
     pub velocity_limits: bool,
+    /// Arm joint position limits.
     pub joint_limits: bool,
+    /// The focus point in the FoV (soft); only for methods that keep it in view.
     pub visibility: bool,
 }
 
@@ -124,8 +133,9 @@ impl Default for ConstraintSet {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerConfig {
-    /// Task gain lambda and damping lambda_q.
+    /// Task gain lambda: the reference velocity is -lambda x~ (1/s).
     pub lambda: f64,
+    /// Damping weight lambda_q of ||qdot||^2 in the objective.
     pub lambda_q: f64,
     /// Weight w of the arm's posture term w ||qdot_arm + lambda (q_arm - q_home)||^2,
     /// faded out as (||p~|| / 1 m)^2 within a metre of the target so that it
@@ -140,30 +150,41 @@ pub struct ControllerConfig {
     /// least-squares compromise between saturated joints drops the camera to
     /// gain on the rest. 0: not scaled (the paper's law as written).
     pub task_speed_limit_m_s: f64,
+    /// The optical axis's reference turn rate is capped alike (rad/s; see
+    /// `task_speed_limit_m_s`). 0: not scaled.
     pub task_turn_limit_rad_s: f64,
     /// The optical axis is steered towards the target direction by at most
     /// this angle (the target itself within it): l - d has no gradient at
     /// 180 deg. 180: the paper's error as written.
     pub direction_step_deg: f64,
-    /// Soft-visibility weight lambda_kappa = alpha ||p~||^gamma.
+    /// Factor alpha of the slacks' weight lambda_kappa = alpha ||p~||^gamma
+    /// (soft visibility: the weight falls as the camera nears its target).
     pub alpha: f64,
+    /// Exponent gamma of lambda_kappa = alpha ||p~||^gamma.
     pub gamma: f64,
-    /// Visibility threshold d_th (m) and gain lambda_v.
+    /// Visibility threshold d_th (m): the focus point is kept (softly) at least
+    /// this far inside each side plane of the FoV.
     pub d_th_m: f64,
+    /// Visibility gain lambda_v (1/s).
     pub lambda_v: f64,
-    /// VFI gains: end effector (lambda_e) and base (lambda_d).
+    /// VFI gain lambda_e of the end effector's (and arm's) spheres, for obstacles
+    /// and the forbidden cylinder (1/s).
     pub lambda_e: f64,
+    /// VFI gain lambda_d of the base spheres, for obstacles and the forbidden cylinder (1/s).
     pub lambda_d: f64,
     /// Joint-limit gain lambda_phi.
     pub lambda_phi: f64,
-    /// smin / smax parameter h_m and offset delta (m).
+    /// Smoothing parameter h_m of smin / smax (m).
     pub h_m: f64,
+    /// Offset delta (m): the smooth-min distance is lowered by it (smin >= min).
     pub delta_m: f64,
     /// Obstacles farther than this from a sphere are left out of its smooth
     /// minimum (and its VFI when none is nearer), m.
     pub influence_distance_m: f64,
-    /// Circulation speed factor b (m/s) and activation distance D_0 (m).
+    /// Circulation speed factor b (m/s): the base's speed along the tangent T is
+    /// at least beta = b (1 - D_b / D_0).
     pub circulation_b: f64,
+    /// Circulation activation distance D_0 (m): beta > 0, a push along T, only within it.
     pub circulation_d0_m: f64,
     /// The forbidden region (when on) also counts for the circulation of the
     /// base: without it a view straight across the object stalls at the
@@ -178,9 +199,11 @@ pub struct ControllerConfig {
     pub circulation_toward_target: bool,
     /// Radius of the forbidden vertical cylinder around the object axis (m).
     pub forbidden_radius_m: f64,
-    /// Velocity limits: base x, y (m/s) and yaw (rad/s); arm joints (rad/s).
+    /// Velocity limit of each base joint: x and y (m/s), yaw (rad/s).
     pub base_velocity_limit: f64,
+    /// Velocity limit of each arm joint (rad/s).
     pub arm_velocity_limit: f64,
+    /// Which constraint groups are in the QP.
     pub constraints: ConstraintSet,
 }
 
@@ -216,6 +239,8 @@ impl Default for ControllerConfig {
 }
 
 impl ControllerConfig {
+    /// Checks that gains, limits and distances are finite and in range; an input error
+    /// naming the key otherwise.
     pub fn validate(&self) -> Result<()> {
         let positive = [
             ("controller.lambda", self.lambda),
@@ -264,8 +289,11 @@ impl ControllerConfig {
 /// focus point to keep in view.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Task {
+    /// Target camera position, world frame (m).
     pub position: Point3<f64>,
+    /// Target optical axis (unit vector).
     pub direction: Vector3<f64>,
+    /// Point to keep in the camera's FoV (the soft visibility constraint); None: none.
     pub focus: Option<Point3<f64>>,
 }
 
@@ -307,13 +335,18 @@ pub fn turn_target(l: &Vector3<f64>, d: &Vector3<f64>, max_step: f64) -> Vector3
 pub struct ControlOutput {
     /// Joint velocities (zero when the QP failed).
     pub qdot: DVector<f64>,
+    /// The solver's outcome.
     pub status: QpStatus,
+    /// Wall time of the QP solve (s).
     pub solve_s: f64,
+    /// Task error x~ = x - x_d: camera position (m), then optical axis l - d.
     pub error: DVector<f64>,
     /// Visibility distances less d_th (left, right, top, bottom), when a focus point is set.
     pub visibility: Option<[f64; 4]>,
-    /// D~ of the end effector and the smallest base-sphere D~ (obstacles).
+    /// Smallest obstacle D~ (m) of the end-effector and arm spheres (None:
+    /// no obstacle within the influence distance).
     pub ee_distance: Option<f64>,
+    /// Smallest obstacle D~ (m) of the base spheres (None as for `ee_distance`).
     pub base_distance: Option<f64>,
     /// The QP that was solved (for checks).
     pub qp: Qp,
@@ -322,17 +355,23 @@ pub struct ControlOutput {
 /// The whole-body QP controller for one robot.
 #[derive(Debug, Clone)]
 pub struct Controller {
+    /// The controller's parameters.
     pub cfg: ControllerConfig,
+    /// The static obstacles, as solids.
     pub obstacles: Vec<Solid>,
-    /// Real camera FoV (radians) for the visibility planes.
+    /// Real camera's horizontal FoV (rad), for the visibility planes.
     pub hfov: f64,
+    /// Real camera's vertical FoV (rad), for the visibility planes.
     pub vfov: f64,
+    /// Arm joint limits (lower, upper), rad.
     pub arm_limits: Vec<(f64, f64)>,
     /// The arm's home posture, for the posture term (empty: no term).
     pub arm_home: Vec<f64>,
 }
 
 impl Controller {
+    /// A controller with validated parameters, no posture term yet (see
+    /// [`Controller::with_arm_home`]); FoVs in radians.
     pub fn new(
         cfg: ControllerConfig,
         obstacles: Vec<Solid>,
@@ -590,8 +629,12 @@ fn full_row(grad: &DVector<f64>, len: usize) -> Vec<f64> {
 /// What building the QP measured.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ControlInfo {
+    /// Task error x~ = x - x_d: camera position (m), then optical axis l - d.
     pub error: DVector<f64>,
+    /// Visibility distances less d_th (left, right, top, bottom), when the constraint is in.
     pub visibility: Option<[f64; 4]>,
+    /// Smallest obstacle D~ of the end-effector and arm spheres (m).
     pub ee_distance: Option<f64>,
+    /// Smallest obstacle D~ of the base spheres (m).
     pub base_distance: Option<f64>,
 }

@@ -11,12 +11,19 @@ use super::Constraint;
 /// Solver outcome, as clarabel reports it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum QpStatus {
+    /// Solved to clarabel's full accuracy.
     Solved,
+    /// Solved to clarabel's reduced accuracy (accepted).
     AlmostSolved,
+    /// Primal or dual infeasible, or almost.
     Infeasible,
+    /// Out of iterations (100) or time.
     MaxIterations,
+    /// A numerical error or insufficient progress.
     NumericalError,
+    /// Any other status clarabel reports.
     Other,
+    /// The solver could not be set up: nothing was solved.
     SetupFailed,
 }
 
@@ -41,21 +48,35 @@ impl QpStatus {
     }
 }
 
+/// A dense QP over `n` variables, `min 1/2 z^T P z + q^T z  s.t.  A z <= b`,
+/// built row by row and solved with clarabel.
+///
+/// The controller's variables are the joint velocities, then one slack per FoV
+/// plane when the visibility constraint is in. Every row belongs to a
+/// [`Constraint`] group (kept in `groups`, for checks and logs). [`Qp::push`]
+/// drops rows with a non-finite entry or bound, so that inactive constraints
+/// never reach clarabel as infinite bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Qp {
+    /// The quadratic term P (n x n; only its symmetric part counts).
     pub p: DMatrix<f64>,
+    /// The linear term q (n).
     pub q: DVector<f64>,
+    /// Inequality rows of A (each of length n).
     pub a: Vec<Vec<f64>>,
+    /// Bounds b, one per row of A.
     pub b: Vec<f64>,
     /// Constraint group of each row (for checks and logs).
     pub groups: Vec<Constraint>,
 }
 
 impl Qp {
+    /// An empty QP over `n` variables: P = 0, q = 0, no rows.
     pub fn new(n: usize) -> Self {
         Self { p: DMatrix::zeros(n, n), q: DVector::zeros(n), a: vec![], b: vec![], groups: vec![] }
     }
 
+    /// Number of variables.
     pub fn n(&self) -> usize {
         self.q.len()
     }
@@ -79,6 +100,8 @@ impl Qp {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// Solves with clarabel (at most 100 iterations): the solution `z` and the status,
+    /// or a message when the solver cannot be set up.
     pub fn solve(&self) -> Result<(Vec<f64>, QpStatus), String> {
         let n = self.n();
         // clarabel takes the upper triangle of P

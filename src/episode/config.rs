@@ -36,8 +36,11 @@ impl Default for SamplingConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LogConfig {
+    /// Write `episode.mcap` at all.
     pub mcap: bool,
+    /// Log every integrated depth image.
     pub depth_images: bool,
+    /// Log every integrated frame's returns as a cloud.
     pub clouds: bool,
     /// Depth images and clouds are logged at every n-th pixel of each row
     /// and column: at 640 x 480 full frames make 4.8 MB a frame, gigabytes
@@ -51,24 +54,46 @@ impl Default for LogConfig {
     }
 }
 
+/// Every setting of an episode, one TOML document (`focusnbv config` prints it).
+///
+/// Each section is one stage's settings: the object, camera, map, ground truth,
+/// view space, controller, motion limits, ray queries, focus point, RRT*, the
+/// sampling baseline and the log. The defaults are the paper's (Table I) and
+/// DESIGN.md's; [`LoadedConfig::load`] applies a configuration file and
+/// `--set KEY=VALUE` values over them, with unknown keys and out-of-range values
+/// as input errors naming the key, and [`LoadedConfig::for_robot`] fills in the
+/// robot's own defaults for what the user did not set. Serialised whole into
+/// `result.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EpisodeConfig {
     /// Next-best views per episode.
     pub nbvs: usize,
+    /// Seed of the random streams: the sampling baseline's RRT* and view samples (one stream per NBV).
     pub seed: u64,
+    /// How the object is sized and placed.
     pub object: ObjectConfig,
+    /// The depth camera and when its frames are integrated.
     pub camera: CameraConfig,
+    /// The OctoMap and the metrics box.
     pub map: MapConfig,
     /// The coverage ground truth.
     pub gt: GtConfig,
+    /// The candidate view space.
     pub views: ViewSpaceConfig,
+    /// The whole-body controller.
     pub controller: ControllerConfig,
+    /// Convergence and time limits of each motion (intermediate views: see `sampling`).
     pub motion: MotionLimits,
+    /// Ray queries: RSV gain, ray entropy and view entropy.
     pub rays: RayConfig,
+    /// The informative focus point.
     pub focus: FocusConfig,
+    /// The RRT* planner and its view sampling; its height band is also the reference scan's.
     pub rrt: RrtConfig,
+    /// The sampling baseline's own settings.
     pub sampling: SamplingConfig,
+    /// What goes into `episode.mcap`.
     pub log: LogConfig,
     /// Trace frames on this thread while a second one updates the map (the
     /// results are the same either way).
@@ -151,6 +176,7 @@ pub enum Profile {
 }
 
 impl Profile {
+    /// The profile of a name (`paper` or `authors`); an input error otherwise.
     pub fn parse(s: &str) -> Result<Self> {
         match s {
             "paper" => Ok(Profile::Paper),
@@ -208,7 +234,11 @@ fn apply_set(table: &mut toml::Table, s: &str, user: &mut BTreeSet<String>) -> R
 /// An episode configuration and the keys the user set (file or `--set`).
 #[derive(Debug, Clone)]
 pub struct LoadedConfig {
+    /// The configuration: defaults, profile, file and `--set` values (the robot's
+    /// defaults come in with [`LoadedConfig::for_robot`]).
     pub config: EpisodeConfig,
+    /// Dotted keys the profile, the file or `--set` gave (`views.height_m`, ...):
+    /// these keep their value in [`LoadedConfig::for_robot`].
     pub user_keys: BTreeSet<String>,
 }
 
@@ -298,6 +328,7 @@ impl EpisodeConfig {
         ReferenceScan::new(&self.views, self.rrt.z_min_m, self.rrt.z_max_m, &self.camera, &self.gt)
     }
 
+    /// Checks every section's values; an input error naming the first key out of range.
     pub fn validate(&self) -> Result<()> {
         self.object.validate()?;
         let g = &self.gt;

@@ -38,14 +38,19 @@ use timing::{Stage, WallBreakdown};
 /// What to run: robot, object, method, scene, settings, and where results go.
 #[derive(Debug, Clone)]
 pub struct EpisodeOptions {
+    /// Which robot reconstructs the object.
     pub robot: RobotKind,
+    /// Built-in object name or a path to an .obj / .stl mesh.
     pub object: String,
+    /// How the robot moves between NBVs.
     pub method: Method,
     /// free, cluttered or a TOML scene file.
     pub scene: String,
+    /// Every setting (defaults, profile, file and `--set` values).
     pub config: EpisodeConfig,
     /// Where the ground truth's reference scans are cached (None: not cached).
     pub cache_dir: Option<PathBuf>,
+    /// Output folder: `result.json`, `steps.csv`, `map.bt`, `episode.mcap`.
     pub out: PathBuf,
 }
 
@@ -53,8 +58,11 @@ pub struct EpisodeOptions {
 pub trait Progress {
     /// The ground truth's reference scan: `done` of `total` views rendered.
     fn ground_truth(&mut self, _done: usize, _total: usize) {}
+    /// The episode starts: `total` NBV steps to go.
     fn start(&mut self, _total: usize) {}
+    /// Step `done` is recorded (0: the initial view): its coverage and the simulated time (s).
     fn step(&mut self, _done: usize, _coverage: f64, _sim_time_s: f64) {}
+    /// A frame was due during a motion, at simulated time `sim_time_s` (s).
     fn tick(&mut self, _sim_time_s: f64) {}
 }
 

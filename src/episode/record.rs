@@ -22,9 +22,11 @@ use crate::util::{extend_unique, write_json_atomic};
 /// One row of the results: step 0 is the initial view.
 #[derive(Debug, Clone, Serialize)]
 pub struct StepRecord {
+    /// Step number: 0 for the initial view, then the NBV's ordinal (1-based).
     pub nbv: usize,
     /// Candidate view id (none for step 0).
     pub view: Option<usize>,
+    /// The NBV's RSV gain when it was chosen (none for step 0).
     pub gain: Option<u32>,
     /// Cumulative coverage of the ground truth (the paper's).
     pub coverage: f64,
@@ -32,62 +34,112 @@ pub struct StepRecord {
     pub map_coverage: f64,
     /// Cumulative coverage of every surface voxel.
     pub surface_coverage: f64,
+    /// Map entropy over the metrics box after the step (nats).
     pub entropy: f64,
+    /// Known volume in the metrics box after the step (m^3).
     pub covered_volume_m3: f64,
+    /// Occupied cells in the metrics box.
     pub occupied: u64,
+    /// Free cells in the metrics box.
     pub free: u64,
+    /// Unknown cells in the metrics box.
     pub unknown: u64,
+    /// The paper's T_comp: the method's planning wall time in the step (s).
     pub t_comp_s: f64,
+    /// T_exec: simulated time of the step's motions (s).
     pub t_exec_s: f64,
+    /// Wall time of the NBV choice (s).
     pub t_nbv_s: f64,
+    /// Focus points computed in the step.
     pub focus_points: u32,
+    /// Sampled views evaluated by ENT in the step (sampling baseline).
     pub views_evaluated: u32,
+    /// How the last motion of the step ended (none for step 0).
     pub termination: Option<Termination>,
-    /// Camera position and direction errors, and the task-error norm (the
-    /// residual), when the NBV segment ended.
+    /// Camera position error (m) when the NBV segment ended (none for step 0).
     pub final_position_error_m: Option<f64>,
+    /// Optical-axis error ||l - d|| when the segment ended.
     pub final_direction_error: Option<f64>,
+    /// Norm of the 6-vector task error (the residual) when the segment ended.
     pub residual: Option<f64>,
+    /// Camera path length in the step (m).
     pub camera_travel_m: f64,
+    /// Base path length in the step (m).
     pub base_travel_m: f64,
+    /// Depth frames integrated in the step.
     pub frames: u32,
+    /// Rays cast for the NBV choice and the method's planning.
     pub rays_cast: u64,
+    /// Voxels those rays visited.
     pub voxels_visited: u64,
+    /// Control steps whose QP was not accepted.
     pub qp_failures: usize,
+    /// Robot-obstacle contacts in the step, summed over physics steps.
     pub robot_obstacle_contacts: usize,
 }
 
 /// An episode's results: its settings, every step, and the paper's metrics
 /// at the last one (`result.json`).
+///
+/// [`EpisodeResult::push`] appends each [`StepRecord`] and brings the totals up
+/// to date: coverage and entropy of the last step, the AUC over all of them,
+/// T_comp (planning wall time), T_exec (simulated motion time) and their sum.
+/// Contacts and the smallest obstacle distance accumulate per segment; the
+/// wall-time breakdown and `complete` are set when the episode ends. The
+/// [`Recorder`] rewrites `result.json` atomically after every step, so an
+/// interrupted episode keeps what it finished (`complete` stays false).
 #[derive(Debug, Clone, Serialize)]
 pub struct EpisodeResult {
+    /// The robot's name (`wheeled` or `legged`).
     pub robot: &'static str,
+    /// The object's name (a built-in name or the mesh file's stem).
     pub object: String,
+    /// How the robot moved between NBVs.
     pub method: Method,
+    /// Seed of the random streams (`config.seed`).
     pub seed: u64,
+    /// The scene as given: `free`, `cluttered` or a scene file.
     pub scene: String,
+    /// Every setting the episode ran with.
     pub config: EpisodeConfig,
+    /// Every step so far, step 0 first.
     pub steps: Vec<StepRecord>,
+    /// Coverage after the last step (cumulative, the paper's).
     pub coverage: f64,
+    /// Area under the coverage curve over the steps (see [`auc`]).
     pub auc: f64,
+    /// Map entropy after the last step (nats).
     pub entropy: f64,
+    /// Total T_comp: planning wall time over the steps (s).
     pub t_comp_s: f64,
+    /// Total T_exec: simulated motion time over the steps (s).
     pub t_exec_s: f64,
+    /// Total wall time of the NBV choices (s).
     pub t_nbv_s: f64,
+    /// T_comp + T_exec (s).
     pub t_total_s: f64,
+    /// Wall time since the episode started, setup included (s).
     pub wall_s: f64,
+    /// T_exec over `wall_s`: simulated seconds per wall second.
     pub real_time_factor: f64,
+    /// Smallest robot-obstacle geom distance of the episode (m; capped at
+    /// [`DISTANCE_CAP_M`]).
     pub min_obstacle_distance_m: f64,
+    /// Robot-obstacle contacts, summed over physics steps.
     pub robot_obstacle_contacts: usize,
+    /// The geom pairs that touched ("robot/obstacle"), first seen first.
     pub contact_pairs: Vec<String>,
     /// NBV segments by how they ended.
     pub terminations: BTreeMap<&'static str, usize>,
     /// Voxels of the ground truth `coverage` counts (`config.gt.mode`).
     pub ground_truth_voxels: usize,
+    /// Every surface voxel of the object.
     pub surface_voxels: usize,
     /// Surface voxels the reference scan hits (None: no reference scan).
     pub observable_voxels: Option<usize>,
+    /// Wall time by stage (written when the episode ends).
     pub wall_breakdown: WallBreakdown,
+    /// True once every NBV step is done and the episode ended without error.
     pub complete: bool,
 }
 
@@ -161,16 +213,25 @@ pub fn auc(coverage: &[f64]) -> f64 {
 /// What one NBV segment measured: its planning cost and its motions.
 #[derive(Debug)]
 pub struct Segment {
+    /// The segment's planning cost (T_comp and counts).
     pub cost: PlanCost,
+    /// Simulated time of its motions (s).
     pub t_exec: f64,
+    /// How its last motion ended.
     pub termination: Option<Termination>,
-    /// Position error, direction error and residual of the last motion.
+    /// Position error (m), direction error and residual of the last motion.
     pub final_errors: Option<(f64, f64, f64)>,
+    /// Camera path length (m).
     pub camera_travel: f64,
+    /// Base path length (m).
     pub base_travel: f64,
+    /// Control steps whose QP was not accepted.
     pub qp_failures: usize,
+    /// Robot-obstacle contacts, summed over physics steps.
     pub contacts: usize,
+    /// Geom pairs that touched ("robot/obstacle").
     pub contact_pairs: Vec<String>,
+    /// Smallest robot-obstacle geom distance (m; capped at [`DISTANCE_CAP_M`]).
     pub min_distance: f64,
     /// QP solve time (s).
     pub control_s: f64,
@@ -250,6 +311,7 @@ pub struct Recorder {
     dir: PathBuf,
     csv: csv::Writer<File>,
     started: Instant,
+    /// The results so far (`result.json`).
     pub result: EpisodeResult,
 }
 

@@ -17,8 +17,11 @@ use crate::planning::view_space::View;
 
 /// The NBV of a step: the view, its RSV gain and the time it took to choose (s).
 pub struct Nbv {
+    /// The chosen view (taken out of the candidates).
     pub view: View,
+    /// Its RSV gain.
     pub gain: u32,
+    /// Wall time of the choice (s).
     pub t_nbv_s: f64,
 }
 

@@ -27,8 +27,9 @@ pub struct Sensing {
     last_pose: Option<CameraPose>,
     min_motion_m: f64,
     min_rotation_rad: f64,
-    /// Frames integrated, and due frames skipped because the camera stood still.
+    /// Frames integrated.
     pub frames: u32,
+    /// Due frames skipped because the camera stood still.
     pub skipped: u32,
     log_depth: bool,
     log_cloud: bool,

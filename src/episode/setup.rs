@@ -30,26 +30,39 @@ use super::config::EpisodeConfig;
 
 /// A running episode's state.
 pub struct Episode {
+    /// The episode's settings (validated).
     pub cfg: EpisodeConfig,
+    /// The MuJoCo scene: robot, object, obstacles.
     pub scene: Scene,
+    /// The robot, resolved in the scene.
     pub robot: Robot,
+    /// The whole-body controller (visibility only for methods that keep the focus in view).
     pub controller: Controller,
+    /// The geoms whose contacts and distances are measured.
     pub watch: Watch,
+    /// The depth camera and its frame schedule.
     pub sensing: Sensing,
+    /// The map, fed by the integration pipeline.
     pub map: PipelinedMap,
+    /// The coverage ground truth.
     pub gt: GroundTruth,
     /// Ground-truth voxels covered so far.
     pub covered: Covered,
     /// The candidate views not visited yet.
     pub views: ViewSet,
-    /// The metrics box in keys, and the box the RSV gain counts in.
+    /// The metrics box in keys (focus-point and ENT rays stop at its faces).
     pub bounds: KeyBox,
+    /// The box the RSV gain counts in (with the floor layer for the authors' gain).
     pub rsv_bounds: KeyBox,
+    /// The real camera's FoV (rad).
     pub fov: Fov,
     /// The obstacles as solids (for RRT*).
     pub obstacles: Vec<Solid>,
+    /// The MCAP log (None with `log.mcap = false`).
     pub log: Option<EpisodeLog>,
+    /// Wall time by stage.
     pub timer: StageTimer,
+    /// Writes `steps.csv` and `result.json`.
     pub recorder: Recorder,
 }
 

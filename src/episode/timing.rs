@@ -63,15 +63,21 @@ impl StageTimer {
 /// Wall time by stage (seconds), for the speed report.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct WallBreakdown {
+    /// Rendering depth images (s).
     pub render_s: f64,
     /// Tracing frames on the simulation thread (waits for the map thread excluded).
     pub integrate_s: f64,
     /// Waiting for the map thread (it applies frames to the OctoMap meanwhile).
     pub map_wait_s: f64,
+    /// The methods' planning, T_comp (s).
     pub plan_s: f64,
+    /// Choosing NBVs (s).
     pub nbv_s: f64,
+    /// Metrics after each step (s).
     pub metrics_s: f64,
+    /// Solving the controller's QPs (s).
     pub control_s: f64,
+    /// Everything else (s): physics, setup (the ground truth's reference scan too), writing results.
     pub physics_and_rest_s: f64,
 }
 

@@ -36,9 +36,11 @@ pub enum GtMode {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GtConfig {
+    /// Which voxels coverage is measured against.
     pub mode: GtMode,
-    /// Image size of the reference scan (the authors' sensor: 640 x 480).
+    /// Image width of the reference scan, pixels (the authors' sensor: 640 x 480).
     pub scan_width: u32,
+    /// Image height of the reference scan, pixels.
     pub scan_height: u32,
 }
 
@@ -87,7 +89,9 @@ impl ReferenceScan {
 /// The ground truth: the surface voxels, and which of them coverage counts.
 #[derive(Debug, Clone)]
 pub struct GroundTruth {
+    /// Voxel edge length of the grid the keys are on (m).
     pub resolution: f64,
+    /// Which voxels coverage counts.
     pub mode: GtMode,
     /// Surface voxels, sorted and distinct.
     pub surface: Vec<Key>,
@@ -195,6 +199,7 @@ impl GroundTruth {
         }
     }
 
+    /// True when coverage counts no voxel.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

@@ -11,11 +11,14 @@ use crate::map::{coord_to_key, key_to_coord, voxel_entropy, Key, OcTree};
 /// The metrics box in keys: cells whose centres lie inside it (inclusive ranges).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct KeyBox {
+    /// Lowest key in x, y, z (inclusive).
     pub min: [i64; 3],
+    /// Highest key in x, y, z (inclusive).
     pub max: [i64; 3],
 }
 
 impl KeyBox {
+    /// The metrics box of `cfg` on its voxel grid.
     pub fn from_config(cfg: &MapConfig) -> Self {
         let r = cfg.resolution_m;
         let h = cfg.box_size_xy_m / 2.0;
@@ -44,10 +47,12 @@ impl KeyBox {
         self
     }
 
+    /// Number of cells in the box.
     pub fn cells(&self) -> u64 {
         (0..3).map(|i| (self.max[i] - self.min[i] + 1).max(0) as u64).product()
     }
 
+    /// True when the cell of `k` is in the box.
     pub fn contains(&self, k: &Key) -> bool {
         let c = [k.x as i64, k.y as i64, k.z as i64];
         (0..3).all(|i| c[i] >= self.min[i] && c[i] <= self.max[i])
@@ -75,8 +80,11 @@ pub struct Metrics {
     pub entropy: f64,
     /// Known (free or occupied) volume in the box, m^3.
     pub covered_volume_m3: f64,
+    /// Occupied cells in the box (pruned leaves counted per cell).
     pub occupied: u64,
+    /// Free cells in the box.
     pub free: u64,
+    /// Unknown cells in the box.
     pub unknown: u64,
 }
 
@@ -132,8 +140,11 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth, covered: &mut C
 /// The three coverage figures of one measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoverageFigures {
+    /// Fraction of the ground truth covered at this or any earlier measurement.
     pub coverage: f64,
+    /// Fraction of the ground truth occupied in the map now.
     pub map_coverage: f64,
+    /// Fraction of every surface voxel covered so far.
     pub surface_coverage: f64,
 }
 
@@ -144,6 +155,7 @@ pub struct Covered {
 }
 
 impl Covered {
+    /// An empty covered set.
     pub fn new() -> Self {
         Self::default()
     }

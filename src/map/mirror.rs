@@ -8,8 +8,11 @@ use crate::map::metrics::KeyBox;
 use crate::map::raycast::VoxelQuery;
 use crate::map::{Key, OcTree};
 
+/// Dense f32 log-odds of every cell in `bounds`, in 8 x 8 x 8 blocks (NaN: unknown):
+/// answers [`VoxelQuery`] exactly as the tree does inside the box, by one array read.
 #[derive(Debug, Clone)]
 pub struct Mirror {
+    /// The mirrored box (in a map: the metrics box with the floor layer).
     pub bounds: KeyBox,
     /// Blocks of 8 x 8 x 8 cells per axis (a ray and a frame's updates, which
     /// come in octree order, stay within few cache lines).

@@ -38,8 +38,11 @@ pub fn voxel_entropy(p: f64) -> f64 {
 
 /// The OctoMap with the configured sensor model, and how frames enter it.
 pub struct Map {
+    /// The OctoMap itself: the map of record (written as `map.bt`).
     pub tree: OcTree,
+    /// The map's settings.
     pub cfg: MapConfig,
+    /// The camera's range (m): rays are integrated up to it.
     pub max_range_m: f64,
     /// Integrate with OctoMap's `discretize` (one ray per end voxel): set for
     /// images above `MapConfig::discretize_above_pixels`.
@@ -49,6 +52,8 @@ pub struct Map {
 }
 
 impl Map {
+    /// An empty map for frames of `camera` (its range and image size decide
+    /// `max_range_m` and `discretize`); `cfg` is validated.
     pub fn new(cfg: &MapConfig, camera: &CameraConfig) -> Result<Self> {
         cfg.validate()?;
         let mut tree = OcTree::new(cfg.resolution_m)?;
@@ -86,6 +91,7 @@ impl Map {
         Ok(())
     }
 
+    /// Voxel edge length (m).
     pub fn resolution(&self) -> f64 {
         self.cfg.resolution_m
     }

@@ -31,13 +31,17 @@ pub struct PipelinedMap {
     hit_miss: (f32, f32),
     max_range: f64,
     discretize: bool,
-    /// Seconds this thread waited for the map thread: queue full (inside
-    /// `integrate`) and flushes before queries.
+    /// Seconds this thread waited for the map thread with the queue full
+    /// (inside `integrate`).
     pub send_wait_s: std::cell::Cell<f64>,
+    /// Seconds this thread waited in flushes before queries, for the map thread
+    /// to apply every submitted frame.
     pub flush_wait_s: std::cell::Cell<f64>,
 }
 
 impl PipelinedMap {
+    /// Feeds `map` through the pipeline: a map thread when `threaded`, else every frame
+    /// is applied in `integrate` itself.
     pub fn new(map: Map, threaded: bool) -> Result<Self> {
         let tracer = Tracer::new(map.resolution())?;
         let hit_miss = map.tree.hit_miss_log_odds();

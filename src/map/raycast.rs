@@ -7,6 +7,7 @@ use crate::map::{Key, OcTree, KEY_OFFSET};
 
 /// Anything that answers "what is in this voxel": log-odds, or None for unknown.
 pub trait VoxelQuery {
+    /// The log-odds of the voxel at `key` (finest depth), or None when it is unknown.
     fn log_odds(&self, key: Key) -> Option<f32>;
 }
 

@@ -13,22 +13,27 @@ use crate::map::metrics::KeyBox;
 use crate::map::raycast::VoxelQuery;
 use crate::planning::rays::{cast_all, fov_rays, grid_rays, AngleRange, Fov, RayConfig, RayCounters};
 
+/// Settings of the informative focus point (the `focus` section of the configuration).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FocusConfig {
+    /// Horizontal extent of the expanded FoV (degrees): the focus rays' yaw range when `h_deg` is "fov".
     pub expanded_hfov_deg: f64,
+    /// Vertical extent of the expanded FoV (degrees), as `expanded_hfov_deg` for `v_deg`.
     pub expanded_vfov_deg: f64,
+    /// Distance `d_f` from the camera along the best ray to the focus point (m).
     pub focus_distance_m: f64,
-    /// End-effector travel after which the focus point is recomputed.
+    /// End-effector travel (m) after which the focus point is recomputed.
     pub update_distance_m: f64,
     /// Leave out the lowest rays of the expanded FoV (degrees of its vertical
     /// range). The authors' code leaves out 15 deg; the paper's text does not,
     /// and neither does focusnbv by default: low rays reach the floor within a
     /// metre and carry little entropy anyway.
     pub skip_lowest_deg: f64,
-    /// Yaw and pitch ranges of the focus rays: "fov" (the expanded FoV,
-    /// centred) or [low, high] degrees (the authors: yaw -45..40).
+    /// Yaw range of the focus rays: "fov" (the expanded FoV, centred) or
+    /// [low, high] degrees (the authors: yaw -45..40).
     pub h_deg: AngleRange,
+    /// Pitch range of the focus rays, as `h_deg`.
     pub v_deg: AngleRange,
 }
 
@@ -49,8 +54,11 @@ impl Default for FocusConfig {
 /// A computed focus point and the ray it came from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FocusPoint {
+    /// The focus point, world frame (m).
     pub point: Point3<f64>,
+    /// Unit direction of the ray of highest entropy it lies on.
     pub direction: Vector3<f64>,
+    /// That ray's entropy (nats).
     pub entropy: f64,
     /// Camera position it was computed from.
     pub from: Point3<f64>,
@@ -108,7 +116,9 @@ pub fn view_entropy(
 /// than the update distance since the last one.
 #[derive(Debug, Clone, Default)]
 pub struct FocusTracker {
+    /// The focus point in use (None before the first one).
     pub current: Option<FocusPoint>,
+    /// Focus points computed so far.
     pub computed: u32,
 }
 
@@ -121,6 +131,7 @@ impl FocusTracker {
         }
     }
 
+    /// Makes `f` the current focus point and counts it.
     pub fn set(&mut self, f: FocusPoint) {
         self.current = Some(f);
         self.computed += 1;

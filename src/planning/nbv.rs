@@ -36,26 +36,33 @@ pub fn rsv_gain(
 /// The candidate views still to visit.
 #[derive(Debug, Clone)]
 pub struct ViewSet {
+    /// The views, in view-id order.
     pub views: Vec<View>,
 }
 
+/// The outcome of an NBV selection: the chosen view and every remaining view's gain.
 #[derive(Debug, Clone, Serialize)]
 pub struct NbvChoice {
+    /// Id of the NBV.
     pub view: usize,
+    /// Its RSV gain: the number of its rays that score (see [`rsv_gain`]).
     pub gain: u32,
     /// Gains of all remaining views, by view id.
     pub gains: Vec<(usize, u32)>,
 }
 
 impl ViewSet {
+    /// The set of `views` (all candidate views at an episode's start).
     pub fn new(views: Vec<View>) -> Self {
         Self { views }
     }
 
+    /// Number of views left.
     pub fn len(&self) -> usize {
         self.views.len()
     }
 
+    /// True when no view is left.
     pub fn is_empty(&self) -> bool {
         self.views.is_empty()
     }
@@ -82,6 +89,7 @@ impl ViewSet {
         Some(self.views.remove(i))
     }
 
+    /// The remaining view of id `id`, if it is still in the set.
     pub fn get(&self, id: usize) -> Option<&View> {
         self.views.iter().find(|v| v.id == id)
     }

@@ -13,15 +13,18 @@ use crate::map::{voxel_entropy, Key};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RayConfig {
+    /// Angle between neighbouring rays, in yaw and in pitch (degrees).
     pub angular_step_deg: f64,
+    /// Length of every ray from the camera position (m).
     pub max_range_m: f64,
     /// The authors' code also adds the entropy of a ray's end voxel.
     pub include_end_voxel: bool,
     /// What a ray of a candidate view scores for its RSV gain.
     pub rsv_gain: RsvGain,
-    /// Yaw and pitch ranges of the RSV rays: "fov" (the camera's, centred on
-    /// the optical axis) or [low, high] degrees from low in steps.
+    /// Yaw range of the RSV rays: "fov" (the camera's, centred on the optical
+    /// axis) or [low, high] degrees from low in steps.
     pub rsv_h_deg: AngleRange,
+    /// Pitch range of the RSV rays, as `rsv_h_deg`.
     pub rsv_v_deg: AngleRange,
 }
 
@@ -105,11 +108,14 @@ impl AngleRange {
 /// A field of view: horizontal and vertical angles, radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fov {
+    /// Horizontal angle (rad).
     pub h: f64,
+    /// Vertical angle (rad).
     pub v: f64,
 }
 
 impl Fov {
+    /// A FoV from horizontal and vertical angles in degrees.
     pub fn from_degrees(h: f64, v: f64) -> Self {
         Self { h: h.to_radians(), v: v.to_radians() }
     }
@@ -118,11 +124,14 @@ impl Fov {
 /// Work done by ray queries (for the paper's complexity check).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
 pub struct RayCounters {
+    /// Number of rays cast.
     pub rays_cast: u64,
+    /// Number of voxels inside the box the rays visited (with repeats across rays).
     pub voxels_visited: u64,
 }
 
 impl RayCounters {
+    /// Adds the counts of `o`.
     pub fn add(&mut self, o: &RayCounters) {
         self.rays_cast += o.rays_cast;
         self.voxels_visited += o.voxels_visited;
@@ -165,6 +174,7 @@ pub struct RayResult {
     pub hit: Option<Key>,
     /// That voxel is directly preceded along the ray by an unknown voxel.
     pub rear_side: bool,
+    /// Voxels inside the box the ray visited.
     pub voxels: u64,
 }
 

@@ -11,31 +11,41 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{look_rotation, solid_lower_bound, CameraPose, Solid};
 use crate::planning::rng::Rng;
 
+/// Settings of the RRT* planner and its view sampling (the `rrt` section of the configuration).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RrtConfig {
+    /// Longest extension of the tree towards a sample (m).
     pub step_m: f64,
+    /// Iterations per plan; all of them run (the path keeps improving).
     pub max_iterations: usize,
+    /// Probability that a sample is the goal itself.
     pub goal_bias: f64,
-    /// Neighbourhood of the rewiring (choose-parent and rewire) step.
+    /// Neighbourhood radius of the rewiring (choose-parent and rewire) step (m).
     pub rewire_radius_m: f64,
-    /// Edges are checked at this spacing.
+    /// Edges are checked for collisions at this spacing (m).
     pub edge_check_m: f64,
-    /// Path nodes this close to the start or the goal are dropped.
+    /// Path nodes this close to the start or the goal (m) get no sampled views.
     pub drop_near_m: f64,
+    /// Views sampled around each intermediate path node.
     pub views_per_node: usize,
+    /// Inner radius of the shell around a node in which views are sampled (m).
     pub sample_radius_min_m: f64,
+    /// Outer radius of that shell (m).
     pub sample_radius_max_m: f64,
-    /// Yaw and pitch of sampled views: uniform within +- this of facing the axis.
+    /// Yaw and pitch of sampled views: uniform within +- this of facing the axis (degrees).
     pub sample_angle_deg: f64,
-    /// Camera heights allowed (m); set per robot.
+    /// Lowest camera height allowed (m); per robot: view height - 0.2 m unless set.
     pub z_min_m: f64,
+    /// Highest camera height allowed (m); per robot: view height + 0.25 m unless set.
     pub z_max_m: f64,
     /// Sampling region: within this radius of the axis (m).
     pub region_radius_m: f64,
-    /// Clearance of the camera from obstacles and the forbidden cylinder (the
-    /// end-effector sphere).
+    /// Clearance of the camera from obstacles and the forbidden cylinder (m;
+    /// the end-effector sphere's radius unless set).
     pub clearance_m: f64,
+    /// Radius of the forbidden cylinder around the object axis (m; the
+    /// controller's unless set).
     pub forbidden_radius_m: f64,
 }
 
@@ -64,11 +74,15 @@ impl Default for RrtConfig {
 /// Where the camera may be.
 #[derive(Debug, Clone)]
 pub struct FreeSpace<'a> {
+    /// The static obstacles.
     pub obstacles: &'a [Solid],
+    /// Height band, region, clearance and forbidden radius (and the planner's settings).
     pub cfg: RrtConfig,
 }
 
 impl FreeSpace<'_> {
+    /// True when the camera may be at `p`: within the height band and the region,
+    /// and clear of the forbidden cylinder and the obstacles by `clearance_m`.
     pub fn contains(&self, p: &Point3<f64>) -> bool {
         let c = &self.cfg;
         if p.z < c.z_min_m || p.z > c.z_max_m {
@@ -81,6 +95,7 @@ impl FreeSpace<'_> {
         self.obstacles.iter().all(|s| solid_lower_bound(s, p) > c.clearance_m)
     }
 
+    /// True when the straight segment from `a` to `b` is free, checked every `edge_check_m`.
     pub fn edge(&self, a: &Point3<f64>, b: &Point3<f64>) -> bool {
         let n = ((b - a).norm() / self.cfg.edge_check_m).ceil().max(1.0) as usize;
         (0..=n).all(|i| self.contains(&(a + (b - a) * (i as f64 / n as f64))))
@@ -90,16 +105,22 @@ impl FreeSpace<'_> {
 /// An RRT* tree and the path it found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RrtResult {
+    /// Tree nodes (camera positions, m); node 0 is the start.
     pub nodes: Vec<Point3<f64>>,
+    /// Parent of each node (`usize::MAX` for the start).
     pub parents: Vec<usize>,
+    /// Path length from the start to each node (m).
     pub costs: Vec<f64>,
     /// Start to goal, empty when no path was found.
     pub path: Vec<Point3<f64>>,
+    /// Length of the path (m; infinite when none was found).
     pub cost: f64,
+    /// Iterations run (all of `max_iterations`).
     pub iterations: usize,
 }
 
 impl RrtResult {
+    /// True when a path to the goal was found.
     pub fn found(&self) -> bool {
         !self.path.is_empty()
     }

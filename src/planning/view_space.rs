@@ -9,6 +9,7 @@ use nalgebra::{Point3, Rotation3, Vector3};
 use crate::config::ViewSpaceConfig;
 use crate::geometry::{look_rotation, CameraPose};
 
+/// Orientations at each position: forward, yaw -/+ offset, pitch up / down.
 pub const ORIENTATIONS_PER_POSITION: usize = 5;
 
 /// A candidate view.
@@ -16,6 +17,7 @@ pub const ORIENTATIONS_PER_POSITION: usize = 5;
 pub struct View {
     /// Index in the full view space (stable when views are removed).
     pub id: usize,
+    /// The camera pose of the view.
     pub pose: CameraPose,
 }
 

@@ -18,24 +18,31 @@ use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
 /// A depth image with the pose and intrinsics it was taken with.
 #[derive(Debug, Clone)]
 pub struct DepthImage {
+    /// Width, pixels.
     pub width: usize,
+    /// Height, pixels.
     pub height: usize,
     /// Row-major, top row first; metres along the optical axis.
     pub depth: Vec<f32>,
+    /// Camera pose when the image was rendered.
     pub pose: CameraPose,
-    /// tan of half the horizontal and vertical FoV.
+    /// tan of half the horizontal FoV.
     pub tan_half_h: f64,
+    /// tan of half the vertical FoV.
     pub tan_half_v: f64,
     /// Far clip plane: pixels at it saw nothing.
     pub far_m: f64,
 }
 
 impl DepthImage {
+    /// Depth at a pixel (m along the optical axis; row 0 is the top).
     pub fn at(&self, row: usize, col: usize) -> f32 {
         self.depth[row * self.width + col]
     }
 
-    /// Unit ray of a pixel centre in the camera frame (x right, y up, -z forward).
+    /// Ray of a pixel centre in the camera frame (x right, y up, -z forward),
+    /// scaled to unit depth (z = -1, not unit length): times the pixel's depth it
+    /// gives the point.
     pub fn pixel_ray_camera(&self, row: usize, col: usize) -> Vector3<f64> {
         let x = (2.0 * (col as f64 + 0.5) / self.width as f64 - 1.0) * self.tan_half_h;
         let y = (1.0 - 2.0 * (row as f64 + 0.5) / self.height as f64) * self.tan_half_v;
@@ -53,15 +60,20 @@ impl DepthImage {
 /// ray ends that only clear space (floor returns, no returns), as xyz triples.
 #[derive(Debug, Clone, Default)]
 pub struct Cloud {
+    /// Sensor origin: the camera position (m).
     pub origin: [f32; 3],
+    /// Returns: occupied end points, world frame (m).
     pub hits: Vec<f32>,
+    /// Ends of rays that only clear space (floor returns, no returns), world frame (m).
     pub free_ends: Vec<f32>,
 }
 
 impl Cloud {
+    /// Number of returns.
     pub fn num_hits(&self) -> usize {
         self.hits.len() / 3
     }
+    /// Number of free-only ray ends.
     pub fn num_free(&self) -> usize {
         self.free_ends.len() / 3
     }
@@ -106,6 +118,8 @@ pub struct DepthCamera {
 }
 
 impl DepthCamera {
+    /// A renderer for the scene's camera `camera_name` at `cfg`'s image size (`cfg` is
+    /// validated; a render error when no EGL context can be made).
     pub fn new(scene: &Scene, camera_name: &str, cfg: &CameraConfig) -> Result<Self> {
         cfg.validate()?;
         let camera_id = scene.camera_id(camera_name)?;
@@ -125,6 +139,7 @@ impl DepthCamera {
         Ok(Self { renderer, camera_id, cfg: *cfg })
     }
 
+    /// The camera's settings.
     pub fn config(&self) -> &CameraConfig {
         &self.cfg
     }
@@ -166,6 +181,7 @@ impl DepthCamera {
         }
     }
 
+    /// Renders the depth image of the current state into a new image.
     pub fn render(&mut self, scene: &mut Scene) -> Result<DepthImage> {
         let mut img = self.placeholder();
         self.render_into(scene, &mut img)?;

@@ -16,17 +16,33 @@ use crate::error::{Error, Result};
 /// A solid primitive in its own frame (centred at the origin).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
-    /// Half extents.
-    Box { half: Vector3<f64> },
-    /// Axis along local z.
-    Cylinder { radius: f64, half_height: f64 },
+    /// A box.
+    Box {
+        /// Half extents along the part's axes (m).
+        half: Vector3<f64>,
+    },
+    /// A cylinder, its axis along local z.
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Half its length along the axis (m).
+        half_height: f64,
+    },
     /// Triangle mesh in world coordinates (its pose is the identity).
-    Mesh { vertices: Vec<Point3<f64>>, triangles: Vec<[u32; 3]> },
+    Mesh {
+        /// Vertices, world frame.
+        vertices: Vec<Point3<f64>>,
+        /// Triangles, as indices into `vertices`.
+        triangles: Vec<[u32; 3]>,
+    },
 }
 
+/// One solid part of an object: a shape placed in the world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Part {
+    /// The shape, in its own frame.
     pub shape: Shape,
+    /// Pose of the shape's frame in the world (translation in m).
     pub pose: Isometry3<f64>,
 }
 
@@ -63,7 +79,9 @@ impl Part {
 /// An object: a name and its parts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Object {
+    /// The object's name (a built-in name or the mesh file's stem).
     pub name: String,
+    /// Its solid parts, world frame.
     pub parts: Vec<Part>,
 }
 
@@ -82,6 +100,7 @@ pub enum ObjectScale {
 }
 
 impl ObjectScale {
+    /// Parses `diagonal:METRES`, `longest:METRES` or `factor:F` (a positive number).
     pub fn parse(s: &str) -> Result<Self> {
         let bad = || {
             Error::Input(format!(
@@ -129,7 +148,9 @@ impl<'de> Deserialize<'de> for ObjectScale {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Up {
+    /// Y up (ShapeNet): turned +90 deg about x on import.
     Y,
+    /// Z up: kept as it is.
     Z,
 }
 
@@ -137,6 +158,7 @@ pub enum Up {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ObjectConfig {
+    /// How the object is sized.
     pub scale: ObjectScale,
     /// Up axis of imported meshes.
     pub up: Up,
@@ -155,6 +177,7 @@ impl Default for ObjectConfig {
 }
 
 impl ObjectConfig {
+    /// Checks that the margin is a finite length >= 0.
     pub fn validate(&self) -> Result<()> {
         if !(self.margin_m >= 0.0 && self.margin_m.is_finite()) {
             return Err(Error::Input(format!("object.margin_m = {}: expected a length >= 0", self.margin_m)));
@@ -167,7 +190,10 @@ impl ObjectConfig {
 /// and under a height (the forbidden cylinder less the margin, the metrics box's top).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Fit {
+    /// Largest horizontal distance of the object from the z axis (m): the forbidden radius
+    /// less the margin.
     pub max_radius_m: f64,
+    /// Largest object height (m): the metrics box's top.
     pub max_height_m: f64,
     /// The map's voxel size (for the grid offset).
     pub resolution_m: f64,
@@ -749,23 +775,28 @@ impl Default for Fnv {
 }
 
 impl Fnv {
+    /// A fresh hash (FNV-1a's 64-bit offset basis).
     pub fn new() -> Self {
         Self(0xcbf2_9ce4_8422_2325)
     }
+    /// Feeds bytes into the hash.
     pub fn bytes(&mut self, b: &[u8]) {
         for &x in b {
             self.0 ^= x as u64;
             self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
         }
     }
+    /// Hashes a `u64` (its little-endian bytes).
     pub fn u64(&mut self, v: u64) {
         self.bytes(&v.to_le_bytes());
     }
+    /// Hashes floats bit for bit.
     pub fn f64s(&mut self, v: &[f64]) {
         for x in v {
             self.u64(x.to_bits());
         }
     }
+    /// The hash so far.
     pub fn finish(&self) -> u64 {
         self.0
     }

@@ -9,12 +9,15 @@ use crate::sim::scene::{Scene, SceneSpec, SCAN_CAMERA, SCAN_RIG_BODY};
 
 /// A teleported camera in a scene with the object (no robot).
 pub struct ScanRig {
+    /// The scene: object, floor, lights and the rig's camera.
     pub scene: Scene,
+    /// The rig's depth camera.
     pub camera: DepthCamera,
     rig_mocap: usize,
 }
 
 impl ScanRig {
+    /// A scene of `object` with the scan camera, rendering at `camera`'s settings.
     pub fn new(object: &Object, camera: &CameraConfig) -> Result<Self> {
         let spec = SceneSpec { object, robot: None, obstacles: vec![], camera: *camera, scan_rig: true };
         let scene = Scene::build(&spec)?;

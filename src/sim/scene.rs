@@ -14,18 +14,22 @@ use crate::sim::objects::Object;
 /// Geom group of robot geoms: not rendered into depth images.
 pub const ROBOT_GEOM_GROUP: usize = 2;
 
-/// Name of the teleportable camera used by `scan` (a mocap body).
+/// Name of the mocap body that carries the teleportable camera used by `scan`.
 pub const SCAN_RIG_BODY: &str = "scan_rig";
+/// Name of the scan rig's camera.
 pub const SCAN_CAMERA: &str = "scan_camera";
 
 /// Which robot model to put in the scene.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RobotKind {
+    /// The wheeled mobile manipulator.
     Wheeled,
+    /// The legged manipulator (quadruped with an arm).
     Legged,
 }
 
 impl RobotKind {
+    /// The robot's MJCF file in [`models_dir`].
     pub fn model_file(&self) -> &'static str {
         match self {
             RobotKind::Wheeled => "wheeled_manipulator.xml",
@@ -33,6 +37,7 @@ impl RobotKind {
         }
     }
 
+    /// The robot's name on the command line and in results.
     pub fn name(&self) -> &'static str {
         match self {
             RobotKind::Wheeled => "wheeled",
@@ -40,6 +45,7 @@ impl RobotKind {
         }
     }
 
+    /// The robot of a name (`wheeled` or `legged`); an input error otherwise.
     pub fn parse(s: &str) -> Result<Self> {
         match s {
             "wheeled" => Ok(RobotKind::Wheeled),
@@ -52,16 +58,37 @@ impl RobotKind {
 /// A static obstacle (a box or a vertical cylinder standing on the floor).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Obstacle {
-    Box { center: [f64; 3], half: [f64; 3], yaw_rad: f64 },
-    Cylinder { center_xy: [f64; 2], radius: f64, height: f64 },
+    /// A box.
+    Box {
+        /// Centre (m); a box stands on the floor, so z is half its height.
+        center: [f64; 3],
+        /// Half extents along its own axes (m).
+        half: [f64; 3],
+        /// Rotation about the vertical (rad).
+        yaw_rad: f64,
+    },
+    /// A vertical cylinder from the floor up.
+    Cylinder {
+        /// Axis position x, y (m).
+        center_xy: [f64; 2],
+        /// Radius (m).
+        radius: f64,
+        /// Height (m).
+        height: f64,
+    },
 }
 
 /// What goes into a scene.
 #[derive(Debug, Clone)]
 pub struct SceneSpec<'a> {
+    /// The object to reconstruct.
     pub object: &'a Object,
+    /// The robot, if any.
     pub robot: Option<RobotKind>,
+    /// Static obstacles.
     pub obstacles: Vec<Obstacle>,
+    /// The depth camera's settings: its vertical FoV goes to the robot's and the
+    /// rig's cameras, its image size to the offscreen buffer (at least 640 x 480).
     pub camera: CameraConfig,
     /// Adds the teleportable scan camera.
     pub scan_rig: bool,
@@ -205,11 +232,14 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
 
 /// A loaded scene: the MuJoCo model and its data.
 pub struct Scene {
+    /// The compiled MuJoCo model.
     pub model: Rc<MjModel>,
+    /// The simulation state.
     pub data: MjData<Rc<MjModel>>,
 }
 
 impl Scene {
+    /// Composes and loads the scene of `spec`, kinematics computed.
     pub fn build(spec: &SceneSpec) -> Result<Self> {
         let xml = scene_xml(spec)?;
         let model = MjModel::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
@@ -219,12 +249,14 @@ impl Scene {
         Ok(Self { model, data })
     }
 
+    /// The id of the camera `name` (a MuJoCo error when there is none).
     pub fn camera_id(&self, name: &str) -> Result<usize> {
         self.model
             .name_to_id(MjtObjBase::mjOBJ_CAMERA, name)
             .ok_or_else(|| Error::Mujoco(format!("no camera named '{name}' in the scene")))
     }
 
+    /// The id of the body `name` (a MuJoCo error when there is none).
     pub fn body_id(&self, name: &str) -> Result<usize> {
         self.model
             .name_to_id(MjtObjBase::mjOBJ_BODY, name)

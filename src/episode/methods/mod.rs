@@ -84,7 +84,9 @@ impl Method {
 /// One motion of a segment: where the camera goes, under which limits.
 #[derive(Debug, Clone, Copy)]
 pub struct Leg {
+    /// Where the camera goes (and the focus point, if any).
     pub task: Task,
+    /// Convergence and time limits of the motion.
     pub limits: MotionLimits,
 }
 
@@ -93,7 +95,9 @@ pub struct Leg {
 pub struct PlanCost {
     /// Planning wall time (s): focus points, RRT*, view evaluations.
     pub t_comp_s: f64,
+    /// Focus points computed.
     pub focus_points: u32,
+    /// Sampled views whose entropy (ENT) was evaluated.
     pub views_evaluated: u32,
     /// Rays cast for the NBV choice and the method's planning.
     pub rays: RayCounters,
@@ -112,15 +116,21 @@ impl PlanCost {
 /// What a strategy sees of the episode: the map, the scene's obstacles and
 /// the settings; where its planning cost and log output go.
 pub struct Planning<'a> {
+    /// The episode's settings.
     pub cfg: &'a EpisodeConfig,
+    /// The map (queries wait for every submitted frame).
     pub map: &'a PipelinedMap,
     /// The metrics box, in keys (rays stop at its faces).
     pub bounds: &'a KeyBox,
+    /// The real camera's FoV (rad).
     pub fov: Fov,
+    /// The scene's obstacles, as solids.
     pub obstacles: &'a [Solid],
+    /// The MCAP log, when one is written.
     pub log: Option<&'a EpisodeLog>,
     /// Simulated time now (s).
     pub time_s: f64,
+    /// Where the segment's planning cost accumulates.
     pub cost: &'a mut PlanCost,
 }
 
