@@ -167,8 +167,9 @@ pub trait Monitor {
 pub struct Progress {
     /// Runs of this invocation.
     pub total: usize,
-    /// Finished complete, and failed, in this invocation.
+    /// Runs finished complete in this invocation.
     pub done: usize,
+    /// Runs failed in this invocation.
     pub failed: usize,
     /// Running: short name, NBV steps done, NBVs in all.
     pub running: Vec<(String, usize, usize)>,
@@ -179,8 +180,13 @@ pub struct Progress {
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// Complete, after this much wall time (s), with its final coverage.
-    Complete { wall_s: f64, coverage: f64 },
+    /// Complete.
+    Complete {
+        /// Wall time of the run (s).
+        wall_s: f64,
+        /// Its final coverage.
+        coverage: f64,
+    },
     /// Failed (recorded in `failed.json`).
     Failed(Failure),
     /// Stopped by Ctrl-C: its finished steps stay, it reruns next time.

@@ -44,8 +44,9 @@ impl Default for SlurmOptions {
 pub struct Submission {
     /// The batch script.
     pub script: PathBuf,
-    /// Array tasks, and runs they cover.
+    /// Array tasks.
     pub tasks: usize,
+    /// Runs the tasks cover.
     pub runs: usize,
     /// The job id (None: dry run or nothing to do).
     pub job_id: Option<String>,

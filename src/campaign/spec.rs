@@ -213,11 +213,17 @@ impl CampaignSpec {
 pub struct Run {
     /// Position in the run list (`campaign run DIR --index I`).
     pub index: usize,
+    /// The variant's name (its `--set` values are in the spec).
     pub variant: String,
+    /// `wheeled` or `legged`.
     pub robot: String,
+    /// `free`, `cluttered` or a scene file.
     pub scene: String,
+    /// A built-in name or an absolute mesh path.
     pub object: String,
+    /// The method's name.
     pub method: String,
+    /// The episode's seed.
     pub seed: u64,
 }
 
