@@ -5,23 +5,33 @@ MUJOCO_VERSION := 3.17.0
 MUJOCO_DIR     := .mujoco
 MUJOCO_LIB     := $(MUJOCO_DIR)/lib/libmujoco.so.$(MUJOCO_VERSION)
 APT_PACKAGES   := liboctomap-dev pkg-config g++ libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libgles2
+# A one-node Slurm cluster for the campaign's job-array test (scripts/slurm-cluster.sh).
+SLURM_PACKAGES := slurmctld slurmd slurm-client munge
 CARGO          ?= cargo
 PYTHON         ?= python3
 
-.PHONY: setup apt mujoco build demo test bench clean-mujoco
+.PHONY: setup apt slurm-setup mujoco build demo test test-slurm bench clean-mujoco
 
 setup: apt mujoco
 
-# Installs the Debian packages that are not there yet; does nothing when all are.
-apt:
-	@missing=""; for p in $(APT_PACKAGES); do \
+# Installs the Debian packages of $(1) that are not there yet (apt-get flags $(2));
+# does nothing when all are.
+define apt_install
+	@missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
 	  echo "setup: installing$$missing"; \
 	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $(2) $$missing; \
 	fi
+endef
+
+apt:
+	$(call apt_install,$(APT_PACKAGES))
+
+slurm-setup:
+	$(call apt_install,$(SLURM_PACKAGES),--no-install-recommends)
 
 # MuJoCo's runtime and headers come from the PyPI wheel (no other download is possible).
 mujoco: $(MUJOCO_LIB)
@@ -46,8 +56,13 @@ build: setup
 demo: setup
 	$(CARGO) run --release -- episode --robot wheeled --object chair --method focus --nbvs 3 --out out/demo
 
-test: setup
+test: setup slurm-setup
 	$(CARGO) test --release --workspace -- --test-threads=2
+	$(MAKE) --no-print-directory test-slurm
+
+# The campaign as a Slurm job array on a one-node cluster started for the test.
+test-slurm: setup slurm-setup
+	$(CARGO) test --release --test slurm -- --ignored
 
 bench: setup
 	$(CARGO) run --release -- bench all

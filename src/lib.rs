@@ -17,6 +17,7 @@
 //!
 //! Around it:
 //!
+//! - [`campaign`]: many episodes (the paper's experiments) as child processes or a Slurm job array.
 //! - [`goto`]: the `goto` command: drive the camera to one target.
 //! - [`scan`]: the `scan` command (teleported views, no robot) and `objects list`.
 //! - [`bench`]: the `bench` command: median timings of the hot paths, and reaching sweeps.
