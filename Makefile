@@ -4,7 +4,7 @@
 MUJOCO_VERSION := 3.17.0
 MUJOCO_DIR     := .mujoco
 MUJOCO_LIB     := $(MUJOCO_DIR)/lib/libmujoco.so.$(MUJOCO_VERSION)
-APT_PACKAGES   := liboctomap-dev pkg-config g++ libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libgles2
+APT_PACKAGES   := liboctomap-dev pkg-config g++ libegl1 libegl-mesa0 libgl1-mesa-dri libgl1 libgles2 fonts-dejavu-core
 # A one-node Slurm cluster for the campaign's job-array test (scripts/slurm-cluster.sh).
 SLURM_PACKAGES := slurmctld slurmd slurm-client munge
 CARGO          ?= cargo

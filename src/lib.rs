@@ -41,9 +41,11 @@ pub mod log;
 pub mod map;
 pub mod motion;
 pub mod planning;
+pub mod report;
 pub mod robot;
 pub mod scan;
 pub mod sim;
+pub mod stats;
 pub mod util;
 
 pub use error::{Error, Result};

@@ -43,6 +43,29 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The paper's tables, curves and Bayesian comparison from a campaign or
+    /// any folder of episodes: writes report.md, report.html, summary.csv,
+    /// summary.json and figures/ into --out (default DIR/report).
+    Report {
+        /// A campaign folder or any folder with episodes' result.json files.
+        dir: PathBuf,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// The NBV the tables are read at (default: the episodes' NBV count).
+        #[arg(long)]
+        nbv: Option<usize>,
+        /// The method the others are compared with.
+        #[arg(long, default_value = "no_path")]
+        baseline: String,
+        /// MCMC: chains, and draws kept per chain (after 1000 warm-up draws).
+        #[arg(long, default_value_t = 4)]
+        chains: usize,
+        #[arg(long, default_value_t = 5000)]
+        draws: usize,
+        /// MCMC seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Run the paper's experiments: many episodes, in parallel, resumable,
     /// on this machine or as a Slurm job array (`campaign SPEC.toml --out DIR`,
     /// `campaign --preset table2 --out DIR`, `campaign status DIR`).
@@ -497,6 +520,30 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Campaign(args) => campaign(args)?,
+        Command::Report { dir, out, nbv, baseline, chains, draws, seed } => {
+            if chains < 2 || draws < 100 {
+                return Err(focusnbv::Error::Input(
+                    "--chains must be >= 2 and --draws >= 100 (R-hat needs them)".into(),
+                )
+                .into());
+            }
+            let out = out.unwrap_or_else(|| dir.join("report"));
+            let opts = focusnbv::report::ReportOptions {
+                nbv,
+                baseline,
+                sampler: focusnbv::stats::mcmc::SamplerConfig { chains, draws, seed, ..Default::default() },
+            };
+            let w = focusnbv::report::write(&dir, &out, &opts)?;
+            print!("{}", w.terminal);
+            for p in &w.problems {
+                println!("left out: {p}");
+            }
+            println!(
+                "analysis {:.1} s; wrote {}/{{report.md, report.html, summary.csv, summary.json, figures/}}",
+                w.took_s,
+                out.display()
+            );
+        }
         Command::Objects { what: ObjectsCommand::List { json, object_args } } => {
             let cfg = LoadedConfig::load(None, &object_args.sets())?.for_robot(RobotKind::Wheeled.spec())?.config;
             let rows = focusnbv::scan::list_objects(&cfg, object_args.cache_dir().as_deref())?;

@@ -1,0 +1,317 @@
+//! The paper's tables from a collection of episodes: per group (variant,
+//! robot, scene) and method, the metrics at NBV K over the objects every
+//! method has (paired by object and seed), the curves over NBV steps, and
+//! each method's Bayesian difference of means against the baseline.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use serde::Serialize;
+
+use super::collect::{config_differences, Collection, EpisodeRun};
+use crate::stats::best::{compare, Comparison, Rope};
+use crate::stats::mcmc::SamplerConfig;
+use crate::stats::mean_sd;
+
+/// A metric of the paper's Table II.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Cumulative coverage at NBV K.
+    Coverage,
+    /// Area under the coverage curve over steps 0..K, divided by K.
+    Auc,
+    /// Map entropy at NBV K (nats).
+    Entropy,
+    /// T_comp + T_exec over NBVs 1..K (s).
+    TTotal,
+    /// Planning wall time over NBVs 1..K (s).
+    TComp,
+    /// Simulated motion time over NBVs 1..K (s).
+    TExec,
+}
+
+impl Metric {
+    /// Table II's columns, in order.
+    pub const ALL: [Metric; 6] =
+        [Metric::Coverage, Metric::Auc, Metric::Entropy, Metric::TTotal, Metric::TComp, Metric::TExec];
+
+    /// Column name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Metric::Coverage => "coverage",
+            Metric::Auc => "AUC",
+            Metric::Entropy => "entropy",
+            Metric::TTotal => "T_total",
+            Metric::TComp => "T_comp",
+            Metric::TExec => "T_exec",
+        }
+    }
+
+    /// Whether larger is better.
+    pub fn higher_is_better(&self) -> bool {
+        matches!(self, Metric::Coverage | Metric::Auc)
+    }
+
+    /// The metric of an episode at NBV `k` (None when it has fewer steps).
+    pub fn of(&self, r: &EpisodeRun, k: usize) -> Option<f64> {
+        if r.steps.len() <= k {
+            return None;
+        }
+        let s = &r.steps[..=k];
+        let comp: f64 = s[1..].iter().map(|s| s.t_comp_s).sum();
+        let exec: f64 = s[1..].iter().map(|s| s.t_exec_s).sum();
+        Some(match self {
+            Metric::Coverage => s[k].coverage,
+            Metric::Auc => crate::episode::auc(&s.iter().map(|s| s.coverage).collect::<Vec<_>>()),
+            Metric::Entropy => s[k].entropy,
+            Metric::TTotal => comp + exec,
+            Metric::TComp => comp,
+            Metric::TExec => exec,
+        })
+    }
+}
+
+/// Which runs a group holds.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub struct GroupKey {
+    /// Campaign variant.
+    pub variant: String,
+    /// Robot.
+    pub robot: String,
+    /// Scene.
+    pub scene: String,
+}
+
+impl GroupKey {
+    /// `variant / robot / scene`.
+    pub fn label(&self) -> String {
+        format!("{} / {} / {}", self.variant, self.robot, crate::campaign::spec::label(&self.scene))
+    }
+
+    /// A file-name-safe form.
+    pub fn slug(&self) -> String {
+        format!("{}_{}_{}", self.variant, self.robot, crate::campaign::spec::label(&self.scene))
+    }
+}
+
+/// A method's row: mean and sd of each metric, and its per-step curves.
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodRow {
+    /// Method name.
+    pub method: String,
+    /// Paired episodes behind the row.
+    pub n: usize,
+    /// Mean and sd per metric.
+    pub metrics: BTreeMap<Metric, (f64, f64)>,
+    /// Per NBV step 0..K: mean and sd of coverage, of entropy and of cumulative T_total.
+    pub coverage_curve: Vec<(f64, f64)>,
+    /// Entropy per step.
+    pub entropy_curve: Vec<(f64, f64)>,
+    /// Cumulative T_total per step.
+    pub time_curve: Vec<(f64, f64)>,
+}
+
+/// One method against another on one metric (the difference `method - against`).
+#[derive(Debug, Clone, Serialize)]
+pub struct MethodComparison {
+    /// The method.
+    pub method: String,
+    /// The method it is compared with (the baseline, or a later method).
+    pub against: String,
+    /// The metric.
+    pub metric: Metric,
+    /// The posterior.
+    pub result: Comparison,
+}
+
+/// A group's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct GroupReport {
+    /// Variant, robot, scene.
+    pub key: GroupKey,
+    /// The NBV the table is read at.
+    pub nbv: usize,
+    /// Objects (and seeds) that every method has, complete to NBV K.
+    pub paired: Vec<String>,
+    /// Per method.
+    pub rows: Vec<MethodRow>,
+    /// The baseline compared against.
+    pub baseline: Option<String>,
+    /// Every pair of methods, per metric: each method against the baseline,
+    /// and the other methods against each other.
+    pub comparisons: Vec<MethodComparison>,
+    /// Per object: (object, baseline coverage, method, method coverage), for the scatter.
+    pub scatter: Vec<(String, f64, String, f64)>,
+    /// Things the reader must know (mixed settings, missing methods, unpaired runs).
+    pub notes: Vec<String>,
+}
+
+/// What a report is made with.
+#[derive(Debug, Clone)]
+pub struct ReportOptions {
+    /// The NBV the tables are read at (None: each group's episodes' NBV count).
+    pub nbv: Option<usize>,
+    /// The method the others are compared with.
+    pub baseline: String,
+    /// The sampler of the Bayesian comparisons.
+    pub sampler: SamplerConfig,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        Self { nbv: None, baseline: "no_path".into(), sampler: SamplerConfig::default() }
+    }
+}
+
+/// The ROPE of a metric: coverage and AUC +-0.01; entropy +-1 % of the
+/// largest entropy of the box; times +-5 % of the baseline's mean T_total.
+fn rope(metric: Metric, max_entropy: f64, baseline_t_total: f64) -> Rope {
+    let half_width = match metric {
+        Metric::Coverage | Metric::Auc => 0.01,
+        Metric::Entropy => 0.01 * max_entropy,
+        Metric::TTotal | Metric::TComp | Metric::TExec => 0.05 * baseline_t_total,
+    };
+    Rope { half_width }
+}
+
+/// The report of every group of a collection.
+pub fn analyse(c: &Collection, opts: &ReportOptions) -> Vec<GroupReport> {
+    let mut groups: BTreeMap<GroupKey, Vec<&EpisodeRun>> = BTreeMap::new();
+    for r in &c.runs {
+        let key = GroupKey { variant: r.variant.clone(), robot: r.robot.clone(), scene: r.scene.clone() };
+        groups.entry(key).or_default().push(r);
+    }
+    groups.into_iter().map(|(key, runs)| group(key, &runs, opts)).collect()
+}
+
+fn nbvs_of(r: &EpisodeRun) -> usize {
+    r.config.get("nbvs").and_then(|v| v.as_u64()).map_or(r.steps.len().saturating_sub(1), |v| v as usize)
+}
+
+fn group(key: GroupKey, runs: &[&EpisodeRun], opts: &ReportOptions) -> GroupReport {
+    let mut notes = vec![];
+    let k = opts.nbv.unwrap_or_else(|| runs.iter().map(|r| nbvs_of(r)).min().unwrap_or(0));
+    // settings must agree but for the seed
+    let strip = |v: &serde_json::Value| {
+        let mut v = v.clone();
+        if let Some(o) = v.as_object_mut() {
+            o.remove("seed");
+        }
+        v
+    };
+    let first = strip(&runs[0].config);
+    let mut differing = BTreeSet::new();
+    for r in &runs[1..] {
+        let mut d = vec![];
+        config_differences(&first, &strip(&r.config), "", &mut d);
+        differing.extend(d);
+    }
+    if !differing.is_empty() {
+        notes.push(format!(
+            "mixed settings in this group: {} differ between its episodes",
+            differing.into_iter().collect::<Vec<_>>().join(", ")
+        ));
+    }
+    let methods: BTreeSet<&str> = runs.iter().map(|r| r.method.as_str()).collect();
+    let order: Vec<&str> = crate::episode::Method::ALL
+        .iter()
+        .map(|m| m.name())
+        .filter(|m| methods.contains(m))
+        .chain(methods.iter().copied().filter(|m| crate::episode::Method::parse(m).is_err()))
+        .collect();
+    // usable: complete to NBV k; one per (method, object, seed)
+    let mut by: BTreeMap<(&str, String), &EpisodeRun> = BTreeMap::new();
+    for r in runs {
+        if r.steps.len() <= k {
+            notes.push(format!(
+                "{}: {} steps, fewer than NBV {k} (left out)",
+                r.path.display(),
+                r.steps.len().saturating_sub(1)
+            ));
+            continue;
+        }
+        let id = format!("{} seed {}", r.object, r.seed);
+        if by.insert((r.method.as_str(), id.clone()), r).is_some() {
+            notes.push(format!("{} has two episodes of {id}: the last read is used", r.method));
+        }
+    }
+    let ids: BTreeSet<String> = by.keys().map(|(_, id)| id.clone()).collect();
+    let paired: Vec<String> =
+        ids.iter().filter(|id| order.iter().all(|m| by.contains_key(&(*m, (*id).clone())))).cloned().collect();
+    for id in &ids {
+        let missing: Vec<&str> = order.iter().copied().filter(|m| !by.contains_key(&(*m, id.clone()))).collect();
+        if !missing.is_empty() {
+            notes.push(format!("{id}: no usable episode of {} (left out of the tables)", missing.join(", ")));
+        }
+    }
+    if order.len() == 1 {
+        notes.push(format!("only one method ({}): nothing to compare", order[0]));
+    }
+    if paired.len() == 1 {
+        notes.push("a single paired object: sd and the Bayesian comparison need at least two".into());
+    }
+    let rows: Vec<MethodRow> = order
+        .iter()
+        .map(|m| {
+            let eps: Vec<&EpisodeRun> = paired.iter().map(|id| by[&(*m, id.clone())]).collect();
+            let metrics = Metric::ALL
+                .iter()
+                .map(|met| (*met, mean_sd(&eps.iter().filter_map(|r| met.of(r, k)).collect::<Vec<_>>())))
+                .collect();
+            let curve = |f: &dyn Fn(&EpisodeRun, usize) -> f64| -> Vec<(f64, f64)> {
+                (0..=k).map(|s| mean_sd(&eps.iter().map(|r| f(r, s)).collect::<Vec<_>>())).collect()
+            };
+            MethodRow {
+                method: m.to_string(),
+                n: eps.len(),
+                metrics,
+                coverage_curve: curve(&|r, s| r.steps[s].coverage),
+                entropy_curve: curve(&|r, s| r.steps[s].entropy),
+                time_curve: curve(&|r, s| Metric::TTotal.of(r, s).unwrap_or(f64::NAN)),
+            }
+        })
+        .collect();
+    let baseline = order.iter().find(|m| **m == opts.baseline).map(|m| m.to_string());
+    if baseline.is_none() && order.len() > 1 {
+        notes.push(format!("no {} episodes: no Bayesian comparison (choose another --baseline)", opts.baseline));
+    }
+    let mut comparisons = vec![];
+    let mut scatter = vec![];
+    if let Some(b) = &baseline {
+        let base: Vec<&EpisodeRun> = paired.iter().map(|id| by[&(b.as_str(), id.clone())]).collect();
+        let max_entropy = base
+            .first()
+            .map(|r| (r.steps[0].occupied + r.steps[0].free + r.steps[0].unknown) as f64 * std::f64::consts::LN_2)
+            .unwrap_or(f64::NAN);
+        let t_total = mean_sd(&base.iter().filter_map(|r| Metric::TTotal.of(r, k)).collect::<Vec<_>>()).0;
+        let runs_of = |m: &str| -> Vec<&EpisodeRun> { paired.iter().map(|id| by[&(m, id.clone())]).collect() };
+        let others: Vec<&str> = order.iter().copied().filter(|m| *m != b.as_str()).collect();
+        let mut pairs: Vec<(&str, &str)> = others.iter().map(|m| (*m, b.as_str())).collect();
+        for (i, a) in others.iter().enumerate() {
+            pairs.extend(others[i + 1..].iter().map(|c| (*a, *c)));
+        }
+        for m in &others {
+            for (id, (e, bs)) in paired.iter().zip(runs_of(m).iter().zip(&base)) {
+                if let (Some(y), Some(x)) = (Metric::Coverage.of(e, k), Metric::Coverage.of(bs, k)) {
+                    scatter.push((id.clone(), x, m.to_string(), y));
+                }
+            }
+        }
+        for (m, against) in pairs {
+            let (eps, other) = (runs_of(m), runs_of(against));
+            for met in Metric::ALL {
+                let d: Vec<f64> =
+                    eps.iter().zip(&other).filter_map(|(e, o)| Some(met.of(e, k)? - met.of(o, k)?)).collect();
+                if let Some(result) = compare(&d, rope(met, max_entropy, t_total), &opts.sampler) {
+                    comparisons.push(MethodComparison {
+                        method: m.to_string(),
+                        against: against.to_string(),
+                        metric: met,
+                        result,
+                    });
+                }
+            }
+        }
+    }
+    GroupReport { key, nbv: k, paired, rows, baseline, comparisons, scatter, notes }
+}

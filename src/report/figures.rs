@@ -1,0 +1,279 @@
+//! The report's figures with plotters, each as SVG and PNG: the per-NBV
+//! curves with a band of one sd (the paper's Fig. 5), the posteriors of the
+//! differences of means with their HDI and ROPE (Fig. 6), and per-object
+//! coverage of each method against the baseline.
+
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::analysis::{GroupReport, Metric};
+use crate::error::{Error, Result};
+
+/// Where the text font is looked for (DejaVu Sans, Debian's fonts-dejavu-core);
+/// `FOCUSNBV_FONT` names another TrueType file.
+pub const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
+fn font() -> Result<()> {
+    static LOADED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
+    LOADED
+        .get_or_init(|| {
+            let path = std::env::var("FOCUSNBV_FONT").unwrap_or_else(|_| FONT.to_string());
+            let bytes = std::fs::read(&path)
+                .map_err(|e| format!("{path}: {e} (the figures need a TrueType font: make setup installs fonts-dejavu-core, or set FOCUSNBV_FONT)"))?;
+            plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(bytes.into_boxed_slice()))
+                .map_err(|_| format!("{path}: not a TrueType font"))
+        })
+        .clone()
+        .map_err(Error::Runtime)
+}
+
+fn fig_err<E: std::fmt::Debug>(e: E) -> Error {
+    Error::Runtime(format!("drawing a figure: {e:?}"))
+}
+
+/// A figure that draws on any plotters backend.
+trait Draw {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>;
+}
+
+/// Draws `fig` into `stem.svg` and `stem.png` of `size` pixels; returns the SVG's path.
+fn both(stem: &Path, size: (u32, u32), fig: &impl Draw) -> Result<PathBuf> {
+    font()?;
+    let svg = stem.with_extension("svg");
+    {
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        fig.draw(&root)?;
+        root.present().map_err(fig_err)?;
+    }
+    let png = stem.with_extension("png");
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        fig.draw(&root)?;
+        root.present().map_err(fig_err)?;
+    }
+    Ok(svg)
+}
+
+fn colour(i: usize) -> RGBColor {
+    const C: [RGBColor; 6] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+    ];
+    C[i % C.len()]
+}
+
+fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9 * (1.0 + hi.abs()));
+    (lo - pad, hi + pad)
+}
+
+/// Per-NBV curves of coverage, entropy and cumulative T_total, mean +- sd per method.
+pub fn curves(g: &GroupReport, stem: &Path) -> Result<PathBuf> {
+    both(stem, (1500, 420), &Curves(g))
+}
+
+struct Curves<'a>(&'a GroupReport);
+
+/// A method row's curve: per step, mean and sd.
+type Curve = fn(&super::analysis::MethodRow) -> &Vec<(f64, f64)>;
+
+impl Draw for Curves<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let g = self.0;
+        let panels: [(&str, Curve); 3] = [
+            ("coverage", |r| &r.coverage_curve),
+            ("entropy (nats)", |r| &r.entropy_curve),
+            ("T_total (s)", |r| &r.time_curve),
+        ];
+        root.fill(&WHITE).map_err(fig_err)?;
+        let areas = root.split_evenly((1, 3));
+        for (area, (title, get)) in areas.iter().zip(panels.iter()) {
+            let (lo, hi) = range(
+                g.rows.iter().flat_map(|r| get(r).iter().flat_map(|(m, s)| [m - s.max(0.0), m + s.max(0.0), *m])),
+            );
+            let mut chart = ChartBuilder::on(area)
+                .caption(*title, ("sans-serif", 18))
+                .margin(12)
+                .x_label_area_size(32)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0f64..g.nbv.max(1) as f64, lo..hi)
+                .map_err(fig_err)?;
+            chart
+                .configure_mesh()
+                .x_desc("NBV")
+                .x_labels(g.nbv + 1)
+                .x_label_formatter(&|x| format!("{x:.0}"))
+                .draw()
+                .map_err(fig_err)?;
+            for (i, r) in g.rows.iter().enumerate() {
+                let c = colour(i);
+                let pts = get(r);
+                let sd = |s: f64| if s.is_finite() { s } else { 0.0 };
+                let mut band: Vec<(f64, f64)> =
+                    pts.iter().enumerate().map(|(k, (m, s))| (k as f64, m + sd(*s))).collect();
+                band.extend(pts.iter().enumerate().rev().map(|(k, (m, s))| (k as f64, m - sd(*s))));
+                chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.15)))).map_err(fig_err)?;
+                chart
+                    .draw_series(LineSeries::new(
+                        pts.iter().enumerate().map(|(k, (m, _))| (k as f64, *m)),
+                        c.stroke_width(2),
+                    ))
+                    .map_err(fig_err)?
+                    .label(r.method.clone())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(fig_err)?;
+        }
+        Ok(())
+    }
+}
+
+/// The posterior of each comparison: a histogram, the 95 % HDI and the ROPE.
+pub fn posteriors(g: &GroupReport, stem: &Path) -> Result<Option<PathBuf>> {
+    if g.comparisons.is_empty() {
+        return Ok(None);
+    }
+    let methods: Vec<(&str, &str)> = {
+        let mut m: Vec<(&str, &str)> = g.comparisons.iter().map(|c| (c.method.as_str(), c.against.as_str())).collect();
+        m.dedup();
+        m
+    };
+    let cols = Metric::ALL.len();
+    let size = (300 * cols as u32, 220 * methods.len() as u32);
+    both(stem, size, &Posteriors(g, methods)).map(Some)
+}
+
+struct Posteriors<'a>(&'a GroupReport, Vec<(&'a str, &'a str)>);
+
+impl Draw for Posteriors<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let (g, methods) = (self.0, &self.1);
+        let cols = Metric::ALL.len();
+        root.fill(&WHITE).map_err(fig_err)?;
+        let areas = root.split_evenly((methods.len(), cols));
+        for (i, (m, against)) in methods.iter().enumerate() {
+            for (j, met) in Metric::ALL.iter().enumerate() {
+                let area = &areas[i * cols + j];
+                let Some(c) =
+                    g.comparisons.iter().find(|c| c.method == *m && c.against == *against && c.metric == *met)
+                else {
+                    continue;
+                };
+                let r = &c.result;
+                let rope = r.rope.half_width;
+                // the middle 99 % of the draws (t tails reach far), the HDI and the ROPE
+                let mut sorted = r.mu_draws.clone();
+                sorted.sort_by(|a, b| a.total_cmp(b));
+                let q = |p: f64| sorted[((sorted.len() - 1) as f64 * p) as usize];
+                let (lo, hi) = range([q(0.005), q(0.995), -rope, rope, r.hdi.0, r.hdi.1].into_iter());
+                let draws: Vec<f64> = sorted.iter().copied().filter(|v| *v >= lo && *v <= hi).collect();
+                let bins = 50;
+                let w = (hi - lo) / bins as f64;
+                let mut counts = vec![0usize; bins];
+                for v in &draws {
+                    counts[(((v - lo) / w) as usize).min(bins - 1)] += 1;
+                }
+                let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64 * 1.15;
+                let mut chart = ChartBuilder::on(area)
+                    .caption(format!("{m} - {against}: {}", met.name()), ("sans-serif", 14))
+                    .margin(8)
+                    .x_label_area_size(28)
+                    .y_label_area_size(10)
+                    .build_cartesian_2d(lo..hi, 0f64..top)
+                    .map_err(fig_err)?;
+                chart.configure_mesh().disable_y_mesh().y_labels(0).x_labels(4).draw().map_err(fig_err)?;
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(-rope, 0.0), (rope, top)],
+                        RGBColor(160, 160, 160).mix(0.3).filled(),
+                    )))
+                    .map_err(fig_err)?;
+                chart
+                    .draw_series(counts.iter().enumerate().map(|(b, n)| {
+                        let x0 = lo + b as f64 * w;
+                        Rectangle::new([(x0, 0.0), (x0 + w, *n as f64)], colour(i).mix(0.6).filled())
+                    }))
+                    .map_err(fig_err)?;
+                chart
+                    .draw_series(LineSeries::new([(r.hdi.0, top * 0.05), (r.hdi.1, top * 0.05)], BLACK.stroke_width(4)))
+                    .map_err(fig_err)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{} (P_rope {:.2})", r.verdict.name(), r.p_rope),
+                        (lo + (hi - lo) * 0.03, top * 0.97),
+                        ("sans-serif", 12),
+                    )))
+                    .map_err(fig_err)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Per-object coverage at NBV K: each method (y) against the baseline (x).
+pub fn scatter(g: &GroupReport, stem: &Path) -> Result<Option<PathBuf>> {
+    if g.scatter.is_empty() {
+        return Ok(None);
+    }
+    let methods: Vec<String> = {
+        let mut m: Vec<String> = g.scatter.iter().map(|s| s.2.clone()).collect();
+        m.dedup();
+        m
+    };
+    both(stem, (560, 520), &Scatter(g, methods)).map(Some)
+}
+
+struct Scatter<'a>(&'a GroupReport, Vec<String>);
+
+impl Draw for Scatter<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let (g, methods) = (self.0, &self.1);
+        let (lo, hi) = range(g.scatter.iter().flat_map(|s| [s.1, s.3]));
+        root.fill(&WHITE).map_err(fig_err)?;
+        let mut chart = ChartBuilder::on(root)
+            .caption(
+                format!("coverage at NBV {}: method vs {}", g.nbv, g.baseline.as_deref().unwrap_or("?")),
+                ("sans-serif", 16),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(50)
+            .build_cartesian_2d(lo..hi, lo..hi)
+            .map_err(fig_err)?;
+        chart
+            .configure_mesh()
+            .x_desc(g.baseline.clone().unwrap_or_default())
+            .y_desc("method")
+            .draw()
+            .map_err(fig_err)?;
+        chart.draw_series(LineSeries::new([(lo, lo), (hi, hi)], BLACK.mix(0.4))).map_err(fig_err)?;
+        for (i, m) in methods.iter().enumerate() {
+            let c = colour(i + 1);
+            chart
+                .draw_series(g.scatter.iter().filter(|s| &s.2 == m).map(|s| Circle::new((s.1, s.3), 5, c.filled())))
+                .map_err(fig_err)?
+                .label(m.clone())
+                .legend(move |(x, y)| Circle::new((x + 8, y), 5, c.filled()));
+        }
+        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(fig_err)?;
+        Ok(())
+    }
+}
