@@ -104,7 +104,7 @@ fn md_table(head: &[String], rows: &[Vec<String>]) -> String {
 pub fn markdown(groups: &[GroupReport], figures: &[Vec<(String, String)>], problems: &[String], took_s: f64) -> String {
     let mut s = String::from("# focusnbv report\n\n");
     s += "Metrics at NBV K over the objects every method has (paired by object and seed): mean ± sd, best in bold. \
-          Bayesian comparisons: difference of means (method − baseline) under a Student-t likelihood (Kruschke's BEST, \
+          Bayesian comparisons: difference of means (first method − second, for every pair) under a Student-t likelihood (Kruschke's BEST, \
           paired), median and 95 % HDI, ROPE coverage/AUC ±0.01, entropy ±1 % of the box's largest entropy, times ±5 % \
           of the baseline's mean T_total.\n\n";
     for (g, figs) in groups.iter().zip(figures) {

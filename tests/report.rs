@@ -1,0 +1,117 @@
+//! Reports from folders of episodes: the tables' numbers, pairing by object,
+//! the messages for what is missing or odd, and every output file. The
+//! episodes are written here with known metrics (no simulation needed).
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::json;
+
+/// Writes an episode whose coverage rises linearly to `final_cov` over `nbvs` steps.
+fn episode(dir: &Path, object: &str, method: &str, final_cov: f64, t_exec: f64, config: serde_json::Value) {
+    let nbvs = config["nbvs"].as_u64().unwrap() as usize;
+    let steps: Vec<serde_json::Value> = (0..=nbvs)
+        .map(|k| {
+            let f = k as f64 / nbvs as f64;
+            json!({"nbv": k, "coverage": final_cov * f, "entropy": 1000.0 * (1.0 - 0.5 * f),
+                   "t_comp_s": if k == 0 { 0.0 } else { 0.1 }, "t_exec_s": if k == 0 { 0.0 } else { t_exec },
+                   "occupied": 10, "free": 90, "unknown": 900})
+        })
+        .collect();
+    let d = dir.join(format!("{object}_{method}"));
+    std::fs::create_dir_all(&d).unwrap();
+    let r = json!({"robot": "wheeled", "object": object, "method": method, "seed": 0, "scene": "free",
+                   "complete": true, "steps": steps, "config": config});
+    std::fs::write(d.join("result.json"), r.to_string()).unwrap();
+}
+
+fn report(dir: &Path, extra: &[&str]) -> (i32, String) {
+    let mut args = vec!["report", dir.to_str().unwrap(), "--draws", "1000"];
+    args.extend_from_slice(extra);
+    let o = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(&args).output().unwrap();
+    (o.status.code().unwrap_or(-1), format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr)))
+}
+
+#[test]
+fn tables_pair_objects_and_the_comparison_finds_a_clear_difference() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = json!({"nbvs": 4, "map": {"resolution_m": 0.03}, "seed": 0});
+    for i in 0..12 {
+        let obj = format!("obj{i}");
+        let wobble = 0.01 * ((i * 7 % 5) as f64 - 2.0);
+        episode(dir.path(), &obj, "focus", 0.9 + wobble, 10.0, cfg.clone());
+        episode(dir.path(), &obj, "no_path", 0.8 + 0.5 * wobble, 8.0, cfg.clone());
+    }
+    // an object only one method has: left out of the tables, and said so
+    episode(dir.path(), "lonely", "focus", 0.5, 10.0, cfg.clone());
+    let (code, out) = report(dir.path(), &[]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("12 paired objects"), "{out}");
+    assert!(out.contains("lonely seed 0: no usable episode of no_path"), "{out}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report/summary.json")).unwrap()).unwrap();
+    let g = &s["groups"][0];
+    let rows = g["rows"].as_array().unwrap();
+    let focus = rows.iter().find(|r| r["method"] == "focus").unwrap();
+    let cov = focus["metrics"]["coverage"].as_array().unwrap();
+    assert!((cov[0].as_f64().unwrap() - 0.9).abs() < 0.005, "{cov:?}");
+    // T_total over NBVs 1..4: 4 x (10 + 0.1)
+    assert!((focus["metrics"]["t_total"][0].as_f64().unwrap() - 40.4).abs() < 1e-9);
+    // AUC of a linear rise to c over 4 steps: c / 2
+    assert!((focus["metrics"]["auc"][0].as_f64().unwrap() - 0.45).abs() < 0.003);
+    let c = g["comparisons"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["metric"] == "coverage" && c["method"] == "focus")
+        .unwrap();
+    assert_eq!(c["against"], "no_path");
+    assert_eq!(c["result"]["verdict"], "different", "{c}");
+    assert!((c["result"]["median"].as_f64().unwrap() - 0.1).abs() < 0.01);
+    assert!(c["result"]["rhat"].as_array().unwrap().iter().all(|r| r.as_f64().unwrap() < 1.05));
+    for f in [
+        "report.md",
+        "report.html",
+        "summary.csv",
+        "figures/curves_default_wheeled_free.svg",
+        "figures/curves_default_wheeled_free.png",
+        "figures/posteriors_default_wheeled_free.png",
+        "figures/coverage_default_wheeled_free.svg",
+    ] {
+        assert!(dir.path().join("report").join(f).exists(), "{f}");
+    }
+    let md = std::fs::read_to_string(dir.path().join("report/report.md")).unwrap();
+    assert!(md.contains("| focus | 12 | **0.89") || md.contains("| focus | 12 | **0.90"), "the best coverage is bold: {md}");
+    let html = std::fs::read_to_string(dir.path().join("report/report.html")).unwrap();
+    assert!(html.contains("<svg") && !html.contains("<?xml"), "figures inline");
+    let csv = std::fs::read_to_string(dir.path().join("report/summary.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3);
+}
+
+#[test]
+fn odd_folders_give_messages_not_panics() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out) = report(dir.path(), &[]);
+    assert_eq!(code, 2);
+    assert!(out.contains("no result.json"), "{out}");
+    let cfg = json!({"nbvs": 2, "map": {"resolution_m": 0.03}});
+    // one method, one object, a NaN, mixed settings
+    episode(dir.path(), "a", "focus", 0.9, 10.0, cfg.clone());
+    episode(dir.path(), "b", "focus", 0.8, 10.0, json!({"nbvs": 2, "map": {"resolution_m": 0.05}}));
+    let bad = dir.path().join("c_focus/result.json");
+    episode(dir.path(), "c", "focus", 0.8, 10.0, cfg.clone());
+    let text = std::fs::read_to_string(&bad).unwrap().replacen("\"coverage\":0.0", "\"coverage\":null", 1);
+    std::fs::write(&bad, text).unwrap();
+    let (code, out) = report(dir.path(), &[]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("only one method (focus)"), "{out}");
+    assert!(out.contains("map.resolution_m differ"), "{out}");
+    assert!(out.contains("field 'coverage' is not a number"), "{out}");
+    // a baseline nobody ran
+    episode(dir.path(), "a", "sampling", 0.9, 10.0, cfg.clone());
+    let (_, out) = report(dir.path(), &["--baseline", "no_path"]);
+    assert!(out.contains("no no_path episodes"), "{out}");
+    // the NBV past the episodes' end
+    let (_, out) = report(dir.path(), &["--nbv", "5"]);
+    assert!(out.contains("fewer than NBV 5"), "{out}");
+}
