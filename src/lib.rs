@@ -18,6 +18,8 @@
 //! Around it:
 //!
 //! - [`campaign`]: many episodes (the paper's experiments) as child processes or a Slurm job array.
+//! - [`report`]: the paper's tables, curves and Bayesian comparison from a folder of episodes.
+//! - [`stats`]: Kruschke's BEST on a slice sampler, with R-hat and ESS.
 //! - [`goto`]: the `goto` command: drive the camera to one target.
 //! - [`scan`]: the `scan` command (teleported views, no robot) and `objects list`.
 //! - [`bench`]: the `bench` command: median timings of the hot paths, and reaching sweeps.
