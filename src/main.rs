@@ -219,8 +219,9 @@ struct ObjectArgs {
     /// the forbidden cylinder and under the metrics box.
     #[arg(long)]
     object_scale: Option<String>,
-    /// Up axis of an imported mesh (ShapeNet is y).
-    #[arg(long, value_parser = ["y", "z"])]
+    /// Up axis of an imported mesh: auto (the default: y for meshes in a
+    /// ShapeNet folder layout, z for others), y or z.
+    #[arg(long, value_parser = ["auto", "y", "z"])]
     up: Option<String>,
     /// Folder of cached ground truths (default: $FOCUSNBV_CACHE_DIR,
     /// $XDG_CACHE_HOME/focusnbv or ~/.cache/focusnbv).
@@ -455,7 +456,10 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
         (None, Some(name)) => CampaignSpec::preset(name)?,
         _ => return Err(focusnbv::Error::Input("campaign: give a SPEC.toml or --preset NAME (not both)".into()).into()),
     };
-    let spec = spec.resolve()?;
+    let (spec, notes) = spec.resolve_with_notes()?;
+    for n in &notes {
+        eprintln!("note: {n}");
+    }
     if args.print {
         print!("{}", spec.to_toml()?);
         return Ok(());

@@ -119,3 +119,44 @@ fn y_up_meshes_are_turned_z_up_and_diagonal_scaling_fits_the_scene() {
     let (lo, hi) = o.extent();
     assert!(((hi - lo).norm() - 5.8).abs() < 1e-9);
 }
+
+#[test]
+fn shapenet_folders_are_named_by_category_turned_z_up_and_listed_against_the_authors() {
+    use focusnbv::sim::shapenet;
+    let dir = tempfile::tempdir().unwrap();
+    // v2 layout for the authors' chair, v1 for another table, a stray folder
+    let chair = dir.path().join("03001627/87afe5137d675efb73418f9a8c25ad1a/models");
+    let table = dir.path().join("04379243/t1");
+    std::fs::create_dir_all(&chair).unwrap();
+    std::fs::create_dir_all(&table).unwrap();
+    std::fs::create_dir_all(dir.path().join("notes")).unwrap();
+    std::fs::write(chair.join("model_normalized.obj"), CUBE_OBJ).unwrap();
+    std::fs::write(table.join("model.obj"), CUBE_OBJ).unwrap();
+    let all = shapenet::scan(dir.path()).unwrap();
+    let names: Vec<&str> = all.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["chair/87afe5137d675efb73418f9a8c25ad1a", "table/t1"]);
+    let (found, missing) = shapenet::authors(dir.path()).unwrap();
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(missing.len(), 56);
+    assert!(missing.iter().any(|m| m.starts_with("airplane/")));
+    // --up auto: a ShapeNet mesh is y-up, its name its category and id
+    let cfg = ObjectConfig { scale: ObjectScale::Factor(1.0), grid_offset: false, ..ObjectConfig::default() };
+    let o = objects::resolve(all[1].1.to_str().unwrap(), &cfg, &fit()).unwrap();
+    assert_eq!(o.name, "table/t1");
+    let (lo, hi) = o.extent();
+    assert!((hi.z - lo.z - 2.0).abs() < 1e-9, "y became z: {lo:?} {hi:?}");
+    assert!(shapenet::scan(&dir.path().join("notes")).unwrap_err().is_input());
+    // a campaign takes the folder, all or the authors' list
+    use focusnbv::campaign::CampaignSpec;
+    let src = format!("shapenet:{}", dir.path().display());
+    let spec = CampaignSpec { objects: vec![src.clone()], ..Default::default() };
+    let (r, notes) = spec.resolve_with_notes().unwrap();
+    assert_eq!(r.objects.len(), 2);
+    assert!(notes.is_empty());
+    let labels: Vec<String> = r.objects.iter().map(|o| focusnbv::campaign::spec::label(o)).collect();
+    assert_eq!(labels, ["chair-87afe5137d675efb73418f9a8c25ad1a", "table-t1"]);
+    let spec = CampaignSpec { objects: vec![src], list: "authors".into(), ..Default::default() };
+    let (r, notes) = spec.resolve_with_notes().unwrap();
+    assert_eq!(r.objects.len(), 1);
+    assert!(notes[0].contains("56 of the authors' 57 objects"), "{notes:?}");
+}

@@ -29,7 +29,10 @@ fn report(dir: &Path, extra: &[&str]) -> (i32, String) {
     let mut args = vec!["report", dir.to_str().unwrap(), "--draws", "1000"];
     args.extend_from_slice(extra);
     let o = Command::new(env!("CARGO_BIN_EXE_focusnbv")).args(&args).output().unwrap();
-    (o.status.code().unwrap_or(-1), format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr)))
+    (
+        o.status.code().unwrap_or(-1),
+        format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr)),
+    )
 }
 
 #[test]
@@ -81,7 +84,10 @@ fn tables_pair_objects_and_the_comparison_finds_a_clear_difference() {
         assert!(dir.path().join("report").join(f).exists(), "{f}");
     }
     let md = std::fs::read_to_string(dir.path().join("report/report.md")).unwrap();
-    assert!(md.contains("| focus | 12 | **0.89") || md.contains("| focus | 12 | **0.90"), "the best coverage is bold: {md}");
+    assert!(
+        md.contains("| focus | 12 | **0.89") || md.contains("| focus | 12 | **0.90"),
+        "the best coverage is bold: {md}"
+    );
     let html = std::fs::read_to_string(dir.path().join("report/report.html")).unwrap();
     assert!(html.contains("<svg") && !html.contains("<?xml"), "figures inline");
     let csv = std::fs::read_to_string(dir.path().join("report/summary.csv")).unwrap();

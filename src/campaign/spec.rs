@@ -22,8 +22,12 @@ pub struct CampaignSpec {
     /// `wheeled`, `legged`.
     pub robots: Vec<String>,
     /// Object sources: `builtin` (every built-in), `builtin:chair,table`,
-    /// `dir:PATH` (every mesh file under PATH), a built-in name or a mesh path.
+    /// `dir:PATH` (every mesh file under PATH), `shapenet:PATH` (a
+    /// ShapeNetCore v2 or v1 folder), a built-in name or a mesh path.
     pub objects: Vec<String>,
+    /// Which models of `shapenet:` sources: `all`, or `authors` (the paper's
+    /// published 57, one per category; the missing ones are named).
+    pub list: String,
     /// Method names (`focus`, `no_path`, `sampling`, `only_focus`, `only_visibility`).
     pub methods: Vec<String>,
     /// Episode seeds.
@@ -46,6 +50,7 @@ impl Default for CampaignSpec {
         Self {
             robots: vec!["wheeled".into()],
             objects: vec!["builtin".into()],
+            list: "all".into(),
             methods: vec!["focus".into(), "no_path".into(), "sampling".into()],
             seeds: vec![0],
             scenes: vec!["free".into()],
@@ -108,7 +113,17 @@ impl CampaignSpec {
     /// Checks every name and expands the object sources into objects (built-in
     /// names and absolute mesh paths): the spec a campaign folder keeps.
     pub fn resolve(&self) -> Result<Self> {
+        self.resolve_with_notes().map(|r| r.0)
+    }
+
+    /// As [`CampaignSpec::resolve`], with what the reader should know (the
+    /// authors' objects missing from a ShapeNet folder).
+    pub fn resolve_with_notes(&self) -> Result<(Self, Vec<String>)> {
+        let mut notes = vec![];
         let mut r = self.clone();
+        if !["all", "authors"].contains(&r.list.as_str()) {
+            return Err(Error::Input(format!("list '{}': expected all or authors", r.list)));
+        }
         for robot in &r.robots {
             RobotKind::parse(robot)?;
         }
@@ -140,7 +155,7 @@ impl CampaignSpec {
         }
         let mut objects = vec![];
         for src in &self.objects {
-            for o in expand_objects(src)? {
+            for o in expand_objects(src, &self.list, &mut notes)? {
                 if !objects.contains(&o) {
                     objects.push(o);
                 }
@@ -158,7 +173,7 @@ impl CampaignSpec {
             let all = [r.sets.clone(), sets.clone(), self.log_sets()].concat();
             crate::episode::LoadedConfig::load(None, &all)?.config.validate()?;
         }
-        Ok(r)
+        Ok((r, notes))
     }
 
     /// The `--set` values of the log level.
@@ -232,9 +247,13 @@ fn folder_name(s: &str) -> String {
     s.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '-' }).collect()
 }
 
-/// An object's or a scene's short name: a built-in's name, a file's stem.
+/// An object's or a scene's short name: a built-in's name, a ShapeNet
+/// model's `category-model_id`, a file's stem.
 pub fn label(s: &str) -> String {
     let p = Path::new(s);
+    if let Some(name) = crate::sim::shapenet::model_name(p) {
+        return folder_name(&name);
+    }
     if p.extension().is_some() {
         folder_name(&p.file_stem().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default())
     } else {
@@ -287,8 +306,8 @@ impl Run {
     }
 }
 
-/// The objects of one source.
-fn expand_objects(src: &str) -> Result<Vec<String>> {
+/// The objects of one source (`list`: which ShapeNet models; notes get the missing ones).
+fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<String>> {
     if src == "builtin" {
         return Ok(BUILTIN.iter().map(|s| s.to_string()).collect());
     }
@@ -314,10 +333,27 @@ fn expand_objects(src: &str) -> Result<Vec<String>> {
         found.sort();
         return Ok(found.into_iter().map(|p| p.to_string_lossy().into_owned()).collect());
     }
-    if src.starts_with("shapenet:") {
-        return Err(Error::Input(format!(
-            "objects '{src}': ShapeNet folders are not supported yet; use dir:PATH for a folder of meshes"
-        )));
+    if let Some(dir) = src.strip_prefix("shapenet:") {
+        let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
+        let models = if list == "authors" {
+            let (found, missing) = crate::sim::shapenet::authors(&root)?;
+            if !missing.is_empty() {
+                notes.push(format!(
+                    "{} of the authors' {} objects are not in {}: {}",
+                    missing.len(),
+                    missing.len() + found.len(),
+                    root.display(),
+                    missing.join(", ")
+                ));
+            }
+            if found.is_empty() {
+                return Err(Error::input_file(&root, "none of the authors' objects is in it"));
+            }
+            found
+        } else {
+            crate::sim::shapenet::scan(&root)?
+        };
+        return Ok(models.into_iter().map(|(_, p)| p.to_string_lossy().into_owned()).collect());
     }
     if BUILTIN.contains(&src) {
         return Ok(vec![src.to_string()]);
@@ -328,7 +364,7 @@ fn expand_objects(src: &str) -> Result<Vec<String>> {
         return Ok(vec![abs.to_string_lossy().into_owned()]);
     }
     Err(Error::Input(format!(
-        "objects '{src}': expected builtin, builtin:NAME,..., dir:PATH, a built-in name or a mesh file"
+        "objects '{src}': expected builtin, builtin:NAME,..., dir:PATH, shapenet:PATH, a built-in name or a mesh file"
     )))
 }
 

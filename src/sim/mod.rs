@@ -4,3 +4,4 @@ pub mod camera;
 pub mod objects;
 pub mod scan_rig;
 pub mod scene;
+pub mod shapenet;

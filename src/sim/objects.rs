@@ -148,6 +148,8 @@ impl<'de> Deserialize<'de> for ObjectScale {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Up {
+    /// Y for meshes in a ShapeNet layout (see [`crate::sim::shapenet`]), Z for others.
+    Auto,
     /// Y up (ShapeNet): turned +90 deg about x on import.
     Y,
     /// Z up: kept as it is.
@@ -172,7 +174,7 @@ pub struct ObjectConfig {
 
 impl Default for ObjectConfig {
     fn default() -> Self {
-        Self { scale: ObjectScale::Diagonal(5.8), up: Up::Z, margin_m: 0.25, grid_offset: true }
+        Self { scale: ObjectScale::Diagonal(5.8), up: Up::Auto, margin_m: 0.25, grid_offset: true }
     }
 }
 
@@ -378,13 +380,21 @@ pub fn import_mesh(path: &Path, up: Up) -> Result<Object> {
     if !(ext.max() > 0.0 && ext.iter().all(|v| v.is_finite())) {
         return Err(Error::input_file(path, "mesh is degenerate (zero or non-finite extent)"));
     }
+    let shapenet = crate::sim::shapenet::model_name(path);
+    let up = match up {
+        Up::Auto if shapenet.is_some() => Up::Y,
+        Up::Auto => Up::Z,
+        u => u,
+    };
     if up == Up::Y {
         // +90 deg about x: y becomes z
         for v in &mut vertices {
             *v = Point3::new(v.x, -v.z, v.y);
         }
     }
-    let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
+    // a ShapeNet model is its category and id; any other mesh its file name
+    let name = shapenet
+        .unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into()));
     Ok(Object { name, parts: vec![Part { shape: Shape::Mesh { vertices, triangles }, pose: Isometry3::identity() }] })
 }
 
