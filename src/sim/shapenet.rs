@@ -71,8 +71,11 @@ fn mesh_of(model_dir: &Path) -> Option<PathBuf> {
     [model_dir.join("models/model_normalized.obj"), model_dir.join("model.obj")].into_iter().find(|p| p.is_file())
 }
 
-/// Every model under a ShapeNetCore root: (name, mesh path), sorted by name.
-pub fn scan(root: &Path) -> Result<Vec<(String, PathBuf)>> {
+/// Models by name: (`category/model_id`, mesh path).
+pub type Models = Vec<(String, PathBuf)>;
+
+/// Every model under a ShapeNetCore root, sorted by name.
+pub fn scan(root: &Path) -> Result<Models> {
     let mut out = vec![];
     let entries = std::fs::read_dir(root).map_err(|e| Error::io(root, e))?;
     for s in entries {
@@ -101,7 +104,7 @@ pub fn scan(root: &Path) -> Result<Vec<(String, PathBuf)>> {
 
 /// The authors' objects found under a ShapeNetCore root, and the names of
 /// those that are missing.
-pub fn authors(root: &Path) -> Result<(Vec<(String, PathBuf)>, Vec<String>)> {
+pub fn authors(root: &Path) -> Result<(Models, Vec<String>)> {
     if !root.is_dir() {
         return Err(Error::input_file(root, "not a folder"));
     }
