@@ -367,11 +367,10 @@ impl focusnbv::campaign::Monitor for CampaignBar {
                 hms(*wall_s)
             )),
             Outcome::Failed(f) => self.line(format!(
-                "FAILED {} seed {}: exit {:?} signal {:?}: {}",
+                "FAILED {} seed {}: {}: {}",
                 run.short(),
                 run.seed,
-                f.exit_code,
-                f.signal,
+                f.reason,
                 f.last_lines.last().cloned().unwrap_or_default()
             )),
             Outcome::Interrupted => self.line(format!("stopped {} seed {}", run.short(), run.seed)),
@@ -388,7 +387,7 @@ fn print_status(dir: &std::path::Path, st: &focusnbv::campaign::Status) {
         st.left_s.map(|l| format!(", left about {} one at a time", hms(l))).unwrap_or_default()
     );
     for (run, f) in &st.failures {
-        println!("failed {run}: exit {:?} signal {:?}", f.exit_code, f.signal);
+        println!("failed {run}: {}", f.reason);
         for l in &f.last_lines {
             println!("    {l}");
         }
@@ -398,12 +397,13 @@ fn print_status(dir: &std::path::Path, st: &focusnbv::campaign::Status) {
 fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
     use focusnbv::campaign::{exec, slurm, Campaign, CampaignSpec, RunState};
     let exe = std::env::current_exe().context("locating the focusnbv binary")?;
-    let stop = Arc::new(AtomicBool::new(false));
+    let stop = Arc::new(exec::StopSignal::default());
     {
         let stop = stop.clone();
-        // the first Ctrl-C stops the running episodes cleanly, a second one exits at once
+        // the first Ctrl-C stops the running episodes cleanly, the second makes
+        // them exit at once, a third exits the campaign
         let _ = ctrlc::set_handler(move || {
-            if stop.swap(true, Ordering::Relaxed) {
+            if stop.request() >= 3 {
                 std::process::exit(130);
             }
         });
@@ -433,6 +433,9 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
             };
             let mut failed = 0;
             for i in indices {
+                if stop.count() > 0 {
+                    anyhow::bail!("stopped before run {i}");
+                }
                 match exec::run_one(&c, i, &exe, &stop)? {
                     None => println!("run {i} ({}) is complete", c.run(i)?.short()),
                     Some(focusnbv::campaign::Outcome::Complete { coverage, .. }) => {
@@ -512,7 +515,7 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
     let st = c.status();
     print_status(&out, &st);
     let failed = outcomes.iter().filter(|o| matches!(o.1, focusnbv::campaign::Outcome::Failed(_))).count();
-    if stop.load(Ordering::Relaxed) {
+    if stop.count() > 0 {
         anyhow::bail!("campaign stopped; rerun the same command to go on");
     }
     if failed > 0 {

@@ -6,7 +6,7 @@
 use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
@@ -51,6 +51,9 @@ impl RunState {
 /// What a failed run left: how it ended and the last lines it printed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Failure {
+    /// Why it counts as failed.
+    #[serde(default)]
+    pub reason: String,
     /// The exit code (None: killed by a signal).
     pub exit_code: Option<i32>,
     /// The signal that killed it.
@@ -153,6 +156,23 @@ impl Campaign {
     }
 }
 
+/// Ctrl-C for a campaign: the first request stops the episodes cleanly (they
+/// keep their finished steps), the second makes them exit at once.
+#[derive(Debug, Default)]
+pub struct StopSignal(AtomicUsize);
+
+impl StopSignal {
+    /// Records a request (a Ctrl-C); returns how many there were.
+    pub fn request(&self) -> usize {
+        self.0.fetch_add(1, Ordering::Relaxed) + 1
+    }
+
+    /// Requests so far.
+    pub fn count(&self) -> usize {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
 /// What the progress display is told.
 pub trait Monitor {
     /// Every second or so: the runs now running (with their NBV step and
@@ -220,14 +240,18 @@ fn hostname() -> String {
     std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default()
 }
 
-/// True when the lock names a live process of this host (a lock of another
-/// host is not checked: Slurm requeues a run's task only after it ended).
+/// True when the lock names a live process: on this host, a process that is
+/// not a zombie; on another host, a Slurm job still in the queue (a lock of
+/// another host without a job id counts as live).
 fn lock_alive(path: &Path) -> bool {
     let Ok(text) = std::fs::read_to_string(path) else { return false };
     let mut it = text.split_whitespace();
     let (Some(pid), Some(host)) = (it.next().and_then(|p| p.parse::<u32>().ok()), it.next()) else { return false };
     if host != hostname() {
-        return false;
+        return match it.next() {
+            Some(job) => crate::campaign::slurm::job_queued(job),
+            None => true,
+        };
     }
     // a zombie is dead: the third field of /proc/PID/stat is its state
     match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
@@ -263,14 +287,19 @@ fn spawn(c: &Campaign, run: &Run, exe: &Path) -> Result<Running> {
     write_json_atomic(&dir.join("run.json"), run)?;
     let log = File::create(dir.join(LOG)).map_err(|e| Error::io(dir.join(LOG), e))?;
     let err = log.try_clone().map_err(|e| Error::io(dir.join(LOG), e))?;
+    use std::os::unix::process::CommandExt;
     let child = Command::new(exe)
         .args(run.episode_args(&c.spec, &dir))
+        // its own process group: a terminal's Ctrl-C reaches the campaign, which forwards it once
+        .process_group(0)
         .stdin(Stdio::null())
         .stdout(log)
         .stderr(err)
         .spawn()
         .map_err(|e| Error::io(exe, e))?;
-    crate::util::write_atomic(&dir.join(LOCK), format!("{} {}\n", child.id(), hostname()).as_bytes())?;
+    // under Slurm the job id tells other nodes whether the run is still going
+    let job = std::env::var("SLURM_JOB_ID").map(|j| format!(" {j}")).unwrap_or_default();
+    crate::util::write_atomic(&dir.join(LOCK), format!("{} {}{job}\n", child.id(), hostname()).as_bytes())?;
     Ok(Running { run: run.clone(), child, started: Instant::now(), dir })
 }
 
@@ -284,7 +313,14 @@ fn outcome(r: &Running, status: ExitStatus, stopping: bool) -> Result<Outcome> {
     if stopping {
         return Ok(Outcome::Interrupted);
     }
+    let reason = match (status.code(), read_result(&r.dir)) {
+        (Some(0), Some(res)) => format!("ended without error after {} of its steps", res.steps.len()),
+        (Some(0), None) => "ended without error and without a result".to_string(),
+        (Some(c), _) => format!("exited with code {c}"),
+        (None, _) => format!("killed by signal {}", status.signal().unwrap_or(0)),
+    };
     let f = Failure {
+        reason,
         exit_code: status.code(),
         signal: status.signal(),
         last_lines: last_lines(&r.dir.join(LOG), 20),
@@ -311,7 +347,7 @@ pub fn execute(
     exe: &Path,
     todo: &[usize],
     jobs: usize,
-    stop: &AtomicBool,
+    stop: &StopSignal,
     monitor: &mut dyn Monitor,
 ) -> Result<Vec<(usize, Outcome)>> {
     let jobs = jobs.max(1);
@@ -321,15 +357,17 @@ pub fn execute(
     // earlier complete runs' wall times seed the ETA
     let mut walls: Vec<f64> =
         c.runs.iter().filter_map(|r| read_result(&r.dir(&c.root)).filter(|h| h.complete).map(|h| h.wall_s)).collect();
-    let mut interrupted_sent = false;
+    let mut signals_sent = 0;
     let mut last_update = Instant::now() - Duration::from_secs(10);
     loop {
-        let stopping = stop.load(Ordering::Relaxed);
-        if stopping && !interrupted_sent {
+        let requests = stop.count();
+        let stopping = requests > 0;
+        // one SIGINT per request, at most two: the episodes stop cleanly, then at once
+        while signals_sent < requests.min(2) {
             for r in &running {
                 interrupt(&r.child);
             }
-            interrupted_sent = true;
+            signals_sent += 1;
         }
         while !stopping && running.len() < jobs {
             let Some(i) = queue.pop_front() else { break };
@@ -382,7 +420,7 @@ pub fn execute(
 
 /// Runs one run (Slurm's array task): skipped when complete, otherwise run
 /// from the start. Returns its outcome (None: it was complete already).
-pub fn run_one(c: &Campaign, index: usize, exe: &Path, stop: &AtomicBool) -> Result<Option<Outcome>> {
+pub fn run_one(c: &Campaign, index: usize, exe: &Path, stop: &StopSignal) -> Result<Option<Outcome>> {
     let run = c.run(index)?;
     match c.state(run) {
         RunState::Complete => return Ok(None),
@@ -391,8 +429,11 @@ pub fn run_one(c: &Campaign, index: usize, exe: &Path, stop: &AtomicBool) -> Res
         }
         _ => {}
     }
+    if stop.count() > 0 {
+        return Ok(Some(Outcome::Interrupted));
+    }
     let out = execute(c, exe, &[index], 1, stop, &mut Silent)?;
-    Ok(out.into_iter().next().map(|o| o.1))
+    Ok(Some(out.into_iter().next().map_or(Outcome::Interrupted, |o| o.1)))
 }
 
 /// A monitor that shows nothing.

@@ -67,16 +67,50 @@ pub fn ranges(indices: &[usize]) -> String {
     out.join(",")
 }
 
-fn valid_time(t: &str) -> bool {
+/// Seconds of `HH:MM:SS` (None when it is not that).
+fn seconds(t: &str) -> Option<u64> {
     let parts: Vec<&str> = t.split(':').collect();
-    parts.len() == 3 && parts.iter().all(|p| !p.is_empty() && p.chars().all(|c| c.is_ascii_digit()))
+    if parts.len() != 3 || !parts.iter().all(|p| !p.is_empty() && p.chars().all(|c| c.is_ascii_digit())) {
+        return None;
+    }
+    let v: Vec<u64> = parts.iter().map(|p| p.parse().ok()).collect::<Option<_>>()?;
+    Some(v[0] * 3600 + v[1] * 60 + v[2])
+}
+
+fn hms(s: u64) -> String {
+    format!("{:02}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
+}
+
+/// True while Slurm lists the job (pending or running); false when it does
+/// not, or when `squeue` cannot be asked.
+pub fn job_queued(job: &str) -> bool {
+    Command::new("squeue")
+        .args(["-h", "-o", "%i", "-j", job])
+        .output()
+        .is_ok_and(|o| o.status.success() && !String::from_utf8_lossy(&o.stdout).trim().is_empty())
+}
+
+/// Jobs of earlier submissions (`DIR/slurm/jobs.txt`) still in the queue.
+pub fn queued_jobs(c: &Campaign) -> Vec<String> {
+    let text = std::fs::read_to_string(c.root.join("slurm/jobs.txt")).unwrap_or_default();
+    text.lines().filter_map(|l| l.split_whitespace().next()).filter(|j| job_queued(j)).map(String::from).collect()
 }
 
 /// Writes `DIR/slurm/campaign.sbatch` for the runs in `todo` and submits it
 /// with `sbatch` (unless a dry run). `exe` is the focusnbv binary the tasks run.
 pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> Result<Submission> {
-    if !valid_time(&opts.time) {
+    let Some(per_run) = seconds(&opts.time) else {
         return Err(Error::Input(format!("--time '{}': expected HH:MM:SS", opts.time)));
+    };
+    if !opts.dry_run {
+        // a second array beside a running one would run the same runs twice at once
+        let queued = queued_jobs(c);
+        if !queued.is_empty() {
+            return Err(Error::Input(format!(
+                "job(s) {} of this campaign are still in the queue: wait for them or scancel them first",
+                queued.join(", ")
+            )));
+        }
     }
     if opts.cpus_per_task == 0 {
         return Err(Error::Input("--cpus-per-task: expected at least 1".into()));
@@ -87,9 +121,12 @@ pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> 
     let exe = std::path::absolute(exe).map_err(|e| Error::io(exe, e))?;
     let script = dir.join("campaign.sbatch");
     let chunked = todo.last().is_some_and(|&last| last >= opts.array_limit);
+    let mut time = opts.time.clone();
     let (array, tasks, command) = if chunked {
         // more runs than array indices: each task takes every k-th pending run
         let k = opts.array_limit.min(todo.len());
+        // a task runs its runs one after another: its time limit covers them all
+        time = hms(per_run * todo.len().div_ceil(k) as u64);
         let list: String = todo.iter().map(|i| format!("{i}\n")).collect();
         crate::util::write_atomic(&dir.join("pending.txt"), list.as_bytes())?;
         let cmd = format!(
@@ -108,7 +145,7 @@ pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> 
     text += &format!("#SBATCH --job-name=focusnbv-{name}\n");
     text += &format!("#SBATCH --array={array}{}\n", opts.max_parallel.map(|m| format!("%{m}")).unwrap_or_default());
     text += &format!("#SBATCH --cpus-per-task={}\n", opts.cpus_per_task);
-    text += &format!("#SBATCH --time={}\n", opts.time);
+    text += &format!("#SBATCH --time={time}\n");
     if let Some(p) = &opts.partition {
         text += &format!("#SBATCH --partition={p}\n");
     }
@@ -175,6 +212,7 @@ mod tests {
         all.sort();
         assert_eq!(all, (0..2500).map(|i| i * 2).collect::<Vec<_>>());
         assert!(chunk_of(&p, 3, 3).is_err());
-        assert!(!valid_time("2h") && valid_time("02:00:00"));
+        assert_eq!((seconds("2h"), seconds("02:00:30")), (None, Some(7230)));
+        assert_eq!(hms(9000), "02:30:00");
     }
 }

@@ -162,16 +162,34 @@ impl CampaignSpec {
             }
         }
         r.objects = objects;
-        for s in &r.scenes {
+        for s in r.scenes.iter_mut() {
             if s != "free" && s != "cluttered" {
-                let p = std::path::absolute(s).map_err(|e| Error::io(s, e))?;
-                crate::sim::scene::load_obstacles(&p.to_string_lossy())?;
+                // absolute: the campaign resumes from any folder
+                let p = std::path::absolute(&*s).map_err(|e| Error::io(&*s, e))?.to_string_lossy().into_owned();
+                crate::sim::scene::load_obstacles(&p)?;
+                *s = p;
             }
         }
-        // every --set must parse and validate
+        // two objects or scenes of one name would share a run folder
+        for (what, list) in [("objects", &r.objects), ("scenes", &r.scenes)] {
+            let mut seen: BTreeMap<String, &String> = BTreeMap::new();
+            for o in list {
+                if let Some(other) = seen.insert(label(o), o) {
+                    return Err(Error::Input(format!(
+                        "{what} '{other}' and '{o}' would share the run folder '{}': rename one of them",
+                        label(o)
+                    )));
+                }
+            }
+        }
+        // every --set must parse and validate, with the profile and for each robot
+        let profile = crate::episode::config::Profile::parse(&r.profile)?;
         for sets in r.variants.values() {
             let all = [r.sets.clone(), sets.clone(), self.log_sets()].concat();
-            crate::episode::LoadedConfig::load(None, &all)?.config.validate()?;
+            for robot in &r.robots {
+                let kind = RobotKind::parse(robot)?;
+                crate::episode::LoadedConfig::load_profile(profile, None, &all)?.for_robot(kind.spec())?;
+            }
         }
         Ok((r, notes))
     }

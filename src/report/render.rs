@@ -42,8 +42,8 @@ fn best(g: &GroupReport, metric: Metric) -> Option<usize> {
     b
 }
 
-/// The main table as rows of cells (best marked with `mark`).
-fn table(g: &GroupReport, mark: &dyn Fn(&str) -> String) -> (Vec<String>, Vec<Vec<String>>) {
+/// The main table as rows of cells, each with whether it is its column's best.
+fn table(g: &GroupReport) -> (Vec<String>, Vec<Vec<(String, bool)>>) {
     let mut head = vec!["method".to_string(), "n".to_string()];
     head.extend(Metric::ALL.iter().map(|m| m.name().to_string()));
     let bests: Vec<Option<usize>> = Metric::ALL.iter().map(|m| best(g, *m)).collect();
@@ -52,10 +52,9 @@ fn table(g: &GroupReport, mark: &dyn Fn(&str) -> String) -> (Vec<String>, Vec<Ve
         .iter()
         .enumerate()
         .map(|(i, r)| {
-            let mut row = vec![r.method.clone(), r.n.to_string()];
+            let mut row = vec![(r.method.clone(), false), (r.n.to_string(), false)];
             for (j, m) in Metric::ALL.iter().enumerate() {
-                let c = cell(*m, r.metrics[m]);
-                row.push(if bests[j] == Some(i) && g.rows.len() > 1 { mark(&c) } else { c });
+                row.push((cell(*m, r.metrics[m]), bests[j] == Some(i) && g.rows.len() > 1));
             }
             row
         })
@@ -92,12 +91,23 @@ fn comparison_rows(g: &GroupReport) -> Vec<Vec<String>> {
 const COMPARISON_HEAD: [&str; 10] =
     ["comparison", "metric", "median", "95% HDI", "ROPE", "P(ROPE)", "P(>0)", "verdict", "R-hat", "ESS"];
 
-fn md_table(head: &[String], rows: &[Vec<String>]) -> String {
+/// A Markdown table cell: `|` would end the cell.
+fn md(s: &str) -> String {
+    s.replace('|', "\\|")
+}
+
+fn md_table(head: &[String], rows: &[Vec<(String, bool)>]) -> String {
     let mut s = format!("| {} |\n|{}\n", head.join(" | "), " --- |".repeat(head.len()));
     for r in rows {
-        s += &format!("| {} |\n", r.join(" | "));
+        let cells: Vec<String> =
+            r.iter().map(|(c, best)| if *best { format!("**{}**", md(c)) } else { md(c) }).collect();
+        s += &format!("| {} |\n", cells.join(" | "));
     }
     s
+}
+
+fn plain(rows: Vec<Vec<String>>) -> Vec<Vec<(String, bool)>> {
+    rows.into_iter().map(|r| r.into_iter().map(|c| (c, false)).collect()).collect()
 }
 
 /// The report as Markdown; `figures` are per group: (caption, relative path).
@@ -109,12 +119,12 @@ pub fn markdown(groups: &[GroupReport], figures: &[Vec<(String, String)>], probl
           of the baseline's mean T_total.\n\n";
     for (g, figs) in groups.iter().zip(figures) {
         s += &format!("## {}\n\nNBV {}; {} paired object(s).\n\n", g.key.label(), g.nbv, g.paired.len());
-        let (head, rows) = table(g, &|c| format!("**{c}**"));
+        let (head, rows) = table(g);
         s += &md_table(&head, &rows);
         if !g.comparisons.is_empty() {
             s += "\n";
             let head: Vec<String> = COMPARISON_HEAD.iter().map(|h| h.to_string()).collect();
-            s += &md_table(&head, &comparison_rows(g));
+            s += &md_table(&head, &plain(comparison_rows(g)));
         }
         for (cap, path) in figs {
             s += &format!("\n![{cap}]({path})\n");
@@ -142,7 +152,7 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
-fn html_table(head: &[String], rows: &[Vec<String>]) -> String {
+fn html_table(head: &[String], rows: &[Vec<(String, bool)>]) -> String {
     let mut s = String::from("<table><tr>");
     for h in head {
         s += &format!("<th>{}</th>", esc(h));
@@ -150,9 +160,12 @@ fn html_table(head: &[String], rows: &[Vec<String>]) -> String {
     s += "</tr>";
     for r in rows {
         s += "<tr>";
-        for c in r {
-            // cells marked best arrive wrapped in <b>
-            s += &format!("<td>{c}</td>");
+        for (c, best) in r {
+            if *best {
+                s += &format!("<td><b>{}</b></td>", esc(c));
+            } else {
+                s += &format!("<td>{}</td>", esc(c));
+            }
         }
         s += "</tr>";
     }
@@ -172,17 +185,11 @@ pub fn html(groups: &[GroupReport], svgs: &[Vec<(String, String)>], problems: &[
           box's largest entropy, times ±5 % of the baseline's mean T_total.</p>";
     for (g, figs) in groups.iter().zip(svgs) {
         s += &format!("<h2>{}</h2><p>NBV {}; {} paired object(s).</p>", esc(&g.key.label()), g.nbv, g.paired.len());
-        let (head, rows) = table(g, &|c| format!("<b>{}</b>", esc(c)));
-        let rows: Vec<Vec<String>> = rows
-            .into_iter()
-            .map(|r| r.into_iter().map(|c| if c.starts_with("<b>") { c } else { esc(&c) }).collect())
-            .collect();
+        let (head, rows) = table(g);
         s += &html_table(&head, &rows);
         if !g.comparisons.is_empty() {
             let head: Vec<String> = COMPARISON_HEAD.iter().map(|h| h.to_string()).collect();
-            let rows: Vec<Vec<String>> =
-                comparison_rows(g).into_iter().map(|r| r.iter().map(|c| esc(c)).collect()).collect();
-            s += &html_table(&head, &rows);
+            s += &html_table(&head, &plain(comparison_rows(g)));
         }
         for (cap, svg) in figs {
             // the SVG's own XML declaration is not allowed inside HTML
@@ -207,24 +214,34 @@ pub fn html(groups: &[GroupReport], svgs: &[Vec<(String, String)>], problems: &[
     s + &format!("<p>Analysis: {took_s:.1} s.</p></body></html>\n")
 }
 
-/// One CSV row per group and method.
+/// One CSV row per group and method (quoted where a field needs it).
 pub fn summary_csv(groups: &[GroupReport]) -> String {
-    let mut s = String::from("variant,robot,scene,method,nbv,n");
+    let mut w = csv::Writer::from_writer(vec![]);
+    let mut head: Vec<String> = ["variant", "robot", "scene", "method", "nbv", "n"].map(String::from).to_vec();
     for m in Metric::ALL {
-        s += &format!(",{0}_mean,{0}_sd", m.name().to_lowercase());
+        head.push(format!("{}_mean", m.name().to_lowercase()));
+        head.push(format!("{}_sd", m.name().to_lowercase()));
     }
-    s += "\n";
+    let _ = w.write_record(&head);
     for g in groups {
         for r in &g.rows {
-            s += &format!("{},{},{},{},{},{}", g.key.variant, g.key.robot, g.key.scene, r.method, g.nbv, r.n);
+            let mut row = vec![
+                g.key.variant.clone(),
+                g.key.robot.clone(),
+                g.key.scene.clone(),
+                r.method.clone(),
+                g.nbv.to_string(),
+                r.n.to_string(),
+            ];
             for m in Metric::ALL {
                 let (a, b) = r.metrics[&m];
-                s += &format!(",{a},{b}");
+                row.push(a.to_string());
+                row.push(b.to_string());
             }
-            s += "\n";
+            let _ = w.write_record(&row);
         }
     }
-    s
+    String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
 }
 
 /// The main tables for a terminal.
@@ -232,7 +249,11 @@ pub fn terminal(groups: &[GroupReport]) -> String {
     let mut s = String::new();
     for g in groups {
         s += &format!("{}  (NBV {}, {} paired objects)\n", g.key.label(), g.nbv, g.paired.len());
-        let (head, rows) = table(g, &|c| format!("*{c}"));
+        let (head, rows) = table(g);
+        let rows: Vec<Vec<String>> = rows
+            .into_iter()
+            .map(|r| r.into_iter().map(|(c, b)| if b { format!("*{c}") } else { c }).collect())
+            .collect();
         let widths: Vec<usize> = (0..head.len())
             .map(|j| rows.iter().map(|r| r[j].chars().count()).chain([head[j].len()]).max().unwrap_or(0))
             .collect();

@@ -161,6 +161,10 @@ pub fn compare(d: &[f64], rope: Rope, cfg: &SamplerConfig) -> Option<Comparison>
         prior + ll + ls + lv
     };
     let draws: Draws = sample(&logp, &[m, sd.ln(), 29f64.ln()], &[sd, 1.0, 1.0], cfg);
+    // a chain that failed (or too few draws) leaves nothing to summarise
+    if draws.chains.is_empty() || draws.chains.iter().any(|c| c.len() < 4) {
+        return None;
+    }
     let mu = draws.pooled(0);
     let h = hdi(&mu, 0.95);
     let total = mu.len() as f64;

@@ -147,14 +147,16 @@ pub fn rhat(chains: &[Vec<f64>]) -> f64 {
     let b = n * var(&means);
     let w = mean(&s.iter().map(|c| var(c)).collect::<Vec<_>>());
     if w <= 0.0 {
-        return 1.0;
+        // constant chains: converged only if they sit at one value
+        return if b > 0.0 { f64::INFINITY } else { 1.0 };
     }
     let var_plus = (n - 1.0) / n * w + b / n;
     (var_plus / w).sqrt()
 }
 
-/// Effective sample size over all chains (BDA3 eq. 11.8, the autocorrelations
-/// summed in pairs while the pair sums stay positive, as Geyer's initial sequence).
+/// Effective sample size over all chains (BDA3 eq. 11.8: the autocorrelations
+/// summed up to the first odd lag T whose next pair rho_{T+1} + rho_{T+2} is
+/// negative, as Geyer's initial positive sequence).
 pub fn ess(chains: &[Vec<f64>]) -> f64 {
     let s = split(chains);
     let (m, n) = (s.len() as f64, s[0].len());
@@ -168,8 +170,8 @@ pub fn ess(chains: &[Vec<f64>]) -> f64 {
         s.iter().map(|c| (0..n - t).map(|i| (c[i + t] - c[i]).powi(2)).sum::<f64>()).sum::<f64>() / (m * (n - t) as f64)
     };
     let rho = |t: usize| 1.0 - variogram(t) / (2.0 * var_plus);
-    let mut sum = 0.0;
-    let mut t = 1;
+    let mut sum = if n > 1 { rho(1) } else { 0.0 };
+    let mut t = 2;
     while t + 1 < n {
         let pair = rho(t) + rho(t + 1);
         if pair < 0.0 {
@@ -212,6 +214,9 @@ mod tests {
         let a: Vec<f64> = (0..1000).map(|_| rng.uniform()).collect();
         let b: Vec<f64> = (0..1000).map(|_| rng.uniform() + 1.0).collect();
         assert!(rhat(&[a.clone(), b]) > 1.5);
+        // stuck chains at different values never pass
+        assert_eq!(rhat(&[vec![1.0; 100], vec![2.0; 100]]), f64::INFINITY);
+        assert_eq!(rhat(&[vec![1.0; 100], vec![1.0; 100]]), 1.0);
         // an AR(1) chain with coefficient 0.9: ESS about n (1 - 0.9) / (1 + 0.9)
         let mut x = 0.0;
         let ar: Vec<f64> = (0..20_000)
