@@ -820,6 +820,12 @@ impl Progress for Bar {
 }
 
 fn main() -> ExitCode {
+    // `focusnbv report DIR | head` ends quietly, as a Unix tool does, instead of
+    // panicking on the closed pipe
+    // SAFETY: restoring the default action of a signal before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

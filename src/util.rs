@@ -45,6 +45,19 @@ pub fn write_json_atomic(path: &Path, value: &impl serde::Serialize) -> Result<(
     write_atomic(path, &json)
 }
 
+/// Every file under `dir` (recursively) that `keep` accepts.
+pub fn files_under(dir: &Path, keep: &dyn Fn(&Path) -> bool, out: &mut Vec<std::path::PathBuf>) -> Result<()> {
+    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+        let p = e.map_err(|e| Error::io(dir, e))?.path();
+        if p.is_dir() {
+            files_under(&p, keep, out)?;
+        } else if keep(&p) {
+            out.push(p);
+        }
+    }
+    Ok(())
+}
+
 /// Appends the items of `items` that `v` does not hold yet, in order (for
 /// short lists such as contact pairs, where a set would lose the order).
 pub fn extend_unique<T: PartialEq + Clone>(v: &mut Vec<T>, items: &[T]) {

@@ -344,7 +344,12 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
     if let Some(dir) = src.strip_prefix("dir:") {
         let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
         let mut found = vec![];
-        collect_meshes(&root, &mut found)?;
+        let is_mesh = |p: &Path| {
+            p.extension()
+                .and_then(|x| x.to_str())
+                .is_some_and(|x| MESH_EXTENSIONS.iter().any(|m| m.eq_ignore_ascii_case(x)))
+        };
+        crate::util::files_under(&root, &is_mesh, &mut found)?;
         if found.is_empty() {
             return Err(Error::input_file(&root, format!("no mesh files ({}) under it", MESH_EXTENSIONS.join(", "))));
         }
@@ -384,23 +389,6 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
     Err(Error::Input(format!(
         "objects '{src}': expected builtin, builtin:NAME,..., dir:PATH, shapenet:PATH, a built-in name or a mesh file"
     )))
-}
-
-fn collect_meshes(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
-    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-    for e in entries {
-        let p = e.map_err(|e| Error::io(dir, e))?.path();
-        if p.is_dir() {
-            collect_meshes(&p, out)?;
-        } else if p
-            .extension()
-            .and_then(|x| x.to_str())
-            .is_some_and(|x| MESH_EXTENSIONS.iter().any(|m| m.eq_ignore_ascii_case(x)))
-        {
-            out.push(p);
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

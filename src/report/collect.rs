@@ -86,7 +86,8 @@ pub fn collect(dir: &Path) -> Result<Collection> {
         return Err(Error::input_file(dir, "not a folder"));
     }
     let mut files = vec![];
-    walk(dir, &mut files)?;
+    let is_record = |p: &Path| p.file_name().is_some_and(|n| n == "result.json" || n == "failed.json");
+    crate::util::files_under(dir, &is_record, &mut files)?;
     files.sort();
     let mut c = Collection::default();
     for path in files {
@@ -116,18 +117,6 @@ pub fn collect(dir: &Path) -> Result<Collection> {
 
 fn rel(root: &Path, p: &Path) -> String {
     p.strip_prefix(root).unwrap_or(p).display().to_string()
-}
-
-fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
-    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
-        let p = e.map_err(|e| Error::io(dir, e))?.path();
-        if p.is_dir() {
-            walk(&p, out)?;
-        } else if p.file_name().is_some_and(|n| n == "result.json" || n == "failed.json") {
-            out.push(p);
-        }
-    }
-    Ok(())
 }
 
 fn read_one(path: &Path, run_dir: &Path) -> Result<EpisodeRun> {

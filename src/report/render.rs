@@ -3,17 +3,22 @@
 
 use super::analysis::{GroupReport, Metric};
 
-/// `mean +- sd` with the metric's precision.
-fn cell(metric: Metric, (m, s): (f64, f64)) -> String {
+/// A value of a metric at the metric's precision.
+fn num(metric: Metric, v: f64) -> String {
     let p = match metric {
         Metric::Coverage | Metric::Auc => 4,
         Metric::Entropy => 0,
         _ => 2,
     };
+    format!("{v:.p$}")
+}
+
+/// `mean +- sd` at the metric's precision.
+fn cell(metric: Metric, (m, s): (f64, f64)) -> String {
     if s.is_finite() {
-        format!("{m:.p$} ± {s:.p$}")
+        format!("{} ± {}", num(metric, m), num(metric, s))
     } else {
-        format!("{m:.p$}")
+        num(metric, m)
     }
 }
 
@@ -67,11 +72,7 @@ fn comparison_rows(g: &GroupReport) -> Vec<Vec<String>> {
         .iter()
         .map(|c| {
             let r = &c.result;
-            let f = |v: f64| match c.metric {
-                Metric::Coverage | Metric::Auc => format!("{v:.4}"),
-                Metric::Entropy => format!("{v:.0}"),
-                _ => format!("{v:.2}"),
-            };
+            let f = |v: f64| num(c.metric, v);
             vec![
                 format!("{} - {}", c.method, c.against),
                 c.metric.name().to_string(),

@@ -120,12 +120,11 @@ pub fn sample(logp: &(impl Fn(&[f64]) -> f64 + Sync), init: &[f64], widths: &[f6
 }
 
 fn mean(v: &[f64]) -> f64 {
-    v.iter().sum::<f64>() / v.len().max(1) as f64
+    super::mean_sd(v).0
 }
 
 fn var(v: &[f64]) -> f64 {
-    let m = mean(v);
-    v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len().max(2) - 1) as f64
+    super::mean_sd(v).1.powi(2)
 }
 
 /// Each chain cut in two halves (split R-hat's chains).
