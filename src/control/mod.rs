@@ -80,6 +80,25 @@ impl Constraint {
     }
 }
 
+/// The slacks' weight lambda_kappa at camera position error `p_err` (m):
+/// `alpha p_err^gamma`, and with `gamma_near` set, `alpha r^gamma (p_err / r)^gamma_near`
+/// within `r = near_distance_m` (the same value at r).
+///
+/// Why a second exponent: near the target the task pulls with about
+/// `lambda ||e||` while a violated FoV plane pushes with about
+/// `lambda_kappa lambda_v |d|`; their ratio grows as `p_err^(gamma - 1)`, so
+/// the task wins only below a crossover that, at gamma = 1.2, lies centimetres
+/// from the target: the camera stalls there (issue 9's measurements).
+pub fn slack_weight(c: &ControllerConfig, p_err: f64) -> f64 {
+    match c.gamma_near {
+        Some(g) if p_err < c.near_distance_m => {
+            let r = c.near_distance_m;
+            c.alpha * r.powf(c.gamma) * (p_err / r).powf(g)
+        }
+        _ => c.alpha * p_err.powf(c.gamma),
+    }
+}
+
 /// Which constraint groups are in the QP.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -162,6 +181,13 @@ pub struct ControllerConfig {
     pub alpha: f64,
     /// Exponent gamma of lambda_kappa = alpha ||p~||^gamma.
     pub gamma: f64,
+    /// Within `near_distance_m` of the target, lambda_kappa falls with this
+    /// exponent instead (continuous at that distance; unset: gamma everywhere,
+    /// the paper's law). With gamma 1.2 the weight falls too slowly near the
+    /// target and the camera can stall there (see [`slack_weight`]).
+    pub gamma_near: Option<f64>,
+    /// Where `gamma_near` takes over (m).
+    pub near_distance_m: f64,
     /// Visibility threshold d_th (m): the focus point is kept (softly) at least
     /// this far inside each side plane of the FoV.
     pub d_th_m: f64,
@@ -218,6 +244,8 @@ impl Default for ControllerConfig {
             direction_step_deg: 90.0,
             alpha: 2.0,
             gamma: 1.2,
+            gamma_near: None,
+            near_distance_m: 1.0,
             d_th_m: 0.75,
             lambda_v: 5.0,
             lambda_e: 1.0,
@@ -247,6 +275,8 @@ impl ControllerConfig {
             ("controller.lambda_q", self.lambda_q),
             ("controller.alpha", self.alpha),
             ("controller.gamma", self.gamma),
+            ("controller.gamma_near", self.gamma_near.unwrap_or(self.gamma)),
+            ("controller.near_distance_m", self.near_distance_m),
             ("controller.lambda_v", self.lambda_v),
             ("controller.lambda_e", self.lambda_e),
             ("controller.lambda_d", self.lambda_d),
@@ -441,7 +471,7 @@ impl Controller {
         let vis = if g.visibility { task.focus } else { None };
         let nk = if vis.is_some() { 4 } else { 0 };
         let p_err = (st.camera.position - task.position).norm();
-        let lambda_kappa = (c.alpha * p_err.powf(c.gamma)).max(1e-6);
+        let lambda_kappa = slack_weight(c, p_err).max(1e-6);
         let mut qp = Qp::new(n + nk);
         // objective: (J qdot + lambda e)^T (J qdot + lambda e) + lambda_q |qdot|^2 + lambda_kappa |kappa|^2
         let jtj = jt.transpose() * &jt;
@@ -637,4 +667,25 @@ pub struct ControlInfo {
     pub ee_distance: Option<f64>,
     /// Smallest obstacle D~ of the base spheres (m).
     pub base_distance: Option<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_slack_weight_is_the_papers_law_unless_a_near_exponent_is_set() {
+        let c = ControllerConfig::default();
+        for e in [0.01, 0.3, 1.0, 5.9] {
+            assert!((slack_weight(&c, e) - 2.0 * e.powf(1.2)).abs() < 1e-12);
+        }
+        let near = ControllerConfig { gamma_near: Some(2.0), ..c };
+        // unchanged beyond a metre, continuous at it, faster below it
+        assert!((slack_weight(&near, 5.9) - slack_weight(&c, 5.9)).abs() < 1e-12);
+        assert!((slack_weight(&near, 1.0 - 1e-12) - slack_weight(&c, 1.0)).abs() < 1e-9);
+        assert!((slack_weight(&near, 0.1) - 2.0 * 0.01).abs() < 1e-12);
+        assert!(slack_weight(&near, 0.1) < slack_weight(&c, 0.1) / 3.0);
+        let bad = ControllerConfig { gamma_near: Some(-1.0), ..c };
+        assert!(bad.validate().unwrap_err().to_string().contains("gamma_near"));
+    }
 }
