@@ -81,7 +81,7 @@ impl Constraint {
 }
 
 /// The slacks' weight lambda_kappa at camera position error `p_err` (m):
-/// `alpha p_err^gamma`, and with `gamma_near` set, `alpha r^gamma (p_err / r)^gamma_near`
+/// `alpha p_err^gamma`, and with `gamma_near` > 0, `alpha r^gamma (p_err / r)^gamma_near`
 /// within `r = near_distance_m` (the same value at r).
 ///
 /// Why a second exponent: near the target the task pulls with about
@@ -90,12 +90,11 @@ impl Constraint {
 /// the task wins only below a crossover that, at gamma = 1.2, lies centimetres
 /// from the target: the camera stalls there (issue 9's measurements).
 pub fn slack_weight(c: &ControllerConfig, p_err: f64) -> f64 {
-    match c.gamma_near {
-        Some(g) if p_err < c.near_distance_m => {
-            let r = c.near_distance_m;
-            c.alpha * r.powf(c.gamma) * (p_err / r).powf(g)
-        }
-        _ => c.alpha * p_err.powf(c.gamma),
+    let r = c.near_distance_m;
+    if c.gamma_near > 0.0 && p_err < r {
+        c.alpha * r.powf(c.gamma) * (p_err / r).powf(c.gamma_near)
+    } else {
+        c.alpha * p_err.powf(c.gamma)
     }
 }
 
@@ -182,10 +181,10 @@ pub struct ControllerConfig {
     /// Exponent gamma of lambda_kappa = alpha ||p~||^gamma.
     pub gamma: f64,
     /// Within `near_distance_m` of the target, lambda_kappa falls with this
-    /// exponent instead (continuous at that distance; unset: gamma everywhere,
+    /// exponent instead (continuous at that distance; 0: gamma everywhere,
     /// the paper's law). With gamma 1.2 the weight falls too slowly near the
     /// target and the camera can stall there (see [`slack_weight`]).
-    pub gamma_near: Option<f64>,
+    pub gamma_near: f64,
     /// Where `gamma_near` takes over (m).
     pub near_distance_m: f64,
     /// Visibility threshold d_th (m): the focus point is kept (softly) at least
@@ -244,7 +243,7 @@ impl Default for ControllerConfig {
             direction_step_deg: 90.0,
             alpha: 2.0,
             gamma: 1.2,
-            gamma_near: None,
+            gamma_near: 0.0,
             near_distance_m: 1.0,
             d_th_m: 0.75,
             lambda_v: 5.0,
@@ -275,7 +274,6 @@ impl ControllerConfig {
             ("controller.lambda_q", self.lambda_q),
             ("controller.alpha", self.alpha),
             ("controller.gamma", self.gamma),
-            ("controller.gamma_near", self.gamma_near.unwrap_or(self.gamma)),
             ("controller.near_distance_m", self.near_distance_m),
             ("controller.lambda_v", self.lambda_v),
             ("controller.lambda_e", self.lambda_e),
@@ -299,6 +297,7 @@ impl ControllerConfig {
             )));
         }
         for (k, v) in [
+            ("controller.gamma_near", self.gamma_near),
             ("controller.d_th_m", self.d_th_m),
             ("controller.delta_m", self.delta_m),
             ("controller.circulation_b", self.circulation_b),
@@ -679,13 +678,13 @@ mod tests {
         for e in [0.01, 0.3, 1.0, 5.9] {
             assert!((slack_weight(&c, e) - 2.0 * e.powf(1.2)).abs() < 1e-12);
         }
-        let near = ControllerConfig { gamma_near: Some(2.0), ..c };
+        let near = ControllerConfig { gamma_near: 2.0, ..c };
         // unchanged beyond a metre, continuous at it, faster below it
         assert!((slack_weight(&near, 5.9) - slack_weight(&c, 5.9)).abs() < 1e-12);
         assert!((slack_weight(&near, 1.0 - 1e-12) - slack_weight(&c, 1.0)).abs() < 1e-9);
         assert!((slack_weight(&near, 0.1) - 2.0 * 0.01).abs() < 1e-12);
         assert!(slack_weight(&near, 0.1) < slack_weight(&c, 0.1) / 3.0);
-        let bad = ControllerConfig { gamma_near: Some(-1.0), ..c };
+        let bad = ControllerConfig { gamma_near: -1.0, ..c };
         assert!(bad.validate().unwrap_err().to_string().contains("gamma_near"));
     }
 }
