@@ -409,9 +409,11 @@ mod tests {
                 "controller.constraints.circulation=false",
                 "nbvs=3",
                 "gt.mode=\"surface\"",
+                "controller.gamma_near=2.0",
             ]),
         )
         .unwrap();
+        assert_eq!(l.config.controller.gamma_near, 2.0);
         assert_eq!(l.config.map.resolution_m, 0.05);
         assert!(!l.config.controller.constraints.circulation);
         assert_eq!(l.config.nbvs, 3);
