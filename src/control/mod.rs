@@ -181,9 +181,11 @@ pub struct ControllerConfig {
     /// Exponent gamma of lambda_kappa = alpha ||p~||^gamma.
     pub gamma: f64,
     /// Within `near_distance_m` of the target, lambda_kappa falls with this
-    /// exponent instead (continuous at that distance; 0: gamma everywhere,
-    /// the paper's law). With gamma 1.2 the weight falls too slowly near the
-    /// target and the camera can stall there (see [`slack_weight`]).
+    /// exponent instead (continuous at that distance; 0: gamma everywhere, the
+    /// paper's law as written). Default 2: with gamma 1.2 alone the weight falls
+    /// too slowly near the target and the focus camera stalled there in 14 of
+    /// 40 segments on the four built-ins; with 2 within a metre all 40 converge,
+    /// coverage within 0.01 (see [`slack_weight`], README "The controller").
     pub gamma_near: f64,
     /// Where `gamma_near` takes over (m).
     pub near_distance_m: f64,
@@ -243,7 +245,7 @@ impl Default for ControllerConfig {
             direction_step_deg: 90.0,
             alpha: 2.0,
             gamma: 1.2,
-            gamma_near: 0.0,
+            gamma_near: 2.0,
             near_distance_m: 1.0,
             d_th_m: 0.75,
             lambda_v: 5.0,
@@ -674,7 +676,7 @@ mod tests {
 
     #[test]
     fn the_slack_weight_is_the_papers_law_unless_a_near_exponent_is_set() {
-        let c = ControllerConfig::default();
+        let c = ControllerConfig { gamma_near: 0.0, ..ControllerConfig::default() };
         for e in [0.01, 0.3, 1.0, 5.9] {
             assert!((slack_weight(&c, e) - 2.0 * e.powf(1.2)).abs() < 1e-12);
         }
