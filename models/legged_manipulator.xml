@@ -45,6 +45,8 @@
         <site name="sphere_front" pos="0.25 0 0" size="0.01" group="5"/>
         <site name="sphere_middle" pos="0 0 0" size="0.01" group="5"/>
         <site name="sphere_rear" pos="-0.25 0 0" size="0.01" group="5"/>
+        <!-- the knees of the rear legs stick out 0.3 m behind their hips -->
+        <site name="sphere_rear_knees" pos="-0.48 0 -0.2" size="0.01" group="5"/>
         <!-- legs: hip (abduction, x), thigh (y), calf (y); thigh and calf 0.35 m -->
         <body name="FL_hip" pos="0.3 0.12 0" childclass="leg" gravcomp="1">
           <joint name="FL_hip_joint" axis="1 0 0" range="-0.75 0.75"/>

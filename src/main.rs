@@ -114,7 +114,7 @@ enum Command {
         /// Focus point X,Y,Z to keep in the camera's view.
         #[arg(long, allow_hyphen_values = true)]
         focus: Option<String>,
-        /// free, cluttered or a TOML scene file.
+        /// free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.
         #[arg(long, default_value = "free")]
         scene: String,
         /// Switch off constraint groups: ee_obstacles, base_obstacles,
@@ -143,7 +143,7 @@ enum Command {
         nbvs: Option<usize>,
         #[arg(long)]
         seed: Option<u64>,
-        /// free, cluttered or a TOML scene file.
+        /// free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.
         #[arg(long, default_value = "free")]
         scene: String,
         /// A TOML file with any of the defaults (`focusnbv config` prints them).
@@ -184,7 +184,7 @@ enum Command {
         /// sweep: the robot.
         #[arg(long, value_parser = ["wheeled", "legged"], default_value = "wheeled")]
         robot: String,
-        /// sweep: free, cluttered or a TOML scene file.
+        /// sweep: free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.
         #[arg(long, default_value = "free")]
         scene: String,
         /// sweep: each view from where the last one ended (default: from home).

@@ -147,11 +147,15 @@ pub const LEGGED: RobotSpec = RobotSpec {
     ee_sphere: SphereSpec { site: "camera_site", radius: 0.12 },
     // the Z1's forearm is at obstacle height when the arm points forward
     arm_spheres: &[SphereSpec { site: "forearm_center", radius: 0.15 }],
-    // the trunk, hips and swinging feet, with a margin
+    // the trunk, hips and swinging feet, with a margin; the rear knees (up to
+    // 0.30 m behind their hips over the gait, and 0.21 m to the side) sit 0.44 m
+    // from the rear sphere's centre, so they get their own: 0.28 m from its
+    // centre with the thigh's radius, 0.06 m inside it
     base_spheres: &[
         SphereSpec { site: "sphere_front", radius: 0.36 },
         SphereSpec { site: "sphere_middle", radius: 0.36 },
         SphereSpec { site: "sphere_rear", radius: 0.36 },
+        SphereSpec { site: "sphere_rear_knees", radius: 0.34 },
     ],
     view_height_m: 0.8,
     // camera at about (3.0, 0, 0.8) looking at the axis

@@ -32,7 +32,7 @@ pub struct CampaignSpec {
     pub methods: Vec<String>,
     /// Episode seeds.
     pub seeds: Vec<u64>,
-    /// `free`, `cluttered` or scene files.
+    /// `free`, `cluttered`, `cluttered:N` (seeded layouts) or scene files.
     pub scenes: Vec<String>,
     /// `--set` values for every run.
     pub sets: Vec<String>,
@@ -163,7 +163,9 @@ impl CampaignSpec {
         }
         r.objects = objects;
         for s in r.scenes.iter_mut() {
-            if s != "free" && s != "cluttered" {
+            if crate::sim::scene::is_builtin(s) {
+                crate::sim::scene::load_obstacles(s)?;
+            } else {
                 // absolute: the campaign resumes from any folder
                 let p = std::path::absolute(&*s).map_err(|e| Error::io(&*s, e))?.to_string_lossy().into_owned();
                 crate::sim::scene::load_obstacles(&p)?;
@@ -250,7 +252,7 @@ pub struct Run {
     pub variant: String,
     /// `wheeled` or `legged`.
     pub robot: String,
-    /// `free`, `cluttered` or a scene file.
+    /// `free`, `cluttered`, `cluttered:N` or a scene file.
     pub scene: String,
     /// A built-in name or an absolute mesh path.
     pub object: String,

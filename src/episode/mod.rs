@@ -44,7 +44,7 @@ pub struct EpisodeOptions {
     pub object: String,
     /// How the robot moves between NBVs.
     pub method: Method,
-    /// free, cluttered or a TOML scene file.
+    /// free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.
     pub scene: String,
     /// Every setting (defaults, profile, file and `--set` values).
     pub config: EpisodeConfig,

@@ -354,16 +354,59 @@ pub fn cluttered() -> Vec<Obstacle> {
     ]
 }
 
-/// Obstacles of `free`, `cluttered` or a TOML scene file.
+/// A seeded cluttered layout (`cluttered:N`, N >= 1): eight obstacles of the
+/// built-in scene's kinds and sizes, one in each 45 deg sector of the ring
+/// round the views at a drawn angle (at least 21 deg apart), 3.9-4.15 m from
+/// the axis, so that each reaches into the bases' paths as the built-in's do.
+pub fn cluttered_seeded(seed: u64) -> Vec<Obstacle> {
+    let mut rng = crate::planning::rng::Rng::new(seed);
+    let start = rng.range(0.0, 45.0);
+    (0..8)
+        .map(|k| {
+            let deg = start + 45.0 * k as f64 + rng.range(-12.0, 12.0);
+            let r = rng.range(3.9, 4.15);
+            let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
+            if rng.uniform() < 0.5 {
+                let size = [rng.range(0.4, 0.7), rng.range(0.3, 0.7), rng.range(0.8, 1.3)];
+                Obstacle::Box {
+                    center: [r * c, r * s, size[2] / 2.0],
+                    half: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
+                    yaw_rad: rng.range(0.0, std::f64::consts::PI),
+                }
+            } else {
+                Obstacle::Cylinder { center_xy: [r * c, r * s], radius: rng.range(0.2, 0.32), height: rng.range(0.9, 1.4) }
+            }
+        })
+        .collect()
+}
+
+/// True for the scenes built into the program: `free`, `cluttered`, `cluttered:N`.
+pub fn is_builtin(spec: &str) -> bool {
+    matches!(spec, "free" | "cluttered")
+        || spec.strip_prefix("cluttered:").is_some_and(|n| n.parse::<u64>().is_ok_and(|s| s >= 1))
+}
+
+/// Obstacles of `free`, `cluttered`, `cluttered:N` (a seeded layout, see
+/// [`cluttered_seeded`]) or a TOML scene file.
 pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
     match spec {
         "free" => return Ok(vec![]),
         "cluttered" => return Ok(cluttered()),
         _ => {}
     }
+    if let Some(n) = spec.strip_prefix("cluttered:") {
+        return match n.parse::<u64>() {
+            Ok(seed) if seed >= 1 => Ok(cluttered_seeded(seed)),
+            _ => Err(Error::Input(format!(
+                "scene '{spec}': expected cluttered:N with N a whole number >= 1 (the layout's seed)"
+            ))),
+        };
+    }
     let path = Path::new(spec);
     if !path.exists() {
-        return Err(Error::Input(format!("scene '{spec}': expected free, cluttered or a path to a TOML scene file")));
+        return Err(Error::Input(format!(
+            "scene '{spec}': expected free, cluttered, cluttered:N or a path to a TOML scene file"
+        )));
     }
     let text = std::fs::read_to_string(path).map_err(|e| Error::input_file(path, format!("cannot read: {e}")))?;
     let file: SceneFile = toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid scene: {e}")))?;
@@ -385,4 +428,41 @@ pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
         out.push(Obstacle::Cylinder { center_xy: c.center, radius: c.radius, height: c.height });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn xy(o: &Obstacle) -> [f64; 2] {
+        match o {
+            Obstacle::Box { center, .. } => [center[0], center[1]],
+            Obstacle::Cylinder { center_xy, .. } => *center_xy,
+        }
+    }
+
+    #[test]
+    fn seeded_layouts_are_fixed_by_their_seed_and_spread_round_the_ring() {
+        assert_eq!(load_obstacles("cluttered:1").unwrap(), load_obstacles("cluttered:1").unwrap());
+        assert_ne!(load_obstacles("cluttered:1").unwrap(), load_obstacles("cluttered:2").unwrap());
+        for seed in 1..50 {
+            let obs = cluttered_seeded(seed);
+            assert_eq!(obs.len(), 8);
+            let mut angles: Vec<f64> = obs.iter().map(|o| xy(o)[1].atan2(xy(o)[0]).to_degrees().rem_euclid(360.0)).collect();
+            angles.sort_by(f64::total_cmp);
+            for k in 0..8 {
+                let gap = (angles[(k + 1) % 8] - angles[k]).rem_euclid(360.0);
+                assert!(gap >= 21.0 - 1e-9, "seed {seed}: obstacles {gap} deg apart");
+            }
+            for o in &obs {
+                let r = xy(o)[0].hypot(xy(o)[1]);
+                assert!((3.9..4.15).contains(&r), "seed {seed}: radius {r}");
+            }
+        }
+        for bad in ["cluttered:0", "cluttered:x", "cluttered:"] {
+            assert!(load_obstacles(bad).unwrap_err().to_string().contains("cluttered:N"), "{bad}");
+            assert!(!is_builtin(bad), "{bad}");
+        }
+        assert!(is_builtin("cluttered:7") && is_builtin("free") && !is_builtin("scene.toml"));
+    }
 }
