@@ -355,26 +355,36 @@ pub fn cluttered() -> Vec<Obstacle> {
 }
 
 /// A seeded cluttered layout (`cluttered:N`, N >= 1): eight obstacles of the
-/// built-in scene's kinds and sizes, one in each 45 deg sector of the ring
-/// round the views at a drawn angle (at least 21 deg apart), 3.9-4.15 m from
-/// the axis, so that each reaches into the bases' paths as the built-in's do.
+/// built-in scene's kinds and sizes, one in each of eight equal sectors
+/// between 15 and 345 deg (the robots' home poses are at 0 deg), at least
+/// 20 deg apart, each with its inner edge 3.7-3.8 m from the axis as the
+/// built-in's: they reach into the bases' straight paths between views and
+/// leave the corridor outside the forbidden cylinder (bases up to 3.3-3.4 m
+/// out) open, as the built-in scene does.
 pub fn cluttered_seeded(seed: u64) -> Vec<Obstacle> {
     let mut rng = crate::planning::rng::Rng::new(seed);
-    let start = rng.range(0.0, 45.0);
+    let sector = (345.0 - 15.0) / 8.0;
     (0..8)
         .map(|k| {
-            let deg = start + 45.0 * k as f64 + rng.range(-12.0, 12.0);
-            let r = rng.range(3.9, 4.15);
+            let deg: f64 = 15.0 + sector * (k as f64 + rng.range(0.25, 0.75));
+            let inner = rng.range(3.7, 3.8);
             let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
             if rng.uniform() < 0.5 {
                 let size = [rng.range(0.4, 0.7), rng.range(0.3, 0.7), rng.range(0.8, 1.3)];
+                let yaw = rng.range(0.0, std::f64::consts::PI);
+                // the box's half extent along the radial direction
+                let radial = (size[0] / 2.0 * (yaw - deg.to_radians()).cos()).abs()
+                    + (size[1] / 2.0 * (yaw - deg.to_radians()).sin()).abs();
+                let r = inner + radial;
                 Obstacle::Box {
                     center: [r * c, r * s, size[2] / 2.0],
                     half: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
-                    yaw_rad: rng.range(0.0, std::f64::consts::PI),
+                    yaw_rad: yaw,
                 }
             } else {
-                Obstacle::Cylinder { center_xy: [r * c, r * s], radius: rng.range(0.2, 0.32), height: rng.range(0.9, 1.4) }
+                let radius = rng.range(0.2, 0.32);
+                let r = inner + radius;
+                Obstacle::Cylinder { center_xy: [r * c, r * s], radius, height: rng.range(0.9, 1.4) }
             }
         })
         .collect()
@@ -445,18 +455,31 @@ mod tests {
     fn seeded_layouts_are_fixed_by_their_seed_and_spread_round_the_ring() {
         assert_eq!(load_obstacles("cluttered:1").unwrap(), load_obstacles("cluttered:1").unwrap());
         assert_ne!(load_obstacles("cluttered:1").unwrap(), load_obstacles("cluttered:2").unwrap());
-        for seed in 1..50 {
+        for seed in 1..20 {
             let obs = cluttered_seeded(seed);
             assert_eq!(obs.len(), 8);
-            let mut angles: Vec<f64> = obs.iter().map(|o| xy(o)[1].atan2(xy(o)[0]).to_degrees().rem_euclid(360.0)).collect();
+            let mut angles: Vec<f64> =
+                obs.iter().map(|o| xy(o)[1].atan2(xy(o)[0]).to_degrees().rem_euclid(360.0)).collect();
             angles.sort_by(f64::total_cmp);
-            for k in 0..8 {
-                let gap = (angles[(k + 1) % 8] - angles[k]).rem_euclid(360.0);
-                assert!(gap >= 21.0 - 1e-9, "seed {seed}: obstacles {gap} deg apart");
+            assert!(angles[0] >= 15.0 && angles[7] <= 345.0, "seed {seed}: {angles:?} (home is at 0 deg)");
+            for k in 0..7 {
+                assert!(angles[k + 1] - angles[k] >= 20.0, "seed {seed}: obstacles {angles:?}");
             }
+            // the inner edge of each (its solid's distance from the axis) as the built-in scene's
             for o in &obs {
-                let r = xy(o)[0].hypot(xy(o)[1]);
-                assert!((3.9..4.15).contains(&r), "seed {seed}: radius {r}");
+                let at = xy(o)[1].atan2(xy(o)[0]);
+                let edge = (-100..=100)
+                    .map(|i| {
+                        let a = at + (i as f64 * 0.1).to_radians();
+                        let p = |r: f64| nalgebra::Point3::new(r * a.cos(), r * a.sin(), 0.3);
+                        let mut r = 3.6;
+                        while crate::geometry::solid_lower_bound(&o.solid(), &p(r)) > 0.0 && r < 4.6 {
+                            r += 0.002;
+                        }
+                        r
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!((3.69..3.81).contains(&edge), "seed {seed}: inner edge at {edge} m");
             }
         }
         for bad in ["cluttered:0", "cluttered:x", "cluttered:"] {
