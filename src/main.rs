@@ -73,7 +73,7 @@ enum Command {
     /// Teleport the camera to candidate views, integrate one depth frame at
     /// each; writes DIR/map.bt and DIR/scan.json.
     Scan {
-        /// Built-in object name (see `objects list`) or a path to an .obj/.stl mesh.
+        /// A built-in name, a library name CATEGORY/N (see `objects list`) or a path to an .obj, .stl or .ply mesh.
         #[arg(long)]
         object: String,
         /// Number of views, spread evenly over the 200-view space (default: all).
@@ -132,7 +132,7 @@ enum Command {
     Episode {
         #[arg(long, value_parser = ["wheeled", "legged"])]
         robot: String,
-        /// Built-in object name or a path to an .obj/.stl mesh.
+        /// A built-in name, a library name CATEGORY/N or a path to an .obj, .stl or .ply mesh.
         #[arg(long)]
         object: String,
         /// focus, no_path, sampling, only_focus or only_visibility.
@@ -166,7 +166,7 @@ enum Command {
         #[arg(long, default_value = "paper")]
         profile: String,
     },
-    /// Built-in objects.
+    /// The object library: list, export, preview.
     Objects {
         #[command(subcommand)]
         what: ObjectsCommand,
@@ -201,11 +201,53 @@ enum Command {
 
 #[derive(Subcommand)]
 enum ObjectsCommand {
-    /// The built-in objects: size after placement, parts, ground-truth voxels
-    /// (observable from the cache when a scan or episode made it).
+    /// The built-in objects and the library (category/0 and category/1 of
+    /// each of the 57 categories): category, size after placement, parts,
+    /// triangles, ground-truth voxels (observable from the cache when a scan
+    /// or episode made it).
     List {
+        /// Only this category (a library category, or `builtin`).
+        #[arg(long)]
+        category: Option<String>,
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        object_args: ObjectArgs,
+    },
+    /// Writes an object's mesh, scaled and placed as an episode places it.
+    Export {
+        /// A built-in name, a library name CATEGORY/N or a mesh file.
+        name: String,
+        /// Output file: .obj or .stl.
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        object_args: ObjectArgs,
+    },
+    /// Renders an object in colour (MuJoCo) from an oblique view; with --all,
+    /// a contact sheet of the whole library.
+    Preview {
+        /// A built-in name, a library name CATEGORY/N or a mesh file.
+        #[arg(required_unless_present = "all")]
+        name: Option<String>,
+        /// Every object of the library (114), with its name, on one sheet.
+        #[arg(long, conflicts_with = "name")]
+        all: bool,
+        /// Output PNG file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Picture size (pixels, square; per object on a contact sheet).
+        #[arg(long)]
+        size: Option<u32>,
+        /// Contact sheet: pictures per row.
+        #[arg(long, default_value_t = 12)]
+        columns: usize,
+        /// Camera azimuth, degrees about the vertical from +x.
+        #[arg(long, default_value_t = 135.0)]
+        azimuth: f64,
+        /// Camera elevation, degrees above the horizontal.
+        #[arg(long, default_value_t = 25.0)]
+        elevation: f64,
         #[command(flatten)]
         object_args: ObjectArgs,
     },
@@ -551,30 +593,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 out.display()
             );
         }
-        Command::Objects { what: ObjectsCommand::List { json, object_args } } => {
-            let cfg = LoadedConfig::load(None, &object_args.sets())?.for_robot(RobotKind::Wheeled.spec())?.config;
-            let rows = focusnbv::scan::list_objects(&cfg, object_args.cache_dir().as_deref())?;
-            if json {
-                println!("{}", serde_json::to_string_pretty(&rows).context("serialising the list")?);
-            } else {
-                println!(
-                    "{:<10} {:>22} {:>6} {:>10} {:>11}",
-                    "name", "size x y z (m)", "parts", "surface", "observable"
-                );
-                for r in &rows {
-                    println!(
-                        "{:<10} {:>6.2} {:>6.2} {:>6.2}     {:>6} {:>10} {:>11}",
-                        r.name,
-                        r.size_m[0],
-                        r.size_m[1],
-                        r.size_m[2],
-                        r.parts,
-                        r.surface_voxels,
-                        r.observable_voxels.map(|v| v.to_string()).unwrap_or_else(|| "not cached".into())
-                    );
-                }
-            }
-        }
+        Command::Objects { what } => objects_command(what)?,
         Command::Scan {
             object,
             views,
@@ -835,4 +854,70 @@ fn main() -> ExitCode {
             ExitCode::from(if input { 2 } else { 1 })
         }
     }
+}
+
+fn objects_command(what: ObjectsCommand) -> anyhow::Result<()> {
+    use focusnbv::sim::{mesh_io, objects, preview};
+    let object_cfg = |args: &ObjectArgs| -> anyhow::Result<focusnbv::episode::EpisodeConfig> {
+        Ok(LoadedConfig::load(None, &args.sets())?.for_robot(RobotKind::Wheeled.spec())?.config)
+    };
+    match what {
+        ObjectsCommand::List { category, json, object_args } => {
+            let cfg = object_cfg(&object_args)?;
+            let names = focusnbv::scan::library_names(category.as_deref())?;
+            let rows = focusnbv::scan::list_objects(&names, &cfg, object_args.cache_dir().as_deref())?;
+            if json {
+                println!("{}", serde_json::to_string_pretty(&rows).context("serialising the list")?);
+                return Ok(());
+            }
+            println!(
+                "{:<20} {:<15} {:>20} {:>6} {:>9} {:>9} {:>11}",
+                "name", "category", "size x y z (m)", "parts", "triangles", "surface", "observable"
+            );
+            for r in &rows {
+                println!(
+                    "{:<20} {:<15} {:>6.2} {:>6.2} {:>6.2} {:>6} {:>9} {:>9} {:>11}",
+                    r.name,
+                    r.category,
+                    r.size_m[0],
+                    r.size_m[1],
+                    r.size_m[2],
+                    r.parts,
+                    r.triangles,
+                    r.surface_voxels,
+                    r.observable_voxels.map(|v| v.to_string()).unwrap_or_else(|| "not cached".into())
+                );
+            }
+            println!("{} objects", rows.len());
+        }
+        ObjectsCommand::Export { name, out, object_args } => {
+            let cfg = object_cfg(&object_args)?;
+            let o = objects::resolve(&name, &cfg.object, &cfg.fit())?;
+            let mesh = o.to_mesh();
+            mesh_io::write(&out, &mesh, &format!("focusnbv object {} ({})", o.name, cfg.object.scale))?;
+            println!("wrote {} ({} vertices, {} triangles)", out.display(), mesh.vertices.len(), mesh.triangles.len());
+        }
+        ObjectsCommand::Preview { name, all, out, size, columns, azimuth, elevation, object_args } => {
+            let cfg = object_cfg(&object_args)?;
+            let view = preview::View { azimuth_deg: azimuth, elevation_deg: elevation };
+            let names = if all { focusnbv::sim::procedural::library_names() } else { name.into_iter().collect() };
+            let size = size.unwrap_or(if all { 160 } else { 640 });
+            let mut tiles = Vec::with_capacity(names.len());
+            for (k, n) in names.iter().enumerate() {
+                let o = objects::resolve(n, &cfg.object, &cfg.fit())?;
+                tiles.push((o.name.clone(), preview::render(&o, size, view)?));
+                if all {
+                    eprint!("\rrendered {} of {}", k + 1, names.len());
+                }
+            }
+            if all {
+                eprintln!();
+                preview::write_contact_sheet(&out, &tiles, columns)?;
+            } else if let Some((_, img)) = tiles.first() {
+                preview::write_png(&out, img)?;
+            }
+            println!("wrote {}", out.display());
+        }
+    }
+    Ok(())
 }

@@ -237,20 +237,50 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
 pub struct ObjectRow {
     /// The object's name.
     pub name: String,
+    /// Its library category, or `builtin`.
+    pub category: String,
     /// Bounding-box size in x, y, z as placed (m).
     pub size_m: [f64; 3],
     /// Number of solid parts.
     pub parts: usize,
+    /// Triangles of its mesh (`objects export`).
+    pub triangles: usize,
     /// Surface voxels on the map's grid.
     pub surface_voxels: usize,
     /// From the ground-truth cache (None: not cached for these settings).
     pub observable_voxels: Option<usize>,
 }
 
-/// The built-in objects as an episode of `cfg` places them.
-pub fn list_objects(cfg: &crate::episode::EpisodeConfig, cache_dir: Option<&Path>) -> Result<Vec<ObjectRow>> {
+/// The built-ins and the library's names, in that order; with `category`,
+/// only that library category's (or `builtin`: the built-ins).
+pub fn library_names(category: Option<&str>) -> Result<Vec<String>> {
+    let builtin = objects::BUILTIN.iter().map(|s| s.to_string());
+    let library = crate::sim::procedural::library_names();
+    Ok(match category {
+        None => builtin.chain(library).collect(),
+        Some("builtin") => builtin.collect(),
+        Some(c) => {
+            let names: Vec<String> =
+                library.into_iter().filter(|n| crate::sim::procedural::category_of(n) == Some(c)).collect();
+            if names.is_empty() {
+                return Err(Error::Input(format!(
+                    "unknown category '{c}': expected builtin or one of {}",
+                    crate::sim::procedural::category_names().join(", ")
+                )));
+            }
+            names
+        }
+    })
+}
+
+/// The objects `names` as an episode of `cfg` places them.
+pub fn list_objects(
+    names: &[String],
+    cfg: &crate::episode::EpisodeConfig,
+    cache_dir: Option<&Path>,
+) -> Result<Vec<ObjectRow>> {
     let mut rows = vec![];
-    for name in objects::BUILTIN {
+    for name in names {
         let o = objects::resolve(name, &cfg.object, &cfg.fit())?;
         let (lo, hi) = o.extent();
         let r = cfg.map.resolution_m;
@@ -259,8 +289,10 @@ pub fn list_objects(cfg: &crate::episode::EpisodeConfig, cache_dir: Option<&Path
             cache_dir.and_then(|d| GroundTruth::cached_observable(&o, r, cfg.map.gt_z_min_m, &cfg.reference_scan(), d));
         rows.push(ObjectRow {
             name: name.to_string(),
+            category: crate::sim::procedural::category_of(name).unwrap_or("builtin").to_string(),
             size_m: [hi.x - lo.x, hi.y - lo.y, hi.z - lo.z],
             parts: o.parts.len(),
+            triangles: o.to_mesh().triangles.len(),
             surface_voxels: surface,
             observable_voxels: observable,
         });

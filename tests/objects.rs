@@ -1,4 +1,5 @@
-//! Mesh import (OBJ, STL) and its errors.
+//! Mesh import (OBJ, STL, PLY), its robustness and errors, export, and the
+//! procedural library as MuJoCo and the ground truth see it.
 
 use focusnbv::sim::objects::{self, Fit, ObjectConfig, ObjectScale, Up};
 
@@ -159,4 +160,193 @@ fn shapenet_folders_are_named_by_category_turned_z_up_and_listed_against_the_aut
     let (r, notes) = spec.resolve_with_notes().unwrap();
     assert_eq!(r.objects.len(), 1);
     assert!(notes[0].contains("56 of the authors' 57 objects"), "{notes:?}");
+}
+
+/// A closed cube (8 vertices, 12 triangles) as PLY text, with an optional extra element.
+fn cube_ply_ascii() -> String {
+    let mut s = String::from(
+        "ply\nformat ascii 1.0\ncomment a cube\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n\
+         element face 6\nproperty list uchar int vertex_indices\nend_header\n",
+    );
+    for i in 0..8 {
+        s.push_str(&format!("{} {} {}\n", i & 1, (i >> 1) & 1, (i >> 2) & 1));
+    }
+    for f in [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]] {
+        s.push_str(&format!("4 {} {} {} {}\n", f[0], f[1], f[2], f[3]));
+    }
+    s
+}
+
+#[test]
+fn ply_meshes_ascii_and_binary_load_like_the_others() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("cube.ply");
+    std::fs::write(&p, cube_ply_ascii()).unwrap();
+    let (mesh, cleaned) = focusnbv::sim::mesh_io::read(&p).unwrap();
+    assert_eq!((mesh.vertices.len(), mesh.triangles.len()), (8, 12));
+    assert_eq!(cleaned, Default::default());
+    assert!(focusnbv::sim::procedural::signed_volume(&mesh.vertices, &mesh.triangles) > 0.99);
+    // binary little endian, double coordinates, uint indices, and a normal per vertex
+    let mut b = b"ply\nformat binary_little_endian 1.0\nelement vertex 8\nproperty double x\nproperty double y\n\
+property double z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face 6\n\
+property list uchar uint vertex_indices\nend_header\n"
+        .to_vec();
+    for i in 0..8u32 {
+        for c in [i & 1, (i >> 1) & 1, (i >> 2) & 1] {
+            b.extend_from_slice(&(c as f64).to_le_bytes());
+        }
+        b.extend_from_slice(&[0u8; 12]);
+    }
+    for f in [[0u32, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]] {
+        b.push(4);
+        for i in f {
+            b.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    let q = dir.path().join("cube_bin.PLY");
+    std::fs::write(&q, b).unwrap();
+    let (bin, _) = focusnbv::sim::mesh_io::read(&q).unwrap();
+    assert_eq!(bin, mesh);
+    let o = import_mesh(&q, 2.0).unwrap();
+    let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+    Scene::build(&spec).unwrap();
+    // broken PLY files name the file and what is wrong
+    for (name, text) in [
+        ("no_header.ply", "not a ply\n".to_string()),
+        ("bad_index.ply", cube_ply_ascii().replace("4 1 3 7 5", "4 1 3 7 9")),
+        ("no_z.ply", cube_ply_ascii().replace("property float z\n", "").replace(" 0\n", "\n").replace(" 1\n", "\n")),
+    ] {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let e = import_mesh(&p, 3.0).unwrap_err();
+        assert!(e.is_input() && e.to_string().contains(name), "{name}: {e}");
+    }
+}
+
+/// Meshes as they come: non-manifold, with degenerate and repeated faces,
+/// without normals: they load (and into MuJoCo), the bad faces dropped and counted.
+#[test]
+fn untidy_meshes_load_with_their_bad_faces_dropped() {
+    let dir = tempfile::tempdir().unwrap();
+    // the cube of CUBE_OBJ plus: a fin sharing an edge with two faces (non-manifold),
+    // a dangling triangle, a zero-area sliver, a repeated vertex, and two repeats of a face
+    let untidy = format!(
+        "{CUBE_OBJ}v 2 1 3\nv 9 9 9\nv 9 10 9\nv 10 9 9\nv 1 0 0\nv 3 0 0\n\
+         f 1 2 9\nf 10 11 12\nf 1 13 14\nf 1 1 2\nf 1 2 3\nf 3 2 1\n"
+    );
+    let p = dir.path().join("untidy.obj");
+    std::fs::write(&p, untidy).unwrap();
+    let (mesh, cleaned) = focusnbv::sim::mesh_io::read(&p).unwrap();
+    assert_eq!(cleaned, focusnbv::sim::mesh_io::Cleaned { degenerate: 2, duplicate: 2 }, "{cleaned:?}");
+    assert_eq!(mesh.triangles.len(), 12 + 2);
+    let o = import_mesh(&p, 3.0).unwrap();
+    let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+    Scene::build(&spec).unwrap();
+    assert!(!o.surface_samples(0.05).is_empty());
+    // a mesh of nothing but degenerate faces is an error naming the file
+    let p = dir.path().join("slivers.obj");
+    std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 1 1 2\n").unwrap();
+    let e = import_mesh(&p, 3.0).unwrap_err();
+    assert!(e.to_string().contains("slivers.obj") && e.to_string().contains("no triangles"), "{e}");
+    // non-finite coordinates, and a face past the last vertex
+    for (name, text) in
+        [("nan.obj", "v 0 0 nan\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), ("past.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n")]
+    {
+        let p = dir.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let e = import_mesh(&p, 3.0).unwrap_err();
+        assert!(e.is_input() && e.to_string().contains(name), "{name}: {e}");
+    }
+}
+
+/// A million triangles (a binary STL of 50 MB) load and scale.
+#[test]
+fn a_million_triangle_mesh_loads() {
+    let n = 708usize; // a wavy n x n grid: 2 (n - 1)^2 = 999 698 triangles
+    let z = |i: usize, j: usize| ((i * 7 + j * 3) % 11) as f32 * 0.01;
+    let mut tris = Vec::with_capacity(2 * (n - 1) * (n - 1));
+    for i in 0..n - 1 {
+        for j in 0..n - 1 {
+            let p = |a: usize, b: usize| [a as f32 * 0.01, b as f32 * 0.01, z(a, b)];
+            tris.push([p(i, j), p(i + 1, j), p(i + 1, j + 1)]);
+            tris.push([p(i, j), p(i + 1, j + 1), p(i, j + 1)]);
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("big.stl");
+    std::fs::write(&p, stl_binary(&tris)).unwrap();
+    let o = import_mesh(&p, 3.0).unwrap();
+    let objects::Shape::Mesh { vertices, triangles } = &o.parts[0].shape else { panic!("not a mesh") };
+    assert_eq!((vertices.len(), triangles.len()), (n * n, tris.len()));
+    let (lo, hi) = o.extent();
+    assert!((hi.x - lo.x - 3.0).abs() < 1e-6);
+}
+
+#[test]
+fn exported_meshes_read_back_as_the_same_closed_solid() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["table", "lamp/0", "car/1"] {
+        let o = resolve(name, 0.0).unwrap();
+        let mesh = o.to_mesh();
+        let volume = focusnbv::sim::procedural::signed_volume(&mesh.vertices, &mesh.triangles);
+        assert!(volume > 0.0, "{name}: every part outward, volume {volume}");
+        for ext in ["obj", "stl"] {
+            let p = dir.path().join(format!("out.{ext}"));
+            focusnbv::sim::mesh_io::write(&p, &mesh, name).unwrap();
+            let back = objects::import_mesh(&p, Up::Z).unwrap();
+            let (a, b) = (o.extent(), back.extent());
+            assert!((a.0 - b.0).norm() < 1e-4 && (a.1 - b.1).norm() < 1e-4, "{name}.{ext}: {a:?} vs {b:?}");
+        }
+    }
+    // a box's mesh is its volume exactly
+    let cube =
+        objects::Object { name: "c".into(), parts: vec![objects::Part::cuboid([1.0, 2.0, 3.0], [1.0, 2.0, 3.0])] };
+    let m = cube.to_mesh();
+    assert!((focusnbv::sim::procedural::signed_volume(&m.vertices, &m.triangles) - 6.0).abs() < 1e-9);
+}
+
+/// Every library object (both instances of the 57 categories) builds into a
+/// MuJoCo scene, fits the scene's limits, and has ground-truth surface voxels.
+#[test]
+fn every_library_object_loads_into_mujoco_and_has_a_ground_truth_surface() {
+    let names = focusnbv::sim::procedural::library_names();
+    assert_eq!(names.len(), 114);
+    let cfg = ObjectConfig::default();
+    let fit = Fit { max_radius_m: 2.5, max_height_m: 4.05, resolution_m: 0.03 };
+    for name in &names {
+        let o = objects::resolve(name, &cfg, &fit).unwrap();
+        assert!(o.extreme_radius() <= 2.5 + 1e-9, "{name}: radius {}", o.extreme_radius());
+        let (lo, hi) = o.extent();
+        assert!(hi.z <= 4.05 + 1e-9 && lo.z > -0.03 - 1e-9, "{name}: z {} .. {}", lo.z, hi.z);
+        let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+        Scene::build(&spec).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let surface = focusnbv::map::ground_truth::surface_keys(&o, 0.1, 0.0).len();
+        assert!(surface > 200, "{name}: {surface} surface voxels at 0.1 m");
+    }
+}
+
+/// The same name gives the same mesh on every machine: pinned hashes of the vertices.
+#[test]
+fn library_objects_are_pinned_by_a_hash_of_their_vertices() {
+    let hash = |name: &str| {
+        let mesh = objects::resolve(name, &ObjectConfig::default(), &fit()).unwrap().to_mesh();
+        let mut h = objects::Fnv::new();
+        for v in &mesh.vertices {
+            // rounded to 1e-9 m: the same on every IEEE machine, and robust to the last bit of a libm
+            h.f64s(&[(v.x * 1e9).round(), (v.y * 1e9).round(), (v.z * 1e9).round()]);
+        }
+        h.finish()
+    };
+    let pins: Vec<(String, u64)> =
+        ["chair/0", "car/1", "lamp/0", "bottle/1", "airplane/0"].iter().map(|n| (n.to_string(), hash(n))).collect();
+    let expected: &[(&str, u64)] = &[
+        ("chair/0", 15683481486194327202),
+        ("car/1", 4970474406367796026),
+        ("lamp/0", 15830641256824810665),
+        ("bottle/1", 3251835071181104624),
+        ("airplane/0", 788463745972820854),
+    ];
+    for ((n, h), (en, eh)) in pins.iter().zip(expected) {
+        assert_eq!((n.as_str(), *h), (*en, *eh), "{n}: its mesh changed");
+    }
 }

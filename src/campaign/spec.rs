@@ -12,9 +12,6 @@ use crate::error::{Error, Result};
 use crate::sim::objects::BUILTIN;
 use crate::sim::scene::RobotKind;
 
-/// Mesh files an object folder may hold.
-pub const MESH_EXTENSIONS: [&str; 2] = ["obj", "stl"];
-
 /// What a campaign runs: every combination of its lists, per variant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -22,8 +19,10 @@ pub struct CampaignSpec {
     /// `wheeled`, `legged`.
     pub robots: Vec<String>,
     /// Object sources: `builtin` (every built-in), `builtin:chair,table`,
-    /// `dir:PATH` (every mesh file under PATH), `shapenet:PATH` (a
-    /// ShapeNetCore v2 or v1 folder), a built-in name or a mesh path.
+    /// `library` (the 114 library objects: two per category),
+    /// `library:chair,car` (those categories' two), a library name
+    /// `category/N`, `dir:PATH` (every mesh file under PATH), `shapenet:PATH`
+    /// (a ShapeNetCore v2 or v1 folder), a built-in name or a mesh path.
     pub objects: Vec<String>,
     /// Which models of `shapenet:` sources: `all`, or `authors` (the paper's
     /// published 57, one per category; the missing ones are named).
@@ -49,7 +48,8 @@ impl Default for CampaignSpec {
     fn default() -> Self {
         Self {
             robots: vec!["wheeled".into()],
-            objects: vec!["builtin".into()],
+            // the paper's set: 114 objects, two per category
+            objects: vec!["library".into()],
             list: "all".into(),
             methods: vec!["focus".into(), "no_path".into(), "sampling".into()],
             seeds: vec![0],
@@ -91,7 +91,14 @@ impl CampaignSpec {
             "table4" => {
                 s.methods = ["focus", "only_focus", "only_visibility", "no_path"].map(String::from).to_vec();
             }
-            "table5" => s.scenes = vec!["free".into(), "cluttered".into()],
+            "table5" => {
+                // the paper: 20 objects, the proposed method, with and without obstacles
+                // (it does not say which 20: instance 0 of 20 categories spread over the list)
+                s.methods = vec!["focus".into()];
+                let cats = crate::sim::procedural::category_names();
+                s.objects = (0..20).map(|k| format!("{}/0", cats[k * cats.len() / 20])).collect();
+                s.scenes = vec!["free".into(), "cluttered".into()];
+            }
             "legged" => s.robots = vec!["legged".into()],
             _ => return Err(Error::Input(format!("unknown preset '{name}': expected one of {}", PRESETS.join(", ")))),
         }
@@ -343,17 +350,31 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
         }
         return Ok(names);
     }
+    if src == "library" {
+        return Ok(crate::sim::procedural::library_names());
+    }
+    if let Some(list) = src.strip_prefix("library:") {
+        let mut names = vec![];
+        for c in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            names.extend(
+                crate::scan::library_names(Some(c)).map_err(|e| Error::Input(format!("objects '{src}': {e}")))?,
+            );
+        }
+        return Ok(names);
+    }
+    if crate::sim::procedural::generate(src)?.is_some() {
+        return Ok(vec![src.to_string()]);
+    }
     if let Some(dir) = src.strip_prefix("dir:") {
         let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
         let mut found = vec![];
-        let is_mesh = |p: &Path| {
-            p.extension()
-                .and_then(|x| x.to_str())
-                .is_some_and(|x| MESH_EXTENSIONS.iter().any(|m| m.eq_ignore_ascii_case(x)))
-        };
+        let is_mesh = |p: &Path| crate::sim::mesh_io::is_mesh_file(p);
         crate::util::files_under(&root, &is_mesh, &mut found)?;
         if found.is_empty() {
-            return Err(Error::input_file(&root, format!("no mesh files ({}) under it", MESH_EXTENSIONS.join(", "))));
+            return Err(Error::input_file(
+                &root,
+                format!("no mesh files ({}) under it", crate::sim::mesh_io::FORMATS.join(", ")),
+            ));
         }
         found.sort();
         return Ok(found.into_iter().map(|p| p.to_string_lossy().into_owned()).collect());
@@ -389,7 +410,8 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
         return Ok(vec![abs.to_string_lossy().into_owned()]);
     }
     Err(Error::Input(format!(
-        "objects '{src}': expected builtin, builtin:NAME,..., dir:PATH, shapenet:PATH, a built-in name or a mesh file"
+        "objects '{src}': expected builtin, builtin:NAME,..., library, library:CATEGORY,..., CATEGORY/N, dir:PATH, \
+         shapenet:PATH, a built-in name or a mesh file"
     )))
 }
 
@@ -398,13 +420,30 @@ mod tests {
     use super::*;
 
     #[test]
+    fn library_sources_expand_to_names_and_run_folders() {
+        let spec = CampaignSpec {
+            objects: vec!["library:chair,car".into(), "lamp/7".into(), "builtin:table".into()],
+            ..Default::default()
+        };
+        let r = spec.resolve().unwrap();
+        assert_eq!(r.objects, ["chair/0", "chair/1", "car/0", "car/1", "lamp/7", "table"]);
+        assert_eq!(label("chair/1"), "chair-1");
+        let all = CampaignSpec { objects: vec!["library".into()], ..Default::default() }.resolve().unwrap();
+        assert_eq!(all.objects.len(), 114);
+        let bad = CampaignSpec { objects: vec!["library:chair,spaceship".into()], ..Default::default() };
+        let e = bad.resolve().unwrap_err().to_string();
+        assert!(e.contains("spaceship") && e.contains("airplane"), "{e}");
+    }
+
+    #[test]
     fn presets_resolve_and_expand_to_their_run_counts() {
         let n = |p: &str| CampaignSpec::preset(p).unwrap().resolve().unwrap().runs().len();
-        assert_eq!(n("table2"), 4 * 3);
-        assert_eq!(n("table3"), 4 * 4 * 3);
-        assert_eq!(n("table4"), 4 * 4);
-        assert_eq!(n("table5"), 2 * 4 * 3);
-        assert_eq!(n("legged"), 4 * 3);
+        // Table II: 114 objects x 3 methods = 342 episodes, as the paper's
+        assert_eq!(n("table2"), 114 * 3);
+        assert_eq!(n("table3"), 4 * 114 * 3);
+        assert_eq!(n("table4"), 114 * 4);
+        assert_eq!(n("table5"), 2 * 20);
+        assert_eq!(n("legged"), 114 * 3);
         assert!(CampaignSpec::preset("table9").unwrap_err().to_string().contains("table2"));
     }
 

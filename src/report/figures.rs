@@ -16,7 +16,8 @@ use crate::error::{Error, Result};
 /// `FOCUSNBV_FONT` names another TrueType file.
 pub const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
-fn font() -> Result<()> {
+/// Registers the text font with plotters (once; later calls return the first result).
+pub(crate) fn font() -> Result<()> {
     static LOADED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     LOADED
         .get_or_init(|| {

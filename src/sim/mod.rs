@@ -1,7 +1,10 @@
 //! Simulation: scene assembly (MuJoCo), objects, and the depth camera.
 
 pub mod camera;
+pub mod mesh_io;
 pub mod objects;
+pub mod preview;
+pub mod procedural;
 pub mod scan_rig;
 pub mod scene;
 pub mod shapenet;

@@ -1,5 +1,6 @@
 //! Objects to reconstruct: built-in ones made of MuJoCo primitives at the
-//! paper's scale, and triangle meshes imported from OBJ or STL files.
+//! paper's scale, the procedural library (`category/N`), and triangle meshes
+//! imported from OBJ, STL or PLY files.
 //!
 //! An object is a list of solid parts in the world frame (z up, resting on the
 //! floor, its bounding cylinder centred at the origin). The same parts give the
@@ -208,23 +209,24 @@ impl Fit {
     }
 }
 
-/// A built-in object by name, or an object imported from a mesh file when
-/// `spec` names an existing path or ends in `.obj` / `.stl`; scaled and
-/// placed by `cfg` (see [`place`]).
+/// The object named by `spec`, scaled and placed by `cfg` (see [`place`]): a
+/// built-in name, a mesh file (an existing path, or a name ending in .obj,
+/// .stl or .ply), or a library name `category/N` (see [`crate::sim::procedural`]).
 pub fn resolve(spec: &str, cfg: &ObjectConfig, fit: &Fit) -> Result<Object> {
     cfg.validate()?;
+    let path = Path::new(spec);
     let raw = if let Some(o) = builtin(spec) {
         o
+    } else if path.exists() || crate::sim::mesh_io::is_mesh_file(path) {
+        import_mesh(path, cfg.up)?
+    } else if let Some(o) = crate::sim::procedural::generate(spec)? {
+        o
     } else {
-        let lower = spec.to_ascii_lowercase();
-        if lower.ends_with(".obj") || lower.ends_with(".stl") || Path::new(spec).exists() {
-            import_mesh(Path::new(spec), cfg.up)?
-        } else {
-            return Err(Error::Input(format!(
-                "unknown object '{spec}': expected one of {} or a path to an .obj or .stl mesh",
-                BUILTIN.join(", ")
-            )));
-        }
+        return Err(Error::Input(format!(
+            "unknown object '{spec}': expected one of {}, a library name CATEGORY/N (`focusnbv objects list`) \
+             or a path to an .obj, .stl or .ply mesh",
+            BUILTIN.join(", ")
+        )));
     };
     place(raw, cfg, fit)
 }
@@ -361,20 +363,12 @@ pub fn builtin(name: &str) -> Option<Object> {
     Some(Object { name: name.to_string(), parts })
 }
 
-/// Imports an OBJ or STL mesh in its own units, turned z up (see [`place`]
-/// for its size and position).
+/// Imports an OBJ, STL or PLY mesh in its own units, turned z up (see
+/// [`place`] for its size and position); degenerate and repeated triangles are
+/// dropped (see [`crate::sim::mesh_io`]).
 pub fn import_mesh(path: &Path, up: Up) -> Result<Object> {
-    let bytes = std::fs::read(path).map_err(|e| Error::input_file(path, format!("cannot read mesh: {e}")))?;
-    let lower = path.to_string_lossy().to_ascii_lowercase();
-    let (mut vertices, triangles) = if lower.ends_with(".stl") {
-        parse_stl(&bytes).map_err(|m| Error::input_file(path, m))?
-    } else {
-        let text = String::from_utf8(bytes).map_err(|_| Error::input_file(path, "OBJ file is not UTF-8 text"))?;
-        parse_obj(&text).map_err(|m| Error::input_file(path, m))?
-    };
-    if triangles.is_empty() {
-        return Err(Error::input_file(path, "mesh has no triangles"));
-    }
+    let (mesh, _) = crate::sim::mesh_io::read(path)?;
+    let mut vertices = mesh.vertices;
     let (lo, hi) = bounds(&vertices);
     let ext = hi - lo;
     if !(ext.max() > 0.0 && ext.iter().all(|v| v.is_finite())) {
@@ -395,7 +389,10 @@ pub fn import_mesh(path: &Path, up: Up) -> Result<Object> {
     // a ShapeNet model is its category and id; any other mesh its file name
     let name = shapenet
         .unwrap_or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into()));
-    Ok(Object { name, parts: vec![Part { shape: Shape::Mesh { vertices, triangles }, pose: Isometry3::identity() }] })
+    Ok(Object {
+        name,
+        parts: vec![Part { shape: Shape::Mesh { vertices, triangles: mesh.triangles }, pose: Isometry3::identity() }],
+    })
 }
 
 fn bounds(v: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
@@ -408,121 +405,6 @@ fn bounds(v: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
         }
     }
     (lo, hi)
-}
-
-type MeshData = (Vec<Point3<f64>>, Vec<[u32; 3]>);
-
-/// Wavefront OBJ: `v` and `f` records (polygons fan-triangulated, `v/vt/vn`
-/// and negative indices accepted); everything else is ignored.
-pub fn parse_obj(text: &str) -> std::result::Result<MeshData, String> {
-    let mut vertices = Vec::new();
-    let mut triangles = Vec::new();
-    for (ln, line) in text.lines().enumerate() {
-        let mut it = line.split_whitespace();
-        match it.next() {
-            Some("v") => {
-                let c: Vec<f64> = it
-                    .take(3)
-                    .map(|t| t.parse::<f64>())
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(|_| format!("line {}: malformed vertex '{line}'", ln + 1))?;
-                if c.len() != 3 || c.iter().any(|v| !v.is_finite()) {
-                    return Err(format!("line {}: a vertex needs three finite coordinates", ln + 1));
-                }
-                vertices.push(Point3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let mut idx = Vec::new();
-                for t in it {
-                    let first = t.split('/').next().unwrap_or("");
-                    let i: i64 = first.parse().map_err(|_| format!("line {}: malformed face index '{t}'", ln + 1))?;
-                    let n = vertices.len() as i64;
-                    let k = if i > 0 { i - 1 } else { n + i };
-                    if i == 0 || k < 0 || k >= n {
-                        return Err(format!("line {}: face index {i} out of range (1..={n})", ln + 1));
-                    }
-                    idx.push(k as u32);
-                }
-                if idx.len() < 3 {
-                    return Err(format!("line {}: a face needs at least three vertices", ln + 1));
-                }
-                for j in 1..idx.len() - 1 {
-                    triangles.push([idx[0], idx[j], idx[j + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    if vertices.is_empty() {
-        return Err("no vertices ('v' records) found".into());
-    }
-    Ok((vertices, triangles))
-}
-
-/// STL, binary or ASCII. Vertices are welded by exact position.
-pub fn parse_stl(bytes: &[u8]) -> std::result::Result<MeshData, String> {
-    let mut raw: Vec<[f64; 3]> = Vec::new();
-    let is_binary = bytes.len() >= 84 && {
-        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
-        84 + 50 * n == bytes.len()
-    };
-    if is_binary {
-        let n = (bytes.len() - 84) / 50;
-        for t in 0..n {
-            let base = 84 + 50 * t + 12;
-            for v in 0..3 {
-                let mut p = [0.0; 3];
-                for (c, pc) in p.iter_mut().enumerate() {
-                    let o = base + 12 * v + 4 * c;
-                    *pc = f32::from_le_bytes([bytes[o], bytes[o + 1], bytes[o + 2], bytes[o + 3]]) as f64;
-                }
-                raw.push(p);
-            }
-        }
-    } else {
-        let text = std::str::from_utf8(bytes).map_err(|_| "neither a binary nor an ASCII STL file".to_string())?;
-        if !text.trim_start().starts_with("solid") {
-            return Err(
-                "neither a binary STL (size does not match its triangle count) nor an ASCII STL ('solid ...')".into()
-            );
-        }
-        for (ln, line) in text.lines().enumerate() {
-            let mut it = line.split_whitespace();
-            if it.next() == Some("vertex") {
-                let c: Vec<f64> = it
-                    .map(|t| t.parse::<f64>())
-                    .collect::<std::result::Result<_, _>>()
-                    .map_err(|_| format!("line {}: malformed vertex", ln + 1))?;
-                if c.len() != 3 {
-                    return Err(format!("line {}: a vertex needs three coordinates", ln + 1));
-                }
-                raw.push([c[0], c[1], c[2]]);
-            }
-        }
-        if !raw.len().is_multiple_of(3) {
-            return Err("vertex count is not a multiple of three".into());
-        }
-    }
-    if raw.iter().flatten().any(|v| !v.is_finite()) {
-        return Err("non-finite vertex coordinate".into());
-    }
-    let mut map = std::collections::HashMap::new();
-    let mut vertices = Vec::new();
-    let mut triangles = Vec::with_capacity(raw.len() / 3);
-    for tri in raw.chunks(3) {
-        let mut t = [0u32; 3];
-        for (k, p) in tri.iter().enumerate() {
-            let key = p.map(f64::to_bits);
-            t[k] = *map.entry(key).or_insert_with(|| {
-                vertices.push(Point3::new(p[0], p[1], p[2]));
-                (vertices.len() - 1) as u32
-            });
-        }
-        if t[0] != t[1] && t[1] != t[2] && t[0] != t[2] {
-            triangles.push(t);
-        }
-    }
-    Ok((vertices, triangles))
 }
 
 impl Object {
@@ -555,6 +437,55 @@ impl Object {
             }
         }
         pts
+    }
+
+    /// The object as one triangle mesh, world frame: boxes as 12 triangles,
+    /// cylinders as 32-sided prisms, meshes as they are (parts are not merged:
+    /// where they overlap, both surfaces stay).
+    pub fn to_mesh(&self) -> crate::sim::mesh_io::Mesh {
+        const SIDES: u32 = 32;
+        let mut out = crate::sim::mesh_io::Mesh::default();
+        for part in &self.parts {
+            let base = out.vertices.len() as u32;
+            let tf = |p: Point3<f64>| part.pose * p;
+            match &part.shape {
+                Shape::Box { half } => {
+                    for i in 0..8 {
+                        let c = |b: usize, h: f64| if i >> b & 1 == 1 { h } else { -h };
+                        out.vertices.push(tf(Point3::new(c(0, half.x), c(1, half.y), c(2, half.z))));
+                    }
+                    // corner i has x = bit 0, y = bit 1, z = bit 2; faces wound outward
+                    const FACES: [[u32; 4]; 6] =
+                        [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]];
+                    for f in FACES {
+                        out.triangles.push([base + f[0], base + f[1], base + f[2]]);
+                        out.triangles.push([base + f[0], base + f[2], base + f[3]]);
+                    }
+                }
+                Shape::Cylinder { radius, half_height } => {
+                    for z in [-*half_height, *half_height] {
+                        out.vertices.push(tf(Point3::new(0.0, 0.0, z)));
+                        for k in 0..SIDES {
+                            let a = std::f64::consts::TAU * k as f64 / SIDES as f64;
+                            out.vertices.push(tf(Point3::new(radius * a.cos(), radius * a.sin(), z)));
+                        }
+                    }
+                    let (bot, top) = (base, base + SIDES + 1);
+                    for k in 0..SIDES {
+                        let (i, j) = (1 + k, 1 + (k + 1) % SIDES);
+                        out.triangles.push([bot, bot + j, bot + i]);
+                        out.triangles.push([top, top + i, top + j]);
+                        out.triangles.push([bot + i, bot + j, top + j]);
+                        out.triangles.push([bot + i, top + j, top + i]);
+                    }
+                }
+                Shape::Mesh { vertices, triangles } => {
+                    out.vertices.extend(vertices.iter().map(|v| tf(*v)));
+                    out.triangles.extend(triangles.iter().map(|t| t.map(|i| base + i)));
+                }
+            }
+        }
+        out
     }
 
     /// Largest horizontal distance of the object from the z axis.

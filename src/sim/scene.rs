@@ -355,7 +355,8 @@ pub fn cluttered() -> Vec<Obstacle> {
 }
 
 /// A seeded cluttered layout (`cluttered:N`, N >= 1): eight obstacles of the
-/// built-in scene's kinds and sizes, one in each of eight equal sectors
+/// built-in scene's kinds, sizes and orientation (boxes with a face towards
+/// the axis), one in each of eight equal sectors
 /// between 15 and 345 deg (the robots' home poses are at 0 deg), at least
 /// 20 deg apart, each with its inner edge 3.7-3.8 m from the axis as the
 /// built-in's: they reach into the bases' straight paths between views and
@@ -371,15 +372,13 @@ pub fn cluttered_seeded(seed: u64) -> Vec<Obstacle> {
             let (c, s) = (deg.to_radians().cos(), deg.to_radians().sin());
             if rng.uniform() < 0.5 {
                 let size = [rng.range(0.4, 0.7), rng.range(0.3, 0.7), rng.range(0.8, 1.3)];
-                let yaw = rng.range(0.0, std::f64::consts::PI);
-                // the box's half extent along the radial direction
-                let radial = (size[0] / 2.0 * (yaw - deg.to_radians()).cos()).abs()
-                    + (size[1] / 2.0 * (yaw - deg.to_radians()).sin()).abs();
-                let r = inner + radial;
+                // a face towards the axis, as the built-in's boxes (a corner towards
+                // it would narrow the corridor: the distance bound is smaller at corners)
+                let r = inner + size[0] / 2.0;
                 Obstacle::Box {
                     center: [r * c, r * s, size[2] / 2.0],
                     half: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
-                    yaw_rad: yaw,
+                    yaw_rad: deg.to_radians(),
                 }
             } else {
                 let radius = rng.range(0.2, 0.32);

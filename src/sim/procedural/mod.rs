@@ -43,10 +43,7 @@ pub fn category_names() -> Vec<&'static str> {
 
 /// The default library: `category/0 .. category/(INSTANCES_PER_CATEGORY - 1)` per category.
 pub fn library_names() -> Vec<String> {
-    category_names()
-        .into_iter()
-        .flat_map(|c| (0..INSTANCES_PER_CATEGORY).map(move |i| format!("{c}/{i}")))
-        .collect()
+    category_names().into_iter().flat_map(|c| (0..INSTANCES_PER_CATEGORY).map(move |i| format!("{c}/{i}"))).collect()
 }
 
 /// Splits `category/N` when the category is a known one; `Ok(None)` for a
