@@ -222,7 +222,7 @@ enum ObjectsCommand {
         #[arg(long)]
         out: PathBuf,
         #[command(flatten)]
-        object_args: ObjectArgs,
+        shape_args: ShapeArgs,
     },
     /// Renders an object in colour (MuJoCo) from an oblique view; with --all,
     /// a contact sheet of the whole library.
@@ -236,12 +236,12 @@ enum ObjectsCommand {
         /// Output PNG file.
         #[arg(long)]
         out: PathBuf,
-        /// Picture size (pixels, square; per object on a contact sheet).
-        #[arg(long)]
+        /// Picture size (pixels, square; per object on a contact sheet) [default: 640, 160 with --all].
+        #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
         size: Option<u32>,
         /// Contact sheet: pictures per row.
-        #[arg(long, default_value_t = 12)]
-        columns: usize,
+        #[arg(long, requires = "all", value_parser = clap::value_parser!(u64).range(1..=100))]
+        columns: Option<u64>,
         /// Camera azimuth, degrees about the vertical from +x.
         #[arg(long, default_value_t = 135.0)]
         azimuth: f64,
@@ -249,8 +249,28 @@ enum ObjectsCommand {
         #[arg(long, default_value_t = 25.0)]
         elevation: f64,
         #[command(flatten)]
-        object_args: ObjectArgs,
+        shape_args: ShapeArgs,
     },
+}
+
+/// How the object is sized (for commands without a ground truth).
+#[derive(clap::Args, Clone)]
+struct ShapeArgs {
+    /// diagonal:METRES (bounding-box diagonal, default 5.8 as the authors'),
+    /// longest:METRES or factor:F; diagonal and longest shrink to fit inside
+    /// the forbidden cylinder and under the metrics box.
+    #[arg(long)]
+    object_scale: Option<String>,
+    /// Up axis of an imported mesh: auto (the default: y for meshes in a
+    /// ShapeNet folder layout, z for others), y or z.
+    #[arg(long, value_parser = ["auto", "y", "z"])]
+    up: Option<String>,
+}
+
+impl ShapeArgs {
+    fn sets(&self) -> Vec<String> {
+        ObjectArgs { object_scale: self.object_scale.clone(), up: self.up.clone(), cache_dir: None }.sets()
+    }
 }
 
 /// How the object is sized and where the ground truth is cached.
@@ -858,12 +878,12 @@ fn main() -> ExitCode {
 
 fn objects_command(what: ObjectsCommand) -> anyhow::Result<()> {
     use focusnbv::sim::{mesh_io, objects, preview};
-    let object_cfg = |args: &ObjectArgs| -> anyhow::Result<focusnbv::episode::EpisodeConfig> {
-        Ok(LoadedConfig::load(None, &args.sets())?.for_robot(RobotKind::Wheeled.spec())?.config)
+    let object_cfg = |sets: Vec<String>| -> anyhow::Result<focusnbv::episode::EpisodeConfig> {
+        Ok(LoadedConfig::load(None, &sets)?.for_robot(RobotKind::Wheeled.spec())?.config)
     };
     match what {
         ObjectsCommand::List { category, json, object_args } => {
-            let cfg = object_cfg(&object_args)?;
+            let cfg = object_cfg(object_args.sets())?;
             let names = focusnbv::scan::library_names(category.as_deref())?;
             let rows = focusnbv::scan::list_objects(&names, &cfg, object_args.cache_dir().as_deref())?;
             if json {
@@ -890,15 +910,15 @@ fn objects_command(what: ObjectsCommand) -> anyhow::Result<()> {
             }
             println!("{} objects", rows.len());
         }
-        ObjectsCommand::Export { name, out, object_args } => {
-            let cfg = object_cfg(&object_args)?;
+        ObjectsCommand::Export { name, out, shape_args } => {
+            let cfg = object_cfg(shape_args.sets())?;
             let o = objects::resolve(&name, &cfg.object, &cfg.fit())?;
             let mesh = o.to_mesh();
             mesh_io::write(&out, &mesh, &format!("focusnbv object {} ({})", o.name, cfg.object.scale))?;
             println!("wrote {} ({} vertices, {} triangles)", out.display(), mesh.vertices.len(), mesh.triangles.len());
         }
-        ObjectsCommand::Preview { name, all, out, size, columns, azimuth, elevation, object_args } => {
-            let cfg = object_cfg(&object_args)?;
+        ObjectsCommand::Preview { name, all, out, size, columns, azimuth, elevation, shape_args } => {
+            let cfg = object_cfg(shape_args.sets())?;
             let view = preview::View { azimuth_deg: azimuth, elevation_deg: elevation };
             let names = if all { focusnbv::sim::procedural::library_names() } else { name.into_iter().collect() };
             let size = size.unwrap_or(if all { 160 } else { 640 });
@@ -912,7 +932,7 @@ fn objects_command(what: ObjectsCommand) -> anyhow::Result<()> {
             }
             if all {
                 eprintln!();
-                preview::write_contact_sheet(&out, &tiles, columns)?;
+                preview::write_contact_sheet(&out, &tiles, columns.unwrap_or(12) as usize)?;
             } else if let Some((_, img)) = tiles.first() {
                 preview::write_png(&out, img)?;
             }

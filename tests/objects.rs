@@ -77,6 +77,12 @@ fn stl_meshes_binary_and_ascii() {
     std::fs::write(&q, ascii).unwrap();
     let oa = import_mesh(&q, 2.5).unwrap();
     assert_eq!(oa.extent(), o.extent());
+    // a binary file whose header starts with "solid" (as many CAD tools write) is still binary
+    let mut b = stl_binary(&tris);
+    b[..11].copy_from_slice(b"solid model");
+    let r = dir.path().join("cad.stl");
+    std::fs::write(&r, b).unwrap();
+    assert_eq!(import_mesh(&r, 2.5).unwrap().extent(), o.extent());
 }
 
 #[test]
@@ -96,6 +102,11 @@ fn missing_or_malformed_meshes_are_errors_naming_the_file() {
         std::fs::write(&p, content).unwrap();
         let e = import_mesh(&p, 3.0).unwrap_err();
         assert!(e.is_input() && e.to_string().contains(name), "{name}: {e}");
+    }
+    // the message says what and where
+    for (name, says) in [("bad_vertex.obj", "line 1: 'v 1 two 3'"), ("no_faces.obj", "no faces")] {
+        let e = import_mesh(&dir.path().join(name), 3.0).unwrap_err().to_string();
+        assert!(e.contains(says), "{name}: {e}");
     }
 }
 
@@ -211,15 +222,21 @@ property list uchar uint vertex_indices\nend_header\n"
     let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
     Scene::build(&spec).unwrap();
     // broken PLY files name the file and what is wrong
-    for (name, text) in [
-        ("no_header.ply", "not a ply\n".to_string()),
-        ("bad_index.ply", cube_ply_ascii().replace("4 1 3 7 5", "4 1 3 7 9")),
-        ("no_z.ply", cube_ply_ascii().replace("property float z\n", "").replace(" 0\n", "\n").replace(" 1\n", "\n")),
+    for (name, text, says) in [
+        ("no_header.ply", "not a ply\n".to_string(), "invalid PLY"),
+        ("bad_index.ply", cube_ply_ascii().replace("4 1 3 7 5", "4 1 3 7 9"), "vertex index 9 out of range"),
+        (
+            "no_z.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nelement face 1\n\
+             property list uchar int vertex_indices\nend_header\n0 0\n1 0\n0 1\n3 0 1 2\n"
+                .to_string(),
+            "no numeric 'z'",
+        ),
     ] {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();
-        let e = import_mesh(&p, 3.0).unwrap_err();
-        assert!(e.is_input() && e.to_string().contains(name), "{name}: {e}");
+        let e = import_mesh(&p, 3.0).unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains(says), "{name}: {e}");
     }
 }
 
@@ -237,8 +254,14 @@ fn untidy_meshes_load_with_their_bad_faces_dropped() {
     let p = dir.path().join("untidy.obj");
     std::fs::write(&p, untidy).unwrap();
     let (mesh, cleaned) = focusnbv::sim::mesh_io::read(&p).unwrap();
-    assert_eq!(cleaned, focusnbv::sim::mesh_io::Cleaned { degenerate: 2, duplicate: 2 }, "{cleaned:?}");
+    // vertices 13 and 14 (1 0 0, 3 0 0) belonged to the sliver only: dropped, or 14 would widen the bounds
+    assert_eq!(
+        cleaned,
+        focusnbv::sim::mesh_io::Cleaned { degenerate: 2, duplicate: 2, unused_vertices: 2 },
+        "{cleaned:?}"
+    );
     assert_eq!(mesh.triangles.len(), 12 + 2);
+    assert!(mesh.vertices.iter().all(|v| v.x <= 4.0 + 1e-12 || v.x >= 9.0), "the stray vertex is gone");
     let o = import_mesh(&p, 3.0).unwrap();
     let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
     Scene::build(&spec).unwrap();

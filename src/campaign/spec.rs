@@ -170,7 +170,7 @@ impl CampaignSpec {
         }
         r.objects = objects;
         for s in r.scenes.iter_mut() {
-            if crate::sim::scene::is_builtin(s) {
+            if crate::sim::scene::is_builtin(s) || s.starts_with("cluttered:") {
                 crate::sim::scene::load_obstacles(s)?;
             } else {
                 // absolute: the campaign resumes from any folder
@@ -261,7 +261,7 @@ pub struct Run {
     pub robot: String,
     /// `free`, `cluttered`, `cluttered:N` or a scene file.
     pub scene: String,
-    /// A built-in name or an absolute mesh path.
+    /// A built-in name, a library name `category/N` or an absolute mesh path.
     pub object: String,
     /// The method's name.
     pub method: String,
@@ -356,13 +356,20 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
     if let Some(list) = src.strip_prefix("library:") {
         let mut names = vec![];
         for c in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+            if c == "builtin" {
+                return Err(Error::Input(format!(
+                    "objects '{src}': library: takes library categories; the built-ins are the source builtin"
+                )));
+            }
             names.extend(
                 crate::scan::library_names(Some(c)).map_err(|e| Error::Input(format!("objects '{src}': {e}")))?,
             );
         }
         return Ok(names);
     }
-    if crate::sim::procedural::generate(src)?.is_some() {
+    // a library name unless it is a mesh file or an existing path (`chair/model.obj`)
+    let p = Path::new(src);
+    if !crate::sim::mesh_io::is_mesh_file(p) && !p.exists() && crate::sim::procedural::generate(src)?.is_some() {
         return Ok(vec![src.to_string()]);
     }
     if let Some(dir) = src.strip_prefix("dir:") {
@@ -404,7 +411,6 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
     if BUILTIN.contains(&src) {
         return Ok(vec![src.to_string()]);
     }
-    let p = Path::new(src);
     if p.is_file() {
         let abs = std::path::absolute(p).map_err(|e| Error::io(p, e))?;
         return Ok(vec![abs.to_string_lossy().into_owned()]);

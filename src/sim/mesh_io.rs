@@ -4,7 +4,8 @@
 //! What is read is cleaned the same way for every format: non-finite
 //! coordinates and out-of-range indices are errors naming the file; triangles
 //! with a repeated vertex or zero area, and repeats of a triangle already read
-//! (in any vertex order), are dropped and counted. Normals, texture
+//! (in any vertex order), are dropped and counted, and so are vertices no
+//! triangle uses (they would move the bounds and so the scaling). Normals, texture
 //! coordinates and materials are ignored (not needed: the renderer and the
 //! ground truth use positions only), so meshes without them load as well;
 //! non-manifold meshes load as they are.
@@ -36,6 +37,15 @@ pub struct Cleaned {
     pub degenerate: usize,
     /// Triangles that repeat an earlier one.
     pub duplicate: usize,
+    /// Vertices no kept triangle uses (dropped: they would move the bounds).
+    pub unused_vertices: usize,
+}
+
+impl Cleaned {
+    /// True when nothing was dropped.
+    pub fn is_empty(&self) -> bool {
+        *self == Cleaned::default()
+    }
 }
 
 /// True when `path` ends in one of [`FORMATS`] (any case).
@@ -65,12 +75,12 @@ fn read_obj(bytes: &[u8]) -> std::result::Result<Mesh, String> {
     let mut reader = BufReader::new(Cursor::new(bytes));
     // materials are not needed: never open .mtl files
     let (models, _) = tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| format!("invalid OBJ: {e}"))?;
+        .map_err(|e| format!("invalid OBJ: {e}{}", first_bad_obj_line(bytes)))?;
     let mut mesh = Mesh::default();
     for m in &models {
         let base = mesh.vertices.len();
         let p = &m.mesh.positions;
-        mesh.vertices.extend(p.chunks_exact(3).map(|c| Point3::new(c[0] as f64, c[1] as f64, c[2] as f64)));
+        mesh.vertices.extend(p.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])));
         let n = p.len() / 3;
         for t in m.mesh.indices.chunks_exact(3) {
             if t.iter().any(|&i| i as usize >= n) {
@@ -79,13 +89,46 @@ fn read_obj(bytes: &[u8]) -> std::result::Result<Mesh, String> {
             mesh.triangles.push([t[0] + base as u32, t[1] + base as u32, t[2] + base as u32]);
         }
     }
-    if mesh.vertices.is_empty() {
-        return Err("no vertices ('v' records) found".into());
+    if mesh.triangles.is_empty() {
+        return Err("no faces ('f' records of three or more vertices) found".into());
     }
     Ok(mesh)
 }
 
+/// Where an OBJ file that tobj refused goes wrong, for the message: the first
+/// `v` record without three numbers or `f` record with a non-integer index.
+fn first_bad_obj_line(bytes: &[u8]) -> String {
+    let text = String::from_utf8_lossy(bytes);
+    for (ln, line) in text.lines().enumerate() {
+        let mut it = line.split_whitespace();
+        let bad = match it.next() {
+            Some("v") => it.take(3).filter(|t| t.parse::<f64>().is_ok()).count() < 3,
+            Some("f") => it.any(|t| t.split('/').next().is_none_or(|i| i.parse::<i64>().is_err())),
+            _ => false,
+        };
+        if bad {
+            return format!(" (line {}: '{}')", ln + 1, line.trim());
+        }
+    }
+    String::new()
+}
+
 fn read_stl(bytes: &[u8]) -> std::result::Result<Mesh, String> {
+    // stl_io takes any file starting with "solid " for ASCII, but many CAD tools
+    // write binary files whose 80-byte header starts so: a file whose size
+    // matches its triangle count is binary, whatever its header says
+    let binary = bytes.len() >= 84 && {
+        let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+        84 + 50 * n == bytes.len()
+    };
+    let mut blanked;
+    let bytes = if binary && bytes.starts_with(b"solid") {
+        blanked = bytes.to_vec();
+        blanked[..80].fill(0);
+        &blanked[..]
+    } else {
+        bytes
+    };
     let indexed = stl_io::read_stl(&mut Cursor::new(bytes)).map_err(|e| format!("invalid STL: {e}"))?;
     let vertices = indexed.vertices.iter().map(|v| Point3::new(v[0] as f64, v[1] as f64, v[2] as f64)).collect();
     let triangles = indexed.faces.iter().map(|f| f.vertices.map(|i| i as u32)).collect();
@@ -173,6 +216,21 @@ fn clean(mut mesh: Mesh) -> std::result::Result<(Mesh, Cleaned), String> {
     if mesh.triangles.is_empty() {
         return Err("mesh has no triangles (none left after dropping degenerate and repeated ones)".into());
     }
+    // vertices no triangle uses (a scanner's stray points, corners of dropped
+    // triangles) would count in the bounds and so in the scaling and placement
+    let mut new_index = vec![u32::MAX; mesh.vertices.len()];
+    let mut vertices = Vec::with_capacity(mesh.vertices.len());
+    for t in mesh.triangles.iter_mut() {
+        for i in t.iter_mut() {
+            if new_index[*i as usize] == u32::MAX {
+                new_index[*i as usize] = vertices.len() as u32;
+                vertices.push(mesh.vertices[*i as usize]);
+            }
+            *i = new_index[*i as usize];
+        }
+    }
+    out.unused_vertices = mesh.vertices.len() - vertices.len();
+    mesh.vertices = vertices;
     Ok((mesh, out))
 }
 

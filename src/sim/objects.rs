@@ -367,7 +367,16 @@ pub fn builtin(name: &str) -> Option<Object> {
 /// [`place`] for its size and position); degenerate and repeated triangles are
 /// dropped (see [`crate::sim::mesh_io`]).
 pub fn import_mesh(path: &Path, up: Up) -> Result<Object> {
-    let (mesh, _) = crate::sim::mesh_io::read(path)?;
+    let (mesh, cleaned) = crate::sim::mesh_io::read(path)?;
+    if !cleaned.is_empty() {
+        eprintln!(
+            "note: {}: dropped {} degenerate and {} repeated triangles, {} unused vertices",
+            path.display(),
+            cleaned.degenerate,
+            cleaned.duplicate,
+            cleaned.unused_vertices
+        );
+    }
     let mut vertices = mesh.vertices;
     let (lo, hi) = bounds(&vertices);
     let ext = hi - lo;

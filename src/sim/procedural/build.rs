@@ -395,6 +395,57 @@ mod tests {
     }
 
     #[test]
+    fn ear_clipping_covers_concave_outlines_exactly_with_positive_triangles() {
+        let outlines: [&[[f64; 2]]; 3] = [
+            &[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0], [1.0, 2.0], [0.0, 2.0]],
+            // a comb: three teeth
+            &[
+                [0.0, 0.0],
+                [5.0, 0.0],
+                [5.0, 3.0],
+                [4.0, 3.0],
+                [4.0, 1.0],
+                [3.0, 1.0],
+                [3.0, 3.0],
+                [2.0, 3.0],
+                [2.0, 1.0],
+                [1.0, 1.0],
+                [1.0, 3.0],
+                [0.0, 3.0],
+            ],
+            // a star
+            &[
+                [0.0, 3.0],
+                [0.7, 1.0],
+                [2.9, 0.9],
+                [1.1, -0.4],
+                [1.8, -2.4],
+                [0.0, -1.2],
+                [-1.8, -2.4],
+                [-1.1, -0.4],
+                [-2.9, 0.9],
+                [-0.7, 1.0],
+            ],
+        ];
+        for o in outlines {
+            let mut p: Vec<Vector2<f64>> = o.iter().map(|q| Vector2::new(q[0], q[1])).collect();
+            if signed_area(&p) < 0.0 {
+                p.reverse(); // as prism does: ear_clip takes counter-clockwise outlines
+            }
+            let tris = ear_clip(&p);
+            assert_eq!(tris.len(), p.len() - 2);
+            let mut sum = 0.0;
+            for t in &tris {
+                let [a, b, c] = t.map(|i| p[i as usize]);
+                let area = (b - a).perp(&(c - a)) / 2.0;
+                assert!(area > 0.0, "{o:?}: triangle {t:?} has area {area}");
+                sum += area;
+            }
+            assert!((sum - signed_area(&p)).abs() < 1e-9, "{o:?}: {sum} vs {}", signed_area(&p));
+        }
+    }
+
+    #[test]
     fn beams_and_cylinders_span_their_end_points() {
         let mut b = Builder::new(0);
         b.beam([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], 0.1, 0.2);
