@@ -96,14 +96,22 @@ fn read_obj(bytes: &[u8]) -> std::result::Result<Mesh, String> {
 }
 
 /// Where an OBJ file that tobj refused goes wrong, for the message: the first
-/// `v` record without three numbers or `f` record with a non-integer index.
+/// `v` record without three numbers, or `f` record with an index that is not
+/// an integer or names no vertex read so far.
 fn first_bad_obj_line(bytes: &[u8]) -> String {
     let text = String::from_utf8_lossy(bytes);
+    let mut vertices = 0i64;
     for (ln, line) in text.lines().enumerate() {
         let mut it = line.split_whitespace();
         let bad = match it.next() {
-            Some("v") => it.take(3).filter(|t| t.parse::<f64>().is_ok()).count() < 3,
-            Some("f") => it.any(|t| t.split('/').next().is_none_or(|i| i.parse::<i64>().is_err())),
+            Some("v") => {
+                vertices += 1;
+                it.take(3).filter(|t| t.parse::<f64>().is_ok()).count() < 3
+            }
+            Some("f") => it.any(|t| {
+                let i = t.split('/').next().and_then(|i| i.parse::<i64>().ok());
+                i.is_none_or(|i| i == 0 || i > vertices || i < -vertices)
+            }),
             _ => false,
         };
         if bad {
