@@ -239,8 +239,8 @@ enum ObjectsCommand {
         /// Picture size (pixels, square; per object on a contact sheet) [default: 640, 160 with --all].
         #[arg(long, value_parser = clap::value_parser!(u32).range(16..=4096))]
         size: Option<u32>,
-        /// Contact sheet: pictures per row.
-        #[arg(long, requires = "all", value_parser = clap::value_parser!(u64).range(1..=100))]
+        /// Contact sheet (--all only): pictures per row [default: 12].
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..=100))]
         columns: Option<u64>,
         /// Camera azimuth, degrees about the vertical from +x.
         #[arg(long, default_value_t = 135.0)]
@@ -918,6 +918,9 @@ fn objects_command(what: ObjectsCommand) -> anyhow::Result<()> {
             println!("wrote {} ({} vertices, {} triangles)", out.display(), mesh.vertices.len(), mesh.triangles.len());
         }
         ObjectsCommand::Preview { name, all, out, size, columns, azimuth, elevation, shape_args } => {
+            if columns.is_some() && !all {
+                return Err(focusnbv::Error::Input("--columns: only for a contact sheet (--all)".into()).into());
+            }
             let cfg = object_cfg(shape_args.sets())?;
             let view = preview::View { azimuth_deg: azimuth, elevation_deg: elevation };
             let names = if all { focusnbv::sim::procedural::library_names() } else { name.into_iter().collect() };

@@ -16,8 +16,8 @@ fn focusnbv(args: &[&str]) -> (i32, String, String) {
 }
 
 #[test]
-fn objects_list_prints_the_built_ins() {
-    let (code, out, err) = focusnbv(&["objects", "list", "--json"]);
+fn objects_list_prints_the_built_ins_and_a_library_category() {
+    let (code, out, err) = focusnbv(&["objects", "list", "--category", "builtin", "--json"]);
     assert_eq!(code, 0, "{err}");
     let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
     let names: Vec<&str> = rows.as_array().unwrap().iter().map(|r| r["name"].as_str().unwrap()).collect();
@@ -27,10 +27,36 @@ fn objects_list_prints_the_built_ins() {
         let diag = size.iter().map(|v| v * v).sum::<f64>().sqrt();
         assert!(diag > 3.0 && diag <= 5.8 + 1e-6, "{r}");
         assert!(r["surface_voxels"].as_u64().unwrap() > 1000, "{r}");
+        assert!(r["triangles"].as_u64().unwrap() >= 12 && r["category"] == "builtin", "{r}");
     }
-    let (code, table, _) = focusnbv(&["objects", "list"]);
-    assert_eq!(code, 0);
-    assert!(table.lines().next().unwrap().contains("observable") && table.contains("chair"), "{table}");
+    let (code, table, err) = focusnbv(&["objects", "list", "--category", "lamp"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(table.lines().next().unwrap().contains("observable"), "{table}");
+    assert!(table.contains("lamp/0") && table.contains("lamp/1") && table.contains("2 objects"), "{table}");
+    let (code, _, err) = focusnbv(&["objects", "list", "--category", "spaceship"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("spaceship") && err.contains("airplane"), "{err}");
+}
+
+#[test]
+fn objects_export_and_preview_write_their_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("car.obj");
+    let (code, out, err) = focusnbv(&["objects", "export", "car/1", "--out", obj.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("triangles"), "{out}");
+    let back = focusnbv::sim::objects::import_mesh(&obj, focusnbv::sim::objects::Up::Z).unwrap();
+    let (lo, hi) = back.extent();
+    // as placed: at most the 5.8 m diagonal, inside the 2.5 m radius, on the floor
+    assert!((hi - lo).norm() <= 5.8 + 1e-3 && back.extreme_radius() <= 2.5 + 1e-3, "{lo} {hi}");
+    assert!(lo.z > -0.031 && lo.z <= 0.0 && (hi.x + lo.x).abs() < 0.05, "{lo} {hi}");
+    let png = dir.path().join("lamp.png");
+    let (code, _, err) = focusnbv(&["objects", "preview", "lamp/0", "--size", "64", "--out", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    let (code, _, _) = focusnbv(&["objects", "preview", "lamp/0", "--columns", "3", "--out", png.to_str().unwrap()]);
+    assert_eq!(code, 2, "--columns needs --all");
 }
 
 #[test]
