@@ -195,22 +195,7 @@ impl Builder {
                 }
             }
         }
-        let at = |ring: (u32, bool), i: usize| if ring.1 { ring.0 } else { ring.0 + (i % n) as u32 };
-        let mut triangles = Vec::new();
-        for k in 0..profile.len() {
-            let (p, q) = (rings[k], rings[(k + 1) % profile.len()]);
-            for i in 0..n {
-                // profile edge p -> q swept from angle i to i + 1
-                let (p0, p1, q0, q1) = (at(p, i), at(p, i + 1), at(q, i), at(q, i + 1));
-                if !p.1 {
-                    triangles.push([p0, p1, q1]);
-                }
-                if !q.1 {
-                    triangles.push([p0, q1, q0]);
-                }
-            }
-        }
-        triangles.retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+        let triangles = stitch_rings(&rings, n);
         self.mesh(vertices, triangles);
     }
 
@@ -289,6 +274,29 @@ impl Builder {
             self.parts.push(Part { shape: Shape::Mesh { vertices, triangles }, pose: Isometry3::identity() });
         }
     }
+}
+
+/// Triangles joining a closed sequence of rings of `n` vertices each, every
+/// ring given as (index of its first vertex, true when it is a single vertex
+/// on the axis): ring k to ring k + 1 swept from angle i to i + 1, wound
+/// outward for a profile that runs counter-clockwise.
+pub(super) fn stitch_rings(rings: &[(u32, bool)], n: usize) -> Vec<[u32; 3]> {
+    let at = |ring: (u32, bool), i: usize| if ring.1 { ring.0 } else { ring.0 + (i % n) as u32 };
+    let mut triangles = Vec::new();
+    for (k, &p) in rings.iter().enumerate() {
+        let q = rings[(k + 1) % rings.len()];
+        for i in 0..n {
+            let (p0, p1, q0, q1) = (at(p, i), at(p, i + 1), at(q, i), at(q, i + 1));
+            if !p.1 {
+                triangles.push([p0, p1, q1]);
+            }
+            if !q.1 {
+                triangles.push([p0, q1, q0]);
+            }
+        }
+    }
+    triangles.retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+    triangles
 }
 
 /// The rotation taking local z to `axis`.

@@ -205,21 +205,7 @@ fn loft(b: &mut Builder, c: [f64; 3], rings: &[[f64; 4]]) {
             vertices.push(Point3::new(c[0] + rx * f(co), c[1] + ry * f(s), c[2] + h));
         }
     }
-    let at = |ring: (u32, bool), i: usize| if ring.1 { ring.0 } else { ring.0 + (i % N) as u32 };
-    let mut triangles = Vec::new();
-    for (k, &p) in starts.iter().enumerate() {
-        let q = starts[(k + 1) % starts.len()];
-        for i in 0..N {
-            let (p0, p1, q0, q1) = (at(p, i), at(p, i + 1), at(q, i), at(q, i + 1));
-            if !p.1 {
-                triangles.push([p0, p1, q1]);
-            }
-            if !q.1 {
-                triangles.push([p0, q1, q0]);
-            }
-        }
-    }
-    triangles.retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+    let triangles = super::build::stitch_rings(&starts, N);
     b.mesh(vertices, triangles);
 }
 
