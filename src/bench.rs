@@ -221,6 +221,10 @@ pub fn planning() -> Result<BenchResults> {
 pub struct SweepRow {
     /// Candidate view id.
     pub view: usize,
+    /// The view's camera position (m).
+    pub target: [f64; 3],
+    /// The view's optical axis.
+    pub direction: [f64; 3],
     /// How the motion ended.
     pub termination: crate::motion::Termination,
     /// Simulated duration of the motion (s).
@@ -233,6 +237,25 @@ pub struct SweepRow {
     pub contacts: usize,
     /// Why the view is unreachable, when it is.
     pub unreachable: Option<String>,
+    /// Where the motion ended: the robot's whole configuration (base x, y,
+    /// yaw, then the arm), as `goto --start` takes it.
+    pub final_q: Vec<f64>,
+}
+
+/// Which motions a reaching sweep drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SweepOptions {
+    /// Each view from where the last one ended (false: from the home pose).
+    pub chained: bool,
+    /// Every `every`-th candidate view (0 counts as 1).
+    pub every: usize,
+    /// Visit the chosen views in the order `k * stride mod count` (1 or 0: in
+    /// id order). With a stride near count / 3 chained moves are long trips
+    /// round the object, as in episodes. Must be coprime with the count.
+    pub stride: usize,
+    /// Keep the object's centre (the views' height on the axis) in view on the
+    /// way, with the soft visibility constraint, as the only_visibility method does.
+    pub focus_center: bool,
 }
 
 /// The reaching sweep: the robot drives to every `every`-th candidate view of
@@ -241,8 +264,7 @@ pub struct SweepRow {
 pub fn sweep(
     kind: crate::sim::scene::RobotKind,
     obstacles: Vec<crate::sim::scene::Obstacle>,
-    chained: bool,
-    every: usize,
+    opts: SweepOptions,
     sets: &[String],
     mut progress: impl FnMut(&SweepRow),
 ) -> Result<Vec<SweepRow>> {
@@ -255,23 +277,43 @@ pub fn sweep(
     let c = controller_for(&robot, cfg.controller, solids, &cfg.camera)?;
     let watch = Watch::new(&scene, obstacles.len());
     let mut rows = vec![];
-    for v in views.iter().step_by(every.max(1)) {
-        if !chained || rows.is_empty() {
+    let focus = opts.focus_center.then(|| nalgebra::Point3::new(0.0, 0.0, cfg.views.height_m));
+    let chosen: Vec<_> = views.iter().step_by(opts.every.max(1)).collect();
+    let (count, stride) = (chosen.len(), opts.stride.max(1));
+    if gcd(stride, count) != 1 {
+        return Err(crate::error::Error::Input(format!(
+            "--stride {stride}: expected a number coprime with the {count} views swept"
+        )));
+    }
+    for v in (0..count).map(|k| chosen[k * stride % count]) {
+        if !opts.chained || rows.is_empty() {
             robot.set_home(&mut scene);
         }
-        let mut task = Task { position: v.pose.position, direction: v.pose.optical_axis(), focus: None };
+        let mut task = Task { position: v.pose.position, direction: v.pose.optical_axis(), focus };
         let st = drive(&mut scene, &robot, &c, &mut task, &cfg.motion, &watch, |_, _, _| Ok(()))?;
+        let (p, l) = (task.position, task.direction);
         let row = SweepRow {
             view: v.id,
+            target: [p.x, p.y, p.z],
+            direction: [l.x, l.y, l.z],
             termination: st.termination,
             sim_time_s: st.sim_time_s,
             position_error_m: st.final_position_error_m,
             direction_error: st.final_direction_error,
             contacts: st.robot_obstacle_contacts,
             unreachable: st.unreachable,
+            final_q: robot.q(&scene).iter().cloned().collect(),
         };
         progress(&row);
         rows.push(row);
     }
     Ok(rows)
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }

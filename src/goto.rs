@@ -43,6 +43,26 @@ impl GotoOptions {
             .and_then(|l| l.for_robot(robot.spec()))
             .map(|l| l.config)
             .unwrap_or_default();
+        Self::from_config(robot, target, direction, cfg)
+    }
+
+    /// The episode's settings with `sets` (`KEY=VALUE`, as `episode --set`) applied.
+    pub fn with_settings(
+        robot: RobotKind,
+        target: Point3<f64>,
+        direction: Vector3<f64>,
+        sets: &[String],
+    ) -> Result<Self> {
+        let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(robot.spec())?.config;
+        Ok(Self::from_config(robot, target, direction, cfg))
+    }
+
+    fn from_config(
+        robot: RobotKind,
+        target: Point3<f64>,
+        direction: Vector3<f64>,
+        cfg: crate::episode::EpisodeConfig,
+    ) -> Self {
         Self {
             robot,
             target,
@@ -91,8 +111,48 @@ pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
     motion::robot_scene(opts.robot, &opts.obstacles, opts.camera, opts.start.as_deref())
 }
 
+/// One control step of a goto (a row of `trace.csv`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TraceRow {
+    /// Simulated time since the start (s).
+    pub time_s: f64,
+    /// Base x, y (m) and yaw (rad).
+    pub base_x: f64,
+    /// See `base_x`.
+    pub base_y: f64,
+    /// See `base_x`.
+    pub base_yaw: f64,
+    /// Camera position (m).
+    pub camera_x: f64,
+    /// See `camera_x`.
+    pub camera_y: f64,
+    /// See `camera_x`.
+    pub camera_z: f64,
+    /// Camera position error (m).
+    pub position_error_m: f64,
+    /// Optical-axis error ||l - d||.
+    pub direction_error: f64,
+    /// Smallest visibility distance less d_th (m; empty without a focus point).
+    pub visibility_min_m: Option<f64>,
+    /// Smallest obstacle distance D~ of the camera and arm spheres (m; empty: none near).
+    pub ee_distance_m: Option<f64>,
+    /// Smallest obstacle distance D~ of the base spheres (m; empty: none near).
+    pub base_distance_m: Option<f64>,
+    /// Commanded base velocity: x, y (m/s), yaw (rad/s).
+    pub base_vx: f64,
+    /// See `base_vx`.
+    pub base_vy: f64,
+    /// See `base_vx`.
+    pub base_wz: f64,
+}
+
 /// Runs a goto; returns the report (and the final scene for inspection).
 pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
+    run_traced(opts).map(|(r, s, robot, _)| (r, s, robot))
+}
+
+/// Runs a goto; returns the report, the final scene and the per-step trace.
+pub fn run_traced(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot, Vec<TraceRow>)> {
     let n = opts.direction.norm();
     if !(n > 1e-9 && n.is_finite()) {
         return Err(Error::Input(format!("--direction {:?}: expected a non-zero vector", opts.direction)));
@@ -106,7 +166,30 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
     let mut task = Task { position: opts.target, direction: opts.direction / n, focus: opts.focus };
     let watch = Watch::new(&scene, opts.obstacles.len());
     let t = std::time::Instant::now();
-    let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &opts.limits, &watch, |_, _, _| Ok(()))?;
+    let mut trace = vec![];
+    let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &opts.limits, &watch, |sc, _, rec| {
+        let q = robot.q(sc);
+        let e = &rec.output.error;
+        let v = &rec.output.qdot;
+        trace.push(TraceRow {
+            time_s: rec.time_s,
+            base_x: q[0],
+            base_y: q[1],
+            base_yaw: q[2],
+            camera_x: rec.camera.x,
+            camera_y: rec.camera.y,
+            camera_z: rec.camera.z,
+            position_error_m: e.rows(0, 3).norm(),
+            direction_error: e.rows(3, 3).norm(),
+            visibility_min_m: rec.output.visibility.map(|d| d.iter().cloned().fold(f64::INFINITY, f64::min)),
+            ee_distance_m: rec.output.ee_distance,
+            base_distance_m: rec.output.base_distance,
+            base_vx: v[0],
+            base_vy: v[1],
+            base_wz: v[2],
+        });
+        Ok(())
+    })?;
     let wall_s = t.elapsed().as_secs_f64();
     let cam = robot.camera_pose(&scene);
     let l = cam.optical_axis();
@@ -124,13 +207,20 @@ pub fn run(opts: &GotoOptions) -> Result<(GotoReport, Scene, Robot)> {
         final_base: [q[0], q[1], q[2]],
         wall_s,
     };
-    Ok((report, scene, robot))
+    Ok((report, scene, robot, trace))
 }
 
-/// Runs a goto and writes `out/goto.json`.
+/// Runs a goto and writes `out/goto.json` and `out/trace.csv` (one row per control step).
 pub fn run_to_dir(opts: &GotoOptions, out: &Path) -> Result<GotoReport> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let (report, _, _) = run(opts)?;
+    let (report, _, _, trace) = run_traced(opts)?;
     crate::util::write_json_atomic(&out.join("goto.json"), &report)?;
+    let path = out.join("trace.csv");
+    let file = std::fs::File::create(&path).map_err(|e| Error::io(&path, e))?;
+    let mut w = csv::Writer::from_writer(file);
+    for row in &trace {
+        w.serialize(row).map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
+    }
+    w.flush().map_err(|e| Error::io(&path, e))?;
     Ok(report)
 }

@@ -124,6 +124,12 @@ enum Command {
         /// Simulated-time limit, seconds.
         #[arg(long, default_value_t = focusnbv::motion::MotionLimits::default().time_limit_s)]
         time_limit: f64,
+        /// Start configuration: base x, y, yaw, then the arm's joints (default: home).
+        #[arg(long, allow_hyphen_values = true, value_delimiter = ',')]
+        start: Option<Vec<f64>>,
+        /// Episode settings, e.g. --set controller.lambda_v=2
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
         #[arg(long)]
         out: PathBuf,
     },
@@ -193,6 +199,14 @@ enum Command {
         /// sweep: every N-th candidate view.
         #[arg(long, default_value_t = 1)]
         every: usize,
+        /// sweep: keep the object's centre in view on the way (the soft
+        /// visibility constraint, as the only_visibility method does).
+        #[arg(long)]
+        focus_center: bool,
+        /// sweep: visit the views in the order k * STRIDE mod count (long
+        /// trips when chained, as in episodes; coprime with the count).
+        #[arg(long, default_value_t = 1)]
+        stride: usize,
         /// sweep: episode settings, e.g. --set controller.posture_weight=0
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
@@ -668,10 +682,11 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             println!("wall              {:.1} s", report.wall_s);
             println!("wrote {} and {}", out.join("map.bt").display(), out.join("scan.json").display());
         }
-        Command::Goto { robot, target, direction, focus, scene, without, time_limit, out } => {
+        Command::Goto { robot, target, direction, focus, scene, without, time_limit, start, sets, out } => {
             let kind = RobotKind::parse(&robot)?;
-            let mut opts =
-                GotoOptions::new(kind, parse_vec3("--target", &target)?.into(), parse_vec3("--direction", &direction)?);
+            let (p, d) = (parse_vec3("--target", &target)?.into(), parse_vec3("--direction", &direction)?);
+            let mut opts = GotoOptions::with_settings(kind, p, d, &sets)?;
+            opts.start = start;
             opts.focus = focus.map(|f| parse_vec3("--focus", &f).map(Point3::from)).transpose()?;
             opts.obstacles = load_obstacles(&scene)?;
             opts.limits.time_limit_s = time_limit;
@@ -694,7 +709,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 "QP                 median {:.3} ms, failures {}",
                 r.stats.qp_solve_ms_median, r.stats.qp_failures
             );
-            println!("wrote {}", out.join("goto.json").display());
+            println!("wrote {}/{{goto.json, trace.csv}}", out.display());
         }
         Command::Config { profile } => {
             let cfg = LoadedConfig::load_profile(Profile::parse(&profile)?, None, &[])?.config;
@@ -764,9 +779,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             println!("wrote {}/{{result.json, steps.csv, map.bt, episode.mcap}}", out.display());
             println!("open the log in Foxglove: {}", out.join("episode.mcap").display());
         }
-        Command::Bench { what: BenchWhat::Sweep, json, robot, scene, chained, every, sets, .. } => {
+        Command::Bench {
+            what: BenchWhat::Sweep,
+            json,
+            robot,
+            scene,
+            chained,
+            every,
+            focus_center,
+            stride,
+            sets,
+            ..
+        } => {
             let kind = RobotKind::parse(&robot)?;
-            let rows = focusnbv::bench::sweep(kind, load_obstacles(&scene)?, chained, every, &sets, |r| {
+            let opts = focusnbv::bench::SweepOptions { chained, every, focus_center, stride };
+            let rows = focusnbv::bench::sweep(kind, load_obstacles(&scene)?, opts, &sets, |r| {
                 if !json {
                     println!(
                         "view {:>3}  {:<11} {:>6.1} s  position {:.4} m  direction {:.4}  contacts {}{}",
@@ -790,8 +817,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
                 let t: f64 = rows.iter().map(|r| r.sim_time_s).sum();
                 let c: usize = rows.iter().map(|r| r.contacts).sum();
                 println!(
-                    "{robot} {scene}{}: {counts:?}, {t:.0} s simulated, {c} contacts",
-                    if chained { " chained" } else { "" }
+                    "{robot} {scene}{}{}: {counts:?}, {t:.0} s simulated, {c} contacts",
+                    if chained { " chained" } else { "" },
+                    if focus_center { " focus centre" } else { "" }
                 );
             }
         }

@@ -157,6 +157,9 @@ pub struct MotionStats {
     pub min_visibility_distance_m: Option<f64>,
     /// Control steps whose QP was not accepted (zero velocities sent).
     pub qp_failures: usize,
+    /// Control steps whose QP was infeasible with the circulation row and
+    /// was solved without it.
+    pub circulation_dropped: usize,
     /// Median QP solve time (ms, wall).
     pub qp_solve_ms_median: f64,
     /// Largest excursion past an arm joint limit (rad; 0 when none).
@@ -276,6 +279,7 @@ pub fn drive(
         max_visibility_violation_m: 0.0,
         min_visibility_distance_m: None,
         qp_failures: 0,
+        circulation_dropped: 0,
         qp_solve_ms_median: f64::NAN,
         max_joint_limit_violation_rad: 0.0,
         camera_travel_m: 0.0,
@@ -294,6 +298,7 @@ pub fn drive(
         if !out.status.accepted() {
             stats.qp_failures += 1;
         }
+        stats.circulation_dropped += usize::from(out.circulation_dropped);
         if let Some(d) = out.visibility {
             let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
             stats.max_visibility_violation_m = stats.max_visibility_violation_m.max(-m);

@@ -353,8 +353,56 @@ fn the_legged_trunk_oscillates_and_the_controller_converges() {
 
 /// Every 10th candidate view, from home or chained: how each drive ended.
 fn sweep(kind: RobotKind, scene: &str, chained: bool) -> Vec<focusnbv::bench::SweepRow> {
+    let opts = focusnbv::bench::SweepOptions { chained, every: 10, focus_center: false, stride: 1 };
+    sweep_with(kind, scene, opts)
+}
+
+fn sweep_with(kind: RobotKind, scene: &str, opts: focusnbv::bench::SweepOptions) -> Vec<focusnbv::bench::SweepRow> {
     let obstacles = focusnbv::sim::scene::load_obstacles(scene).unwrap();
-    focusnbv::bench::sweep(kind, obstacles, chained, 10, &[], |_| {}).unwrap()
+    focusnbv::bench::sweep(kind, obstacles, opts, &[], |_| {}).unwrap()
+}
+
+#[test]
+fn with_the_centre_in_view_both_robots_make_long_trips_round_the_cluttered_scene() {
+    // every 10th view in the order k * 7 mod 20: chained trips of 126 deg round
+    // the object, as an episode's NBVs are, the object's centre kept in view
+    // (the only_visibility method's constraint). Measured: wheeled 20 of 20
+    // (12 of 20 with the paper's straight position error: it stalled against
+    // the forbidden cylinder or circled the wrong way), legged 20 of 20.
+    let opts = focusnbv::bench::SweepOptions { chained: true, every: 10, focus_center: true, stride: 7 };
+    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+        let rows = sweep_with(kind, "cluttered", opts);
+        assert_eq!(rows.len(), 20);
+        let reached = rows.iter().filter(|r| r.termination == focusnbv::motion::Termination::Converged).count();
+        assert!(reached >= 19, "{kind:?}: {reached} of 20: {rows:?}");
+        assert_eq!(rows.iter().map(|r| r.contacts).sum::<usize>(), 0, "{kind:?}: {rows:?}");
+        // the trips are long: from one view to the next is 126 deg round
+        let (a, b) = (rows[0].target, rows[1].target);
+        let turn = (a[1].atan2(a[0]) - b[1].atan2(b[0])).abs().to_degrees();
+        assert!((turn - 126.0).abs() < 1e-6 || (turn - 234.0).abs() < 1e-6, "{turn}");
+    }
+}
+
+#[test]
+fn a_view_straight_across_the_object_is_reached_with_the_centre_in_view() {
+    // from home (camera at (3, 0), facing the axis) to the view opposite: the
+    // straight position error points through the forbidden cylinder with no
+    // component along it, and the visibility constraint holds the camera's
+    // turn; with the paper's error the camera stood pressed against the
+    // cylinder (stalled after 17 s, 5.87 m short)
+    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(-3.0, 0.0, 0.45), Vector3::x());
+    opts.focus = Some(Point3::new(0.0, 0.0, 0.45));
+    let (r, _, _) = goto::run(&opts).unwrap();
+    assert_eq!(r.stats.termination, focusnbv::motion::Termination::Converged, "{:?}", r.stats);
+    assert!(r.stats.final_position_error_m < 0.01 && r.stats.final_direction_error < 0.01);
+    // the centre stayed in the real field of view on the way
+    assert!(r.stats.min_visibility_distance_m.unwrap() > 0.0, "{:?}", r.stats);
+    let mut paper = opts.clone();
+    paper.controller.task_path_round_cylinder = false;
+    paper.limits.time_limit_s = 60.0;
+    let (p, _, _) = goto::run(&paper).unwrap();
+    assert_ne!(p.stats.termination, focusnbv::motion::Termination::Converged, "{:?}", p.stats);
+    assert!(p.stats.final_position_error_m > 5.0, "{:?}", p.stats);
 }
 
 #[test]
@@ -429,4 +477,37 @@ fn the_turn_target_steps_towards_the_goal_and_breaks_the_180_degree_saddle() {
     let d = Vector3::new(0.8, 0.6, 0.0);
     let t = turn_target(&l, &d, 0.5);
     assert!((t.dot(&l).acos() - 0.5).abs() < 1e-9 && t.cross(&l).dot(&d.cross(&l)) > 0.0);
+}
+
+#[test]
+fn a_qp_made_infeasible_by_the_circulation_is_solved_without_it() {
+    // where a chained sweep of `cluttered:1` wedged the wheeled robot: the base
+    // against a box, the camera 1 cm from the forbidden cylinder; the
+    // circulation asks 0.035 m/s towards the cylinder, more than the camera's
+    // VFI and the arm's speed limits leave (every QP infeasible: zero commands
+    // for the rest of the sweep). The yaw is as the sweep left it, 53 turns on.
+    let obstacles = focusnbv::sim::scene::load_obstacles("cluttered:1").unwrap();
+    let target = Point3::new(2.121, 2.121, 0.45);
+    let mut opts = GotoOptions::new(RobotKind::Wheeled, target, Vector3::new(-1.0, -1.0, 0.0));
+    opts.obstacles = obstacles.clone();
+    opts.start = Some(vec![0.219, -3.385, 334.495, 0.157, 0.656, 0.706, 0.787, 0.0]);
+    let (mut scene, robot) = goto_scene(&opts).unwrap();
+    scene.data.forward();
+    let solids = obstacles.iter().map(|o| o.solid()).collect();
+    let c = motion::controller_for(&robot, opts.controller, solids, &opts.camera).unwrap();
+    let st = robot.state(&scene);
+    let task = Task { position: target, direction: Vector3::new(-1.0, -1.0, 0.0).normalize(), focus: None };
+    let (qp, _) = c.build(&st, &task);
+    assert!(qp.groups.contains(&focusnbv::control::Constraint::Circulation));
+    assert_eq!(qp.solve().unwrap().1, focusnbv::control::qp::QpStatus::Infeasible);
+    let out = c.compute(&st, &task);
+    assert!(out.status.accepted() && out.circulation_dropped, "{:?}", out.status);
+    // the answer keeps every other row (VFIs, limits)
+    let x: Vec<f64> = out.qdot.iter().cloned().collect();
+    assert!(qp.without(focusnbv::control::Constraint::Circulation).max_violation(&x) < 1e-6);
+    assert!(out.qdot.norm() > 1e-3, "{:?}", out.qdot);
+    // and the robot drives out and on to the view
+    let r = goto::run(&opts).unwrap().0;
+    assert_eq!(r.stats.termination, Termination::Converged, "{:?}", r.stats);
+    assert!(r.stats.circulation_dropped > 0);
 }

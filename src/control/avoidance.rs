@@ -86,3 +86,133 @@ pub fn sense_towards(d: &ConfigDistance, v: [f64; 2]) -> f64 {
         1.0
     }
 }
+
+/// The shortest way from `from` to `target` in the plane that stays outside
+/// the circle of `radius` about the origin (the forbidden cylinder seen from
+/// above): its length and the unit direction of its first leg. The straight
+/// segment where it clears the circle; else the line from `from` touching the
+/// circle on the side of the shorter angular way round, the arc, and the line
+/// touching it to `target` (points on or inside the circle count as on it).
+///
+/// Why: the paper's task error pulls the camera straight at a view across the
+/// object, into the forbidden cylinder; where the pull is radial its
+/// component along the cylinder vanishes, and the camera stood pressed
+/// against it (`bench sweep --focus-center`, views across from home). The
+/// length of this path is a navigation function round one convex obstacle:
+/// no point but the target is a minimum of it.
+pub fn path_round_cylinder(from: [f64; 2], target: [f64; 2], radius: f64) -> (f64, [f64; 2]) {
+    let v = [target[0] - from[0], target[1] - from[1]];
+    let len = v[0].hypot(v[1]);
+    let straight = (len, if len > 0.0 { [v[0] / len, v[1] / len] } else { [0.0, 0.0] });
+    let (rf, rt) = (from[0].hypot(from[1]).max(radius), target[0].hypot(target[1]).max(radius));
+    if radius <= 0.0 || rf <= 0.0 || rt <= 0.0 {
+        return straight;
+    }
+    // the segment between the ends moved out onto the circle (a target inside
+    // it is approached straight, up to the circle), and its closest point to the axis
+    let scale = |p: [f64; 2], r: f64| {
+        let n = p[0].hypot(p[1]);
+        if n > 0.0 {
+            [p[0] * r / n, p[1] * r / n]
+        } else {
+            [r, 0.0]
+        }
+    };
+    let (f, g) = (scale(from, rf), scale(target, rt));
+    let w = [g[0] - f[0], g[1] - f[1]];
+    let w2 = w[0] * w[0] + w[1] * w[1];
+    let t = if w2 > 0.0 { (-(f[0] * w[0] + f[1] * w[1]) / w2).clamp(0.0, 1.0) } else { 0.0 };
+    if (f[0] + t * w[0]).hypot(f[1] + t * w[1]) >= radius * (1.0 - 1e-9) {
+        return straight;
+    }
+    let a = from[1].atan2(from[0]);
+    let mut turn = target[1].atan2(target[0]) - a;
+    turn = (turn + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    let s = if turn >= 0.0 { 1.0 } else { -1.0 };
+    // each touching line leaves its end acos(radius / r) round from it
+    let (off_f, off_t) = ((radius / rf).acos(), (radius / rt).acos());
+    let arc = (turn.abs() - off_f - off_t).max(0.0);
+    let length = (rf * rf - radius * radius).sqrt() + radius * arc + (rt * rt - radius * radius).sqrt();
+    // the direction to the axis turned by the touching line's angle asin(radius / r)
+    let h = a + std::f64::consts::PI - s * (radius / rf).asin();
+    (length, [h.cos(), h.sin()])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: [f64; 2], b: [f64; 2]) -> bool {
+        (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12
+    }
+
+    #[test]
+    fn the_path_is_straight_past_the_cylinder_and_wraps_round_it_behind() {
+        // a neighbour on the same side: the straight segment
+        let (l, h) = path_round_cylinder([3.0, 0.0], [3.0, 1.0], 2.75);
+        assert!((l - 1.0).abs() < 1e-12 && close(h, [0.0, 1.0]));
+        // across the object, a little counter-clockwise: the line touching the
+        // cylinder on the counter-clockwise side (its touch point is at
+        // acos(2.75 / 3) from the start's azimuth, at right angles to the heading)
+        let a = 170f64.to_radians();
+        let (l, h) = path_round_cylinder([3.0, 0.0], [3.0 * a.cos(), 3.0 * a.sin()], 2.75);
+        // two touching lines and the arc between the touch points
+        let arc = a - 2.0 * (2.75f64 / 3.0).acos();
+        assert!((l - (2.0 * (9.0f64 - 2.75 * 2.75).sqrt() + 2.75 * arc)).abs() < 1e-12, "{l}");
+        // longer than the chord through the object, shorter than the ring at 3 m
+        assert!(l > 6.0 * (a / 2.0).sin() && l < 3.0 * a);
+        let touch = (2.75f64 / 3.0).acos();
+        let p = [2.75 * touch.cos(), 2.75 * touch.sin()];
+        assert!((h[0].hypot(h[1]) - 1.0).abs() < 1e-12);
+        assert!((h[0] * p[0] + h[1] * p[1]).abs() < 1e-12, "{h:?}");
+        assert!(h[1] > 0.0 && h[0] < 0.0, "{h:?}");
+        // the line from the start through the touch point
+        let (u, w) = (p[0] - 3.0, p[1]);
+        assert!((u * h[1] - w * h[0]).abs() < 1e-12 && u * h[0] + w * h[1] > 0.0);
+        // a little clockwise of straight across: mirrored
+        let (m, g) = path_round_cylinder([3.0, 0.0], [3.0 * (-a).cos(), 3.0 * (-a).sin()], 2.75);
+        assert!(close(g, [h[0], -h[1]]) && (m - l).abs() < 1e-12, "{g:?}");
+        // on the cylinder: its tangent, in the shorter sense
+        let b = 100f64.to_radians();
+        let (_, h) = path_round_cylinder([2.75 * b.cos(), 2.75 * b.sin()], [-3.0, -0.5], 2.75);
+        assert!(close(h, [-b.sin(), b.cos()]), "{h:?}");
+        // a target inside the cylinder at the same azimuth: straight at it
+        let (l, h) = path_round_cylinder([3.0, 0.0], [2.0, 0.0], 2.87);
+        assert!((l - 1.0).abs() < 1e-12 && close(h, [-1.0, 0.0]));
+        // no cylinder: always straight
+        let (l, h) = path_round_cylinder([3.0, 0.0], [-3.0, 0.0], 0.0);
+        assert!((l - 6.0).abs() < 1e-12 && close(h, [-1.0, 0.0]));
+    }
+
+    #[test]
+    fn the_path_length_falls_along_its_heading_everywhere_but_at_the_target() {
+        // a navigation function: from points all round the ring, a small step
+        // along the heading shortens the path by the step (its gradient is the
+        // heading), and the length is continuous where the segment starts to clear
+        let target = [-2.9, 0.6];
+        for k in 0..72 {
+            let a = (k as f64 * 5.0 + 1.0).to_radians();
+            for r in [2.9, 3.3, 4.0] {
+                let p = [r * a.cos(), r * a.sin()];
+                let (l, h) = path_round_cylinder(p, target, 2.75);
+                let e = 1e-6;
+                let (l2, _) = path_round_cylinder([p[0] + e * h[0], p[1] + e * h[1]], target, 2.75);
+                assert!(((l - l2) / e - 1.0).abs() < 1e-4, "at {k}, {r}: {l} -> {l2}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_circulation_sense_follows_the_heading() {
+        // a distance growing with x (an obstacle at -x): Omega grad = (0, -1)
+        let d = ConfigDistance { value: 0.05, gradient: DVector::from_vec(vec![1.0, 0.0, 0.0]) };
+        for (v, sense, ty) in [([0.0, -1.0], 1.0, -1.0), ([0.0, 1.0], -1.0, 1.0)] {
+            let s = sense_towards(&d, v);
+            assert_eq!(s, sense);
+            let (row, bound) = circulation_row(&d, 0.044, 0.14, s).unwrap();
+            // -T^T qdot <= -beta: the row is -T; T heads along v
+            assert!((-row[1] - ty).abs() < 1e-12 && row[0].abs() < 1e-12);
+            assert!((bound + 0.044 * (1.0 - 0.05 / 0.14)).abs() < 1e-12);
+        }
+    }
+}

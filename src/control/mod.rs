@@ -12,6 +12,11 @@
 //!       -J_v qdot - kappa         <= lambda_v d~_v       soft visibility, kappa >= 0
 //! ```
 //! with `lambda_kappa = alpha ||p~||^gamma`. Every group can be switched off.
+//! The reference `-lambda x~` is ours in three ways, each a setting of
+//! [`ControllerConfig`]: capped to what the robot can do, its optical-axis part
+//! turned at most `direction_step_deg` at a time, and its position part the
+//! shortest way round the forbidden cylinder where the straight line to the
+//! view crosses it ([`avoidance::path_round_cylinder`]).
 
 pub mod avoidance;
 pub mod qp;
@@ -23,7 +28,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::geometry::Solid;
 use crate::robot::KinematicState;
-use avoidance::{circulation_row, combine, forbidden_distance, obstacle_distance, sense_towards, ConfigDistance};
+use avoidance::{
+    circulation_row, combine, forbidden_distance, obstacle_distance, path_round_cylinder, sense_towards, ConfigDistance,
+};
 use qp::{Qp, QpStatus};
 
 /// A group of the QP's inequality rows, switchable as a whole.
@@ -217,13 +224,21 @@ pub struct ControllerConfig {
     /// base: without it a view straight across the object stalls at the
     /// cylinder (`bench sweep`).
     pub circulate_forbidden: bool,
-    /// Circulate in the sense that heads for the target (T or -T) instead of
-    /// the fixed sense of the paper's Omega (which turns clockwise round
-    /// obstacles). On by default: with the fixed sense the wheeled robot
-    /// reached 5 of 20 views of the cluttered scene, with this 19 (`bench
-    /// sweep --scene cluttered --every 10`). It cannot pass a wide wall with
-    /// the target straight behind it (the sense flips there).
+    /// Circulate in the sense that heads for the target (T or -T: the one
+    /// along the first leg of the camera's shortest way round the forbidden
+    /// cylinder, the straight line where that clears it) instead of the fixed
+    /// sense of the paper's Omega (which turns clockwise round obstacles). On
+    /// by default: with the fixed sense the wheeled robot reached 5 of 20
+    /// views of the cluttered scene, with this 19 (`bench sweep --scene
+    /// cluttered --every 10`). It cannot pass a wide wall with the target
+    /// straight behind it (the sense flips there).
     pub circulation_toward_target: bool,
+    /// The camera's position error in the task's reference is the shortest
+    /// way round the forbidden cylinder (its length along its first leg)
+    /// instead of the straight vector through it (identical where the straight
+    /// line clears the cylinder; [`avoidance::path_round_cylinder`]). False: the
+    /// paper's straight error.
+    pub task_path_round_cylinder: bool,
     /// Radius of the forbidden vertical cylinder around the object axis (m).
     pub forbidden_radius_m: f64,
     /// Velocity limit of each base joint: x and y (m/s), yaw (rad/s).
@@ -259,6 +274,7 @@ impl Default for ControllerConfig {
             circulation_d0_m: 0.14,
             circulate_forbidden: true,
             circulation_toward_target: true,
+            task_path_round_cylinder: true,
             forbidden_radius_m: 2.75,
             base_velocity_limit: 0.1,
             arm_velocity_limit: 0.1,
@@ -368,6 +384,8 @@ pub struct ControlOutput {
     pub qdot: DVector<f64>,
     /// The solver's outcome.
     pub status: QpStatus,
+    /// The QP was infeasible with the circulation row and was solved without it.
+    pub circulation_dropped: bool,
     /// Wall time of the QP solve (s).
     pub solve_s: f64,
     /// Task error x~ = x - x_d: camera position (m), then optical axis l - d.
@@ -469,6 +487,17 @@ impl Controller {
                 steer[3 + i] = st.l[i] - t[i];
             }
         }
+        // the camera's way round the forbidden cylinder: its length replaces the
+        // straight position error in the reference where the straight line
+        // crosses the cylinder (the same there otherwise), and its first leg
+        // sets the circulation's sense
+        let (cam, tgt) = (st.camera.position, task.position);
+        let r_path = if g.forbidden_region { c.forbidden_radius_m + st.ee_sphere.radius } else { 0.0 };
+        let (path_len, heading) = path_round_cylinder([cam.x, cam.y], [tgt.x, tgt.y], r_path);
+        if c.task_path_round_cylinder {
+            steer[0] = -path_len * heading[0];
+            steer[1] = -path_len * heading[1];
+        }
         let vis = if g.visibility { task.focus } else { None };
         let nk = if vis.is_some() { 4 } else { 0 };
         let p_err = (st.camera.position - task.position).norm();
@@ -568,12 +597,7 @@ impl Controller {
                 // the paper's fixed sense, or the one heading towards the target
                 // (re-chosen at every step: holding it once chosen was measured
                 // worse round the cluttered scene's posts, 8 of 20 views against 19)
-                let sense = if c.circulation_toward_target {
-                    let v = task.position - st.camera.position;
-                    sense_towards(&d, [v.x, v.y])
-                } else {
-                    1.0
-                };
+                let sense = if c.circulation_toward_target { sense_towards(&d, heading) } else { 1.0 };
                 if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, sense) {
                     let mut r = vec![0.0; n + nk];
                     r[..3].copy_from_slice(&row);
@@ -624,10 +648,23 @@ impl Controller {
 
     /// One control step: the QP's joint velocities, or zero velocities when the
     /// solver does not report Solved or AlmostSolved. Never non-finite.
+    ///
+    /// When the QP is infeasible with the circulation row in, it is solved
+    /// again without it (`circulation_dropped`): the row asks a minimum speed
+    /// along the obstacle, a way out of local minima, not safety, and next to
+    /// the forbidden cylinder that speed can exceed what the VFIs allow the
+    /// camera (measured: the wheeled robot wedged between a box and the
+    /// cylinder, every QP infeasible, zero commands for the rest of a sweep).
     pub fn compute(&self, st: &KinematicState, task: &Task) -> ControlOutput {
-        let (qp, info) = self.build(st, task);
+        let (mut qp, info) = self.build(st, task);
         let t = std::time::Instant::now();
-        let sol = qp.solve();
+        let mut sol = qp.solve();
+        let mut circulation_dropped = false;
+        if matches!(sol, Ok((_, QpStatus::Infeasible))) && qp.groups.contains(&Constraint::Circulation) {
+            qp = qp.without(Constraint::Circulation);
+            sol = qp.solve();
+            circulation_dropped = true;
+        }
         let solve_s = t.elapsed().as_secs_f64();
         let n = st.q.len();
         let (qdot, status) = match sol {
@@ -640,6 +677,7 @@ impl Controller {
         ControlOutput {
             qdot,
             status,
+            circulation_dropped,
             solve_s,
             error: info.error,
             visibility: info.visibility,

@@ -91,6 +91,18 @@ impl Qp {
         }
     }
 
+    /// The same QP with the rows of `group` left out.
+    pub fn without(&self, group: Constraint) -> Qp {
+        let keep: Vec<usize> = (0..self.a.len()).filter(|&i| self.groups[i] != group).collect();
+        Qp {
+            p: self.p.clone(),
+            q: self.q.clone(),
+            a: keep.iter().map(|&i| self.a[i].clone()).collect(),
+            b: keep.iter().map(|&i| self.b[i]).collect(),
+            groups: keep.iter().map(|&i| self.groups[i]).collect(),
+        }
+    }
+
     /// Largest violation `row . z - bound` over the rows (<= 0 when all hold).
     pub fn max_violation(&self, z: &[f64]) -> f64 {
         self.a
