@@ -461,6 +461,26 @@ fn a_target_inside_the_forbidden_cylinder_is_reported_unreachable_with_its_resid
     assert!(r.stats.unreachable.as_deref().unwrap().contains("forbidden"));
     // the camera stops at the cylinder (2.75 m + its 0.12 m sphere): 0.87 m short
     assert!((r.stats.final_position_error_m - 0.87).abs() < 0.05, "{}", r.stats.final_position_error_m);
+    // trace.csv: one row per control step and the final one, ending where goto.json does
+    let mut csv = csv::Reader::from_path(dir.path().join("trace.csv")).unwrap();
+    let head = csv.headers().unwrap().clone();
+    let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = csv.records().map(|r| r.unwrap()).collect();
+    assert_eq!(rows.len(), r.stats.control_steps + 1);
+    let last = rows.last().unwrap();
+    let e: f64 = last[col("position_error_m")].parse().unwrap();
+    assert!((e - r.stats.final_position_error_m).abs() < 1e-9);
+    let x: f64 = last[col("camera_x")].parse().unwrap();
+    assert!((x - r.final_position[0]).abs() < 1e-9, "{x} {:?}", r.final_position);
+    // no focus point: no visibility distance
+    assert!(last[col("visibility_min_m")].is_empty());
+}
+
+#[test]
+fn a_sweep_stride_must_be_coprime_with_the_views_swept() {
+    let opts = focusnbv::bench::SweepOptions { chained: true, every: 10, focus_center: false, stride: 4 };
+    let e = focusnbv::bench::sweep(RobotKind::Wheeled, vec![], opts, &[], |_| {}).unwrap_err().to_string();
+    assert!(e.contains("--stride 4") && e.contains("coprime with the 20 views"), "{e}");
 }
 
 #[test]
