@@ -85,10 +85,17 @@ pub struct RobotSpec {
     pub home_arm: &'static [f64],
     /// The legged robot's trot; None for the wheeled robot.
     pub gait: Option<GaitSpec>,
-    /// Whether the base's circulation constraint is on by default. The paper
-    /// circulates the wheeled base in clutter; its fixed sense (Omega) turns the
-    /// long legged trunk the wrong way round posts as often as not.
+    /// Whether the base's circulation constraint is on by default (both: the
+    /// paper circulates the base in clutter).
     pub circulation: bool,
+    /// Default of `controller.circulate_forbidden`: whether the base also
+    /// circulates round the forbidden cylinder. Off for the legged robot:
+    /// with it, the trunk dithered round the cylinder (chained 139 deg trips
+    /// in the cluttered scene, 182 of 200 with 18 time limits); without any
+    /// circulation it stalled behind obstacles (192 of 200; 10-NBV clutter
+    /// episodes over three layouts 98 of 120 segments, sampling 15 of 30);
+    /// circulating round obstacles only, 196 of 200 and 113 of 120 (issue 9).
+    pub circulate_forbidden: bool,
     /// Default of the controller's posture weight (`controller.posture_weight`),
     /// measured by `bench sweep`: the wheeled robot's 5-DoF arm folds
     /// against its limits without the posture term; the legged robot's
@@ -119,6 +126,7 @@ pub const WHEELED: RobotSpec = RobotSpec {
     home_arm: &[0.0, std::f64::consts::FRAC_PI_6, 0.4957, 0.5515, 0.0],
     gait: None,
     circulation: true,
+    circulate_forbidden: true,
     posture_weight: 0.05,
     task_speed_limit_m_s: 0.2,
 };
@@ -172,7 +180,8 @@ pub const LEGGED: RobotSpec = RobotSpec {
         full_trot_turn_rad_s: 0.05,
         ease_per_step: 0.2,
     }),
-    circulation: false,
+    circulation: true,
+    circulate_forbidden: false,
     posture_weight: 0.0,
     task_speed_limit_m_s: 0.4,
 };

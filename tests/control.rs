@@ -217,7 +217,7 @@ fn both_robots_detour_around_obstacles_without_contact() {
         // little inwards and the way round is outwards, which is the fixed
         // sense of the paper's circulation here. The legged base travels
         // farther out: the post sits a little outwards and the way round is
-        // inwards (the legged robot does not circulate by default).
+        // inwards (the legged robot circulates round obstacles only).
         let mid = [(home[0] + end[0]) / 2.0, (home[1] + end[1]) / 2.0];
         let r = mid[0].hypot(mid[1]);
         let shift = if kind == RobotKind::Wheeled { -0.1 } else { 0.1 };

@@ -304,7 +304,9 @@ fn robot_defaults_apply_where_the_user_set_nothing() {
     assert_eq!(legged.config.views.height_m, 0.8);
     assert_eq!(legged.config.rrt.z_min_m, 0.75);
     assert!(legged.config.rrt.z_max_m > 0.75);
-    assert!(!legged.config.controller.constraints.circulation);
+    // the legged trunk circulates round obstacles, not round the forbidden cylinder
+    assert!(legged.config.controller.constraints.circulation);
+    assert!(!legged.config.controller.circulate_forbidden);
     // and not for the wheeled one (0.45 m views: the band ends at 0.7 m)
     let e = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"]))
         .unwrap()
@@ -325,6 +327,13 @@ fn robot_defaults_apply_where_the_user_set_nothing() {
     let w = LoadedConfig::load(None, &[]).unwrap().for_robot(RobotKind::Wheeled.spec()).unwrap();
     assert_eq!(w.config.rrt.clearance_m, RobotKind::Wheeled.spec().ee_sphere.radius);
     assert!(w.config.controller.constraints.circulation);
+    assert!(w.config.controller.circulate_forbidden);
+    // a user's value wins for the legged robot too
+    let l = LoadedConfig::load(None, &set(&["controller.circulate_forbidden=true"]))
+        .unwrap()
+        .for_robot(RobotKind::Legged.spec())
+        .unwrap();
+    assert!(l.config.controller.circulate_forbidden);
 }
 
 #[test]

@@ -289,8 +289,8 @@ impl LoadedConfig {
     }
 
     /// Robot-specific defaults for what the user did not set: view height,
-    /// RRT* height band and clearances, circulation, posture weight and task
-    /// speed limit; then validated.
+    /// RRT* height band and clearances, circulation (and whether round the
+    /// forbidden cylinder), posture weight and task speed limit; then validated.
     pub fn for_robot(mut self, spec: &RobotSpec) -> Result<Self> {
         let c = &mut self.config;
         if !self.user_keys.contains("views.height_m") {
@@ -304,6 +304,9 @@ impl LoadedConfig {
         }
         if !self.user_keys.contains("controller.constraints.circulation") {
             c.controller.constraints.circulation = spec.circulation;
+        }
+        if !self.user_keys.contains("controller.circulate_forbidden") {
+            c.controller.circulate_forbidden = spec.circulate_forbidden;
         }
         if !self.user_keys.contains("controller.posture_weight") {
             c.controller.posture_weight = spec.posture_weight;
