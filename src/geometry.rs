@@ -91,6 +91,15 @@ pub fn line_distance(p: &Point3<f64>, point: &Point3<f64>, dir: &Vector3<f64>) -
     Distance { value: n, gradient }
 }
 
+/// Distance in the plane from `p` to the segment from `a` to `b` (to `a`
+/// when the segment has no length).
+pub fn segment_point_distance(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let d2 = d[0] * d[0] + d[1] * d[1];
+    let t = if d2 > 0.0 { (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / d2).clamp(0.0, 1.0) } else { 0.0 };
+    (a[0] + t * d[0] - p[0]).hypot(a[1] + t * d[1] - p[1])
+}
+
 /// A static obstacle: a box (centre, half extents, yaw about z) or a finite
 /// vertical cylinder (axis through `center`, from `z_min` to `z_max`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -214,6 +223,14 @@ pub fn frustum_normals(hfov: f64, vfov: f64) -> [Vector3<f64>; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn segment_point_distance_takes_the_nearest_point_of_the_segment() {
+        // beside the middle, past an end, and a segment of no length
+        assert!((segment_point_distance([0.0, 0.0], [2.0, 0.0], [1.0, 0.5]) - 0.5).abs() < 1e-12);
+        assert!((segment_point_distance([0.0, 0.0], [2.0, 0.0], [3.0, 4.0]) - 17f64.sqrt()).abs() < 1e-12);
+        assert!((segment_point_distance([1.0, 1.0], [1.0, 1.0], [4.0, 5.0]) - 5.0).abs() < 1e-12);
+    }
 
     fn fd_gradient(f: impl Fn(&Point3<f64>) -> f64, p: &Point3<f64>) -> Vector3<f64> {
         let e = 1e-6;

@@ -4,6 +4,7 @@
 use focusnbv::control::avoidance::obstacle_distance;
 use focusnbv::control::visibility::visibility_distances;
 use focusnbv::control::{Controller, ControllerConfig, Task};
+use focusnbv::geometry::segment_point_distance;
 use focusnbv::goto::{self, goto_scene, GotoOptions};
 use focusnbv::motion::{self, MotionLimits, Termination, Watch};
 use focusnbv::planning::rng::Rng;
@@ -194,13 +195,6 @@ fn both_robots_reach_targets_in_free_space() {
             );
         }
     }
-}
-
-/// Shortest distance between the segment a-b and a point, in the plane.
-fn segment_point_distance(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let t = (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / (d[0] * d[0] + d[1] * d[1])).clamp(0.0, 1.0);
-    (a[0] + t * d[0] - p[0]).hypot(a[1] + t * d[1] - p[1])
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 use nalgebra::{DVector, Point3, Vector3};
 
-use crate::geometry::{line_distance, obstacles_distance, smin, Distance, Solid};
+use crate::geometry::{line_distance, obstacles_distance, segment_point_distance, smin, Distance, Solid};
 use crate::robot::Sphere;
 
 /// A distance in configuration space: value and gradient over the joints it
@@ -105,11 +105,11 @@ pub fn path_round_cylinder(from: [f64; 2], target: [f64; 2], radius: f64) -> (f6
     let len = v[0].hypot(v[1]);
     let straight = (len, if len > 0.0 { [v[0] / len, v[1] / len] } else { [0.0, 0.0] });
     let (rf, rt) = (from[0].hypot(from[1]).max(radius), target[0].hypot(target[1]).max(radius));
-    if radius <= 0.0 || rf <= 0.0 || rt <= 0.0 {
+    if radius <= 0.0 {
         return straight;
     }
     // the segment between the ends moved out onto the circle (a target inside
-    // it is approached straight, up to the circle), and its closest point to the axis
+    // it is approached straight, up to the circle): does it clear the circle?
     let scale = |p: [f64; 2], r: f64| {
         let n = p[0].hypot(p[1]);
         if n > 0.0 {
@@ -118,11 +118,7 @@ pub fn path_round_cylinder(from: [f64; 2], target: [f64; 2], radius: f64) -> (f6
             [r, 0.0]
         }
     };
-    let (f, g) = (scale(from, rf), scale(target, rt));
-    let w = [g[0] - f[0], g[1] - f[1]];
-    let w2 = w[0] * w[0] + w[1] * w[1];
-    let t = if w2 > 0.0 { (-(f[0] * w[0] + f[1] * w[1]) / w2).clamp(0.0, 1.0) } else { 0.0 };
-    if (f[0] + t * w[0]).hypot(f[1] + t * w[1]) >= radius * (1.0 - 1e-9) {
+    if segment_point_distance(scale(from, rf), scale(target, rt), [0.0, 0.0]) >= radius * (1.0 - 1e-9) {
         return straight;
     }
     let a = from[1].atan2(from[0]);
