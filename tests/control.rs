@@ -525,3 +525,36 @@ fn a_qp_made_infeasible_by_the_circulation_is_solved_without_it() {
     assert_eq!(r.stats.termination, Termination::Converged, "{:?}", r.stats);
     assert!(r.stats.circulation_dropped > 0);
 }
+
+#[test]
+fn the_base_settles_at_a_view_next_to_an_obstacle_as_the_circulation_fades() {
+    // view 153 of `cluttered:1` from home: the legged trunk ends within the
+    // circulation's D_0 of a box; with the paper's beta everywhere the row
+    // asks 0.043 m/s along the box at the view and the camera circles 1 cm
+    // short until the time limit
+    let obstacles = focusnbv::sim::scene::load_obstacles("cluttered:1").unwrap();
+    let target = Point3::new(0.0, -3.0, 0.8);
+    let direction = Vector3::new(0.0, 0.866_025_4, 0.5);
+    let run = |fades: bool| {
+        let mut opts = GotoOptions::new(RobotKind::Legged, target, direction);
+        opts.obstacles = obstacles.clone();
+        opts.controller.circulation_fades_near_target = fades;
+        opts.limits.time_limit_s = 120.0;
+        goto::run(&opts).unwrap().0
+    };
+    let faded = run(true);
+    assert_eq!(faded.stats.termination, Termination::Converged, "{:?}", faded.stats);
+    assert_eq!(faded.stats.robot_obstacle_contacts, 0);
+    let paper = run(false);
+    assert_eq!(paper.stats.termination, Termination::TimeLimit, "{:?}", paper.stats);
+    assert!(paper.stats.final_position_error_m < 0.05, "{:?}", paper.stats);
+}
+
+#[test]
+fn the_near_target_fade_is_one_beyond_a_metre_and_quadratic_within() {
+    use focusnbv::control::near_target_fade;
+    assert_eq!(near_target_fade(3.0), 1.0);
+    assert_eq!(near_target_fade(1.0), 1.0);
+    assert!((near_target_fade(0.5) - 0.25).abs() < 1e-12);
+    assert_eq!(near_target_fade(0.0), 0.0);
+}

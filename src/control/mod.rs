@@ -154,6 +154,13 @@ impl Default for ConstraintSet {
     }
 }
 
+/// The factor (||p~|| / 1 m)^2, capped at 1, by which the terms that are not
+/// the task (the arm's posture, the circulation's minimum speed) fade out
+/// within a metre of the target, so that the target stays an equilibrium.
+pub fn near_target_fade(p_err: f64) -> f64 {
+    p_err.min(1.0).powi(2)
+}
+
 /// Controller parameters (paper Table I; ours where docs/architecture.md says so).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -233,6 +240,14 @@ pub struct ControllerConfig {
     /// cluttered --every 10`). It cannot pass a wide wall with the target
     /// straight behind it (the sense flips there).
     pub circulation_toward_target: bool,
+    /// The circulation's minimum speed beta fades out near the target as the
+    /// posture term does, by (||p~|| / 1 m)^2 within a metre of it: with the
+    /// base within D_0 of an obstacle at the view, the paper's row asks a
+    /// speed along the obstacle that the view's pose cannot have, so the view
+    /// is no equilibrium (the legged robot ended 0.01 m short at the time
+    /// limit, commanded 0.043 m/s along a box: `goto --robot legged --scene
+    /// cluttered:1`, view 153). False: the paper's beta everywhere.
+    pub circulation_fades_near_target: bool,
     /// The camera's position error in the task's reference is the shortest
     /// way round the forbidden cylinder (its length along its first leg)
     /// instead of the straight vector through it (identical where the straight
@@ -274,6 +289,7 @@ impl Default for ControllerConfig {
             circulation_d0_m: 0.14,
             circulate_forbidden: true,
             circulation_toward_target: true,
+            circulation_fades_near_target: true,
             task_path_round_cylinder: true,
             forbidden_radius_m: 2.75,
             base_velocity_limit: 0.1,
@@ -531,7 +547,7 @@ impl Controller {
             qp.p[(n + k, n + k)] = 2.0 * lambda_kappa;
         }
         // fades out near the target, so that it never biases where the task settles
-        let w = c.posture_weight * p_err.min(1.0).powi(2);
+        let w = c.posture_weight * near_target_fade(p_err);
         if w > 0.0 && self.arm_home.len() + nb == n {
             for (a, &h) in self.arm_home.iter().enumerate() {
                 let k = nb + a;
@@ -598,7 +614,12 @@ impl Controller {
                 // (re-chosen at every step: holding it once chosen was measured
                 // worse round the cluttered scene's posts, 8 of 20 views against 19)
                 let sense = if c.circulation_toward_target { sense_towards(&d, heading) } else { 1.0 };
-                if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, sense) {
+                let b = if c.circulation_fades_near_target {
+                    c.circulation_b * near_target_fade(p_err)
+                } else {
+                    c.circulation_b
+                };
+                if let Some((row, bound)) = circulation_row(&d, b, c.circulation_d0_m, sense) {
                     let mut r = vec![0.0; n + nk];
                     r[..3].copy_from_slice(&row);
                     qp.push(r, bound, Constraint::Circulation);
