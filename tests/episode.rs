@@ -285,12 +285,18 @@ fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
     }
     let csv = std::fs::read_to_string(out.join("steps.csv")).unwrap();
     assert!(csv.lines().count() > steps.len(), "steps.csv has the header and every finished step");
-    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    for line in csv.lines().skip(1) {
-        assert_eq!(line.split(',').count(), header.len(), "{line}");
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let q_col = header.iter().position(|h| h == "final_q").unwrap();
+    for row in reader.records() {
+        let row = row.unwrap();
+        assert_eq!(row.len(), header.len(), "{row:?}");
+        // the wheeled robot's 8 controlled joints, as `goto --start` takes them
+        let q: Vec<f64> = row[q_col].split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(q.len(), 8, "{row:?}");
     }
     for k in ["coverage", "map_coverage", "surface_coverage", "termination", "final_position_error_m", "residual"] {
-        assert!(header.contains(&k), "{k} in {header:?}");
+        assert!(header.iter().any(|h| h == k), "{k} in {header:?}");
     }
     assert!(v["terminations"].as_object().is_some_and(|t| !t.is_empty()), "{}", v["terminations"]);
 }

@@ -117,7 +117,8 @@ impl Episode {
         drop(map);
         self.timer.add(Stage::Plan, seg.cost.t_comp_s);
         self.recorder.result.add_contacts(&seg);
-        let rec = seg.record(k, nbv.map(|n| (n.view.id, n.gain)), &m, nbv.map_or(0.0, |n| n.t_nbv_s));
+        let mut rec = seg.record(k, nbv.map(|n| (n.view.id, n.gain)), &m, nbv.map_or(0.0, |n| n.t_nbv_s));
+        rec.final_q = self.robot.q(&self.scene).iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(",");
         self.recorder.step(rec, self.log.as_ref(), now)?;
         progress.step(k, m.coverage, now);
         Ok(())

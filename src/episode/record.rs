@@ -76,6 +76,10 @@ pub struct StepRecord {
     pub qp_failures: usize,
     /// Robot-obstacle contacts in the step, summed over physics steps.
     pub robot_obstacle_contacts: usize,
+    /// The robot's controlled joints when the step ended (base x, y, yaw, then
+    /// the arm), comma-separated as `goto --start` takes them: a segment that
+    /// fell short can be driven again from where the one before it ended.
+    pub final_q: String,
 }
 
 /// An episode's results: its settings, every step, and the paper's metrics
@@ -302,6 +306,7 @@ impl Segment {
             voxels_visited: self.cost.rays.voxels_visited,
             qp_failures: self.qp_failures,
             robot_obstacle_contacts: self.contacts,
+            final_q: String::new(),
         }
     }
 }
@@ -381,9 +386,16 @@ mod tests {
             final_errors: Some((0.2, 0.01, 0.25)),
             ..Default::default()
         };
-        r.step(seg.record(1, Some((7, 42)), &metrics(0.3), 0.5), None, 1.0).unwrap();
+        let mut rec = seg.record(1, Some((7, 42)), &metrics(0.3), 0.5);
+        rec.final_q = "0.5,-1.25,3".into();
+        r.step(rec, None, 1.0).unwrap();
         let text = std::fs::read_to_string(dir.path().join("steps.csv")).unwrap();
-        let rows: Vec<Vec<&str>> = text.lines().map(|l| l.split(',').collect()).collect();
+        let rows: Vec<Vec<String>> = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(text.as_bytes())
+            .records()
+            .map(|r| r.unwrap().iter().map(str::to_string).collect())
+            .collect();
         let fields = serde_json::to_value(&r.result.steps[0]).unwrap().as_object().unwrap().len();
         assert_eq!(rows.len(), 3);
         assert!(rows.iter().all(|r| r.len() == fields), "{text}");
@@ -392,6 +404,8 @@ mod tests {
         assert_eq!(rows[2][col("view")], "7");
         assert_eq!(rows[2][col("termination")], "stalled");
         assert_eq!(rows[2][col("residual")], "0.25");
+        // the configuration is one quoted cell, as `goto --start` takes it
+        assert_eq!(rows[2][col("final_q")], "0.5,-1.25,3");
         // result.json follows every step
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap()).unwrap();
