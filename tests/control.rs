@@ -558,3 +558,30 @@ fn the_near_target_fade_is_one_beyond_a_metre_and_quadratic_within() {
     assert!((near_target_fade(0.5) - 0.25).abs() < 1e-12);
     assert_eq!(near_target_fade(0.0), 0.0);
 }
+
+#[test]
+fn the_legged_arm_is_kept_off_its_yaw_limit_on_chained_trips() {
+    // where a 10-NBV no_path episode in the cluttered scene left the legged
+    // robot after its eighth NBV (view 181, `final_q` in steps.csv): the arm's
+    // first joint at its -150 deg limit; to view 85, 157 deg round. Without
+    // the posture term the camera cannot swing round (the trunk may not turn
+    // for the obstacles and the cylinder): 2.9 m short at the time limit
+    let obstacles = focusnbv::sim::scene::load_obstacles("cluttered").unwrap();
+    let target = Point3::new(-2.673_019_6, 1.361_971_5, 0.8);
+    let direction = Vector3::new(0.891_006_5, -0.453_990_5, 0.0);
+    let run = |posture: f64| {
+        let mut opts = GotoOptions::new(RobotKind::Legged, target, direction);
+        opts.obstacles = obstacles.clone();
+        opts.start =
+            Some(vec![2.029223, -2.434040, 13.027391, -2.617733, 0.184268, -2.839051, -0.498358, -1.004547, 0.0]);
+        opts.controller.posture_weight = posture;
+        opts.limits.time_limit_s = 150.0;
+        goto::run(&opts).unwrap().0
+    };
+    let default = GotoOptions::new(RobotKind::Legged, target, direction).controller.posture_weight;
+    let held = run(default);
+    assert_eq!(held.stats.termination, Termination::Converged, "{:?}", held.stats);
+    assert_eq!(held.stats.robot_obstacle_contacts, 0);
+    let free = run(0.0);
+    assert!(free.stats.final_position_error_m > 1.0, "{:?}", free.stats);
+}
