@@ -102,8 +102,8 @@ pub struct RobotSpec {
     /// but over an episode's chained trips its first joint winds to its
     /// 150 deg limit, where the camera cannot swing round (10-NBV clutter
     /// episodes over three layouts: 113 of 120 segments without the term,
-    /// 118 of 120 with it, the other two at boxed-in views; no contacts
-    /// either way. Before the rear-knee spheres the term made the trotting
+    /// 118 of 120 with it and the circulation's fade, the other two at
+    /// boxed-in views; no contacts either way. Before the rear-knee spheres the term made the trotting
     /// legs touch the clutter, 985 contact steps in 20 views).
     pub posture_weight: f64,
     /// Default of the controller's task speed limit (m/s;
