@@ -259,6 +259,7 @@ pub fn drive(
     mut hook: impl FnMut(&mut Scene, &mut Task, &StepRecord) -> Result<()>,
 ) -> Result<MotionStats> {
     limits.validate()?;
+    controller.reset();
     let dt = scene.model.opt().timestep;
     let substeps = ((limits.control_period_s / dt).round() as usize).max(1);
     let t0 = scene.data.time();

@@ -585,3 +585,28 @@ fn the_legged_arm_is_kept_off_its_yaw_limit_on_chained_trips() {
     let free = run(0.0);
     assert!(free.stats.final_position_error_m > 1.0, "{:?}", free.stats);
 }
+
+#[test]
+fn a_held_circulation_sense_gets_the_base_past_an_obstacle_straight_in_the_way() {
+    // where a chained sweep of `cluttered:1` with the centre in view left the
+    // wheeled robot (view 91, its `final_q`) and the trip to view 169: a box
+    // straight along the base's way, between it and the view; the sense
+    // chosen afresh flips at every step there, and the base stood still
+    let obstacles = focusnbv::sim::scene::load_obstacles("cluttered:1").unwrap();
+    let target = Point3::new(1.361_971_5, -2.673_019_6, 0.45);
+    let direction = Vector3::new(-0.393_167_3, 0.771_634_3, -0.5);
+    let run = |hold: f64| {
+        let mut opts = GotoOptions::new(RobotKind::Wheeled, target, direction);
+        opts.obstacles = obstacles.clone();
+        opts.focus = Some(Point3::new(0.0, 0.0, 0.45));
+        opts.start = Some(vec![-3.190177, 0.972305, 476.805712, 0.925594, -0.302265, 1.357071, 0.517844, -0.507885]);
+        opts.controller.circulation_sense_hold = hold;
+        opts.limits.time_limit_s = 150.0;
+        goto::run(&opts).unwrap().0
+    };
+    let held = run(GotoOptions::new(RobotKind::Wheeled, target, direction).controller.circulation_sense_hold);
+    assert_eq!(held.stats.termination, Termination::Converged, "{:?}", held.stats);
+    assert_eq!(held.stats.robot_obstacle_contacts, 0);
+    let afresh = run(0.0);
+    assert!(afresh.stats.final_position_error_m > 1.0, "{:?}", afresh.stats);
+}

@@ -77,13 +77,20 @@ pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, sense: f64) -> Optio
 }
 
 /// The circulation sense (+1: the paper's Omega, -1: the other way) whose
-/// tangent heads towards `v` (the camera-to-target vector in the plane).
-pub fn sense_towards(d: &ConfigDistance, v: [f64; 2]) -> f64 {
+/// tangent heads towards `v` (the camera's way to the target in the plane).
+/// A `held` sense is kept unless its tangent heads away from `v` by more
+/// than `hold` (the cosine of the angle between them): where an obstacle
+/// stands straight in the way the choice is a toss-up at every step, and
+/// flipping it every step holds the base in place.
+pub fn sense_towards(d: &ConfigDistance, v: [f64; 2], held: Option<f64>, hold: f64) -> f64 {
     let g = &d.gradient;
-    if g[1] * v[0] - g[0] * v[1] < 0.0 {
-        -1.0
-    } else {
-        1.0
+    let norm = g[0].hypot(g[1]) * v[0].hypot(v[1]);
+    // cos(T, v) for the paper's sense, T = (g_y, -g_x)
+    let cos = if norm > 0.0 { (g[1] * v[0] - g[0] * v[1]) / norm } else { 0.0 };
+    match held {
+        Some(s) if s * cos >= -hold => s,
+        _ if cos < 0.0 => -1.0,
+        _ => 1.0,
     }
 }
 
@@ -203,12 +210,25 @@ mod tests {
         // a distance growing with x (an obstacle at -x): Omega grad = (0, -1)
         let d = ConfigDistance { value: 0.05, gradient: DVector::from_vec(vec![1.0, 0.0, 0.0]) };
         for (v, sense, ty) in [([0.0, -1.0], 1.0, -1.0), ([0.0, 1.0], -1.0, 1.0)] {
-            let s = sense_towards(&d, v);
+            let s = sense_towards(&d, v, None, 0.2);
             assert_eq!(s, sense);
+            // a held sense heading straight away gives way
+            assert_eq!(sense_towards(&d, v, Some(-sense), 0.2), sense);
             let (row, bound) = circulation_row(&d, 0.044, 0.14, s).unwrap();
             // -T^T qdot <= -beta: the row is -T; T heads along v
             assert!((-row[1] - ty).abs() < 1e-12 && row[0].abs() < 1e-12);
             assert!((bound + 0.044 * (1.0 - 0.05 / 0.14)).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn a_held_sense_gives_way_only_when_it_heads_clearly_away() {
+        let d = ConfigDistance { value: 0.05, gradient: DVector::from_vec(vec![1.0, 0.0, 0.0]) };
+        // T = (0, -1) for +1; v at 60 deg from T: cos(T, v) = 0.5
+        let v = [0.866, -0.5];
+        assert_eq!(sense_towards(&d, v, None, 0.2), 1.0);
+        assert_eq!(sense_towards(&d, v, Some(-1.0), 0.6), -1.0, "within the band: held");
+        assert_eq!(sense_towards(&d, v, Some(-1.0), 0.4), 1.0, "beyond it: flipped");
+        assert_eq!(sense_towards(&d, v, Some(1.0), 0.0), 1.0);
     }
 }

@@ -22,6 +22,8 @@ pub mod avoidance;
 pub mod qp;
 pub mod visibility;
 
+use std::cell::Cell;
+
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -248,6 +250,15 @@ pub struct ControllerConfig {
     /// limit, commanded 0.043 m/s along a box: `goto --robot legged --scene
     /// cluttered:1`, view 153). False: the paper's beta everywhere.
     pub circulation_fades_near_target: bool,
+    /// The sense towards the target is held while the base stays within D_0
+    /// of an obstacle, unless the held tangent heads away from the camera's
+    /// first leg by more than this (the cosine of the angle between them,
+    /// 0..1). Chosen afresh at every step, it flipped at every step where an
+    /// obstacle stood straight in the way (a toss-up there), and the base
+    /// stood commanding one way and then the other (wheeled, `cluttered:1`,
+    /// the centre in view, view 91 to 169: stalled 1.3 m short; converged
+    /// in 95 s with 0.2). 0: chosen afresh at every step.
+    pub circulation_sense_hold: f64,
     /// The camera's position error in the task's reference is the shortest
     /// way round the forbidden cylinder (its length along its first leg)
     /// instead of the straight vector through it (identical where the straight
@@ -290,6 +301,7 @@ impl Default for ControllerConfig {
             circulate_forbidden: true,
             circulation_toward_target: true,
             circulation_fades_near_target: true,
+            circulation_sense_hold: 0.2,
             task_path_round_cylinder: true,
             forbidden_radius_m: 2.75,
             base_velocity_limit: 0.1,
@@ -343,6 +355,10 @@ impl ControllerConfig {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::Input(format!("{k} = {v}: expected a number >= 0")));
             }
+        }
+        let hold = self.circulation_sense_hold;
+        if !(0.0..=1.0).contains(&hold) {
+            return Err(Error::Input(format!("controller.circulation_sense_hold = {hold}: expected a number in 0..1")));
         }
         Ok(())
     }
@@ -432,6 +448,9 @@ pub struct Controller {
     pub arm_limits: Vec<(f64, f64)>,
     /// The arm's home posture, for the posture term (empty: no term).
     pub arm_home: Vec<f64>,
+    /// The circulation's sense at the last step built while the base was
+    /// within D_0 of something (`circulation_sense_hold`); None otherwise.
+    circulation_sense: Cell<Option<f64>>,
 }
 
 impl Controller {
@@ -445,7 +464,12 @@ impl Controller {
         arm_limits: Vec<(f64, f64)>,
     ) -> Result<Self> {
         cfg.validate()?;
-        Ok(Self { cfg, obstacles, hfov, vfov, arm_limits, arm_home: vec![] })
+        Ok(Self { cfg, obstacles, hfov, vfov, arm_limits, arm_home: vec![], circulation_sense: Cell::new(None) })
+    }
+
+    /// Forgets the circulation's held sense: a new motion chooses afresh.
+    pub fn reset(&self) {
+        self.circulation_sense.set(None);
     }
 
     /// Sets the arm posture the posture term pulls towards.
@@ -604,6 +628,7 @@ impl Controller {
             }
         }
         // 3. circulation of the base around what is near it
+        let mut held = None;
         if g.circulation {
             let mut all = base_ds.clone();
             if c.circulate_forbidden {
@@ -611,9 +636,17 @@ impl Controller {
             }
             if let Some(d) = combine(&all, c.h_m) {
                 // the paper's fixed sense, or the one heading towards the target
-                // (re-chosen at every step: holding it once chosen was measured
-                // worse round the cluttered scene's posts, 8 of 20 views against 19)
-                let sense = if c.circulation_toward_target { sense_towards(&d, heading) } else { 1.0 };
+                // (held only while it does not clearly head away: holding it for
+                // the whole motion once chosen was measured worse round the
+                // cluttered scene's posts, 8 of 20 views against 19)
+                let sense = if c.circulation_toward_target {
+                    sense_towards(&d, heading, self.circulation_sense.get(), c.circulation_sense_hold)
+                } else {
+                    1.0
+                };
+                if d.value < c.circulation_d0_m {
+                    held = Some(sense);
+                }
                 let b = if c.circulation_fades_near_target {
                     c.circulation_b * near_target_fade(p_err)
                 } else {
@@ -626,6 +659,7 @@ impl Controller {
                 }
             }
         }
+        self.circulation_sense.set(held);
         // 4. velocity limits
         if g.velocity_limits {
             for k in 0..n {
