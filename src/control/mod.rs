@@ -239,8 +239,8 @@ pub struct ControllerConfig {
     /// sense of the paper's Omega (which turns clockwise round obstacles). On
     /// by default: with the fixed sense the wheeled robot reached 5 of 20
     /// views of the cluttered scene, with this 19 (`bench sweep --scene
-    /// cluttered --every 10`). It cannot pass a wide wall with the target
-    /// straight behind it (the sense flips there).
+    /// cluttered --every 10`). Where an obstacle stands straight in the way
+    /// the choice is a toss-up: see `circulation_sense_hold`.
     pub circulation_toward_target: bool,
     /// The circulation's minimum speed beta fades out near the target as the
     /// posture term does, by (||p~|| / 1 m)^2 within a metre of it: with the
