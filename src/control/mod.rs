@@ -505,7 +505,8 @@ impl Controller {
         None
     }
 
-    /// Builds the QP for a state and task.
+    /// Builds the QP for a state and task; remembers the circulation's sense
+    /// for the next step (`circulation_sense_hold`; [`Controller::reset`] forgets it).
     pub fn build(&self, st: &KinematicState, task: &Task) -> (Qp, ControlInfo) {
         let c = &self.cfg;
         let g = &c.constraints;
