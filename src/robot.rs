@@ -96,16 +96,6 @@ pub struct RobotSpec {
     /// episodes over three layouts 98 of 120 segments, sampling 15 of 30);
     /// circulating round obstacles only, 196 of 200 and 113 of 120 (issue 9).
     pub circulate_forbidden: bool,
-    /// Default of the controller's posture weight (`controller.posture_weight`):
-    /// the wheeled robot's 5-DoF arm folds against its limits without the
-    /// posture term (`bench sweep`); the legged robot's 6-DoF arm does not,
-    /// but over an episode's chained trips its first joint winds to its
-    /// 150 deg limit, where the camera cannot swing round (10-NBV clutter
-    /// episodes over three layouts: 113 of 120 segments without the term,
-    /// 118 of 120 with it and the circulation's fade, the other two at
-    /// boxed-in views; no contacts either way. Before the rear-knee spheres the term made the trotting
-    /// legs touch the clutter, 985 contact steps in 20 views).
-    pub posture_weight: f64,
     /// Default of the controller's task speed limit (m/s;
     /// `controller.task_speed_limit_m_s`), measured by `bench sweep`.
     pub task_speed_limit_m_s: f64,
@@ -131,7 +121,6 @@ pub const WHEELED: RobotSpec = RobotSpec {
     gait: None,
     circulation: true,
     circulate_forbidden: true,
-    posture_weight: 0.05,
     task_speed_limit_m_s: 0.2,
 };
 
@@ -186,7 +175,6 @@ pub const LEGGED: RobotSpec = RobotSpec {
     }),
     circulation: true,
     circulate_forbidden: false,
-    posture_weight: 0.05,
     task_speed_limit_m_s: 0.4,
 };
 

@@ -174,8 +174,14 @@ pub struct ControllerConfig {
     /// Weight w of the arm's posture term w ||qdot_arm + lambda (q_arm - q_home)||^2,
     /// faded out as (||p~|| / 1 m)^2 within a metre of the target so that it
     /// never biases where the task settles. Not in the paper: without it the
-    /// arm folds against its limits while the base is held at the forbidden
-    /// cylinder, and the camera cannot rise again (issue 9). 0: off.
+    /// wheeled robot's 5-DoF arm folds against its limits while the base is
+    /// held at the forbidden cylinder, and the camera cannot rise again
+    /// (issue 9); the legged robot's 6-DoF arm does not fold, but over an
+    /// episode's chained trips its first joint winds to its 150 deg limit,
+    /// where the camera cannot swing round (10-NBV clutter episodes over
+    /// three layouts: 113 of 120 segments without the term, 118 of 120 with
+    /// it and the circulation's fade, the other two at boxed-in views; no
+    /// contacts either way). 0: off.
     pub posture_weight: f64,
     /// The task's reference velocity -lambda x~ is scaled down, per part, to at
     /// most this camera speed (m/s) and axis turn rate (rad/s), both divided

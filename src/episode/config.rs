@@ -290,7 +290,7 @@ impl LoadedConfig {
 
     /// Robot-specific defaults for what the user did not set: view height,
     /// RRT* height band and clearances, circulation (and whether round the
-    /// forbidden cylinder), posture weight and task speed limit; then validated.
+    /// forbidden cylinder) and task speed limit; then validated.
     pub fn for_robot(mut self, spec: &RobotSpec) -> Result<Self> {
         let c = &mut self.config;
         if !self.user_keys.contains("views.height_m") {
@@ -307,9 +307,6 @@ impl LoadedConfig {
         }
         if !self.user_keys.contains("controller.circulate_forbidden") {
             c.controller.circulate_forbidden = spec.circulate_forbidden;
-        }
-        if !self.user_keys.contains("controller.posture_weight") {
-            c.controller.posture_weight = spec.posture_weight;
         }
         if !self.user_keys.contains("controller.task_speed_limit_m_s") {
             c.controller.task_speed_limit_m_s = spec.task_speed_limit_m_s;
