@@ -174,13 +174,68 @@ pub fn solid_distance(solid: &Solid, p: &Point3<f64>, r: f64, h: f64, delta: f64
     Distance { value: value + delta, gradient }
 }
 
-/// Smooth-min distance of a sphere to the solids within `influence` of it,
-/// less `delta` (smin >= min): the `D~` of the paper's VFIs, with its gradient.
-/// None when no solid is that close (the constraint is inactive).
-///
-/// Only nearby solids enter the smooth minimum: its mean over N terms makes it
-/// exceed the true minimum by up to `h ln N`, which `delta` covers for a few
-/// obstacles, not for a whole cluttered scene.
+/// Over how many obstacles the smooth minimum of the VFIs takes its mean.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SminCount {
+    /// The obstacles near the sphere, counted continuously ([`count_weight`]):
+    /// the mean's offset `h ln N` stays that of the few obstacles within the
+    /// influence distance, which `delta` covers.
+    Nearby,
+    /// Every obstacle of the scene, the paper's fixed `N_o` (eq. softmin): the
+    /// smooth minimum exceeds the true one by up to `h ln N_o` (6 cm for the
+    /// eight obstacles of a cluttered scene at h = 0.03, more than delta).
+    Scene,
+}
+
+/// How much a solid at distance `d` counts in the smooth minimum's mean
+/// ([`SminCount::Nearby`]), and its derivative: 1 within half the influence
+/// distance, 0 beyond it, a C1 smoothstep between, so that the mean's count,
+/// and with it the distance and its gradient, change continuously as
+/// obstacles come into range (a count that jumped from 1 to 2 at the
+/// influence distance moved the distance by h ln 2 at once).
+pub fn count_weight(d: f64, influence: f64) -> (f64, f64) {
+    let inner = influence / 2.0;
+    if d <= inner {
+        (1.0, 0.0)
+    } else if d >= influence {
+        (0.0, 0.0)
+    } else {
+        let w = influence - inner;
+        let t = (d - inner) / w;
+        (1.0 - t * t * (3.0 - 2.0 * t), -6.0 * t * (1.0 - t) / w)
+    }
+}
+
+/// Smooth minimum with a continuous count: `-h ln(sum exp(-d_i / h) / N)`
+/// with `N = max(1, sum count_weight(d_i))`, and its derivatives
+/// `w_i = d smin / d d_i`. Equal to [`smin`] over the solids within half the
+/// influence distance wherever none lies between half of it and all of it
+/// (but for the far terms' `exp(-d_i / h)`, below 1e-7 of the nearest's at
+/// h = 0.03), and never below the true minimum less `h ln` the number of
+/// terms summed.
+pub fn smin_nearby(d: &[f64], h: f64, influence: f64) -> (f64, Vec<f64>) {
+    let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
+    let e: Vec<f64> = d.iter().map(|v| (-(v - m) / h).exp()).collect();
+    let sum: f64 = e.iter().sum();
+    let counts: Vec<(f64, f64)> = d.iter().map(|&v| count_weight(v, influence)).collect();
+    let n: f64 = counts.iter().map(|c| c.0).sum();
+    let lse = m - h * sum.ln();
+    let mut w: Vec<f64> = e.iter().map(|v| v / sum).collect();
+    if n > 1.0 {
+        for (wi, c) in w.iter_mut().zip(&counts) {
+            *wi += h * c.1 / n;
+        }
+        (lse + h * n.ln(), w)
+    } else {
+        (lse, w)
+    }
+}
+
+/// Smooth-min distance of a sphere to the solids, less `delta` (smin >= min
+/// for the terms counted): the `D~` of the paper's VFIs, with its gradient.
+/// None when no solid is within `influence` (the constraint is inactive).
+/// `count` says over how many obstacles the mean is taken.
 pub fn obstacles_distance(
     solids: &[Solid],
     p: &Point3<f64>,
@@ -188,14 +243,17 @@ pub fn obstacles_distance(
     h: f64,
     delta: f64,
     influence: f64,
+    count: SminCount,
 ) -> Option<Distance> {
-    let ds: Vec<Distance> =
-        solids.iter().map(|s| solid_distance(s, p, r, h, delta)).filter(|d| d.value < influence).collect();
-    if ds.is_empty() {
+    let ds: Vec<Distance> = solids.iter().map(|s| solid_distance(s, p, r, h, delta)).collect();
+    if !ds.iter().any(|d| d.value < influence) {
         return None;
     }
     let values: Vec<f64> = ds.iter().map(|d| d.value).collect();
-    let (value, w) = smin(&values, h);
+    let (value, w) = match count {
+        SminCount::Nearby => smin_nearby(&values, h, influence),
+        SminCount::Scene => smin(&values, h),
+    };
     let gradient = ds.iter().zip(&w).fold(Vector3::zeros(), |g, (d, wi)| g + d.gradient * *wi);
     Some(Distance { value: value - delta, gradient })
 }
@@ -279,12 +337,62 @@ mod tests {
                 let fd = fd_gradient(|x| solid_distance(s, x, 0.1, 0.03, 0.05).value, &p);
                 assert!((fd - d.gradient).norm() < 1e-5, "{s:?} at {p:?}: {fd:?} vs {:?}", d.gradient);
             }
-            let d = obstacles_distance(&solids, &p, 0.1, 0.03, 0.05, 100.0).unwrap();
-            let fd = fd_gradient(|x| obstacles_distance(&solids, x, 0.1, 0.03, 0.05, 100.0).unwrap().value, &p);
-            assert!((fd - d.gradient).norm() < 1e-5);
+            for (count, inf) in [(SminCount::Scene, 100.0), (SminCount::Nearby, 100.0), (SminCount::Nearby, 1.5)] {
+                let Some(d) = obstacles_distance(&solids, &p, 0.1, 0.03, 0.05, inf, count) else { continue };
+                let fd =
+                    fd_gradient(|x| obstacles_distance(&solids, x, 0.1, 0.03, 0.05, inf, count).unwrap().value, &p);
+                assert!((fd - d.gradient).norm() < 1e-5, "{count:?}, {inf}: {fd:?} vs {:?}", d.gradient);
+            }
             let l = line_distance(&p, &Point3::origin(), &Vector3::z());
             let fd = fd_gradient(|x| line_distance(x, &Point3::origin(), &Vector3::z()).value, &p);
             assert!((fd - l.gradient).norm() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn the_obstacle_distance_is_continuous_as_obstacles_come_into_range() {
+        // a sphere walking past a row of posts 1.5 m apart brings them into
+        // and out of the 1 m influence distance one after another
+        let posts: Vec<Solid> = (0..4)
+            .map(|k| Solid::Cylinder {
+                center: Point3::new(1.5 * k as f64, 0.9, 0.0),
+                radius: 0.2,
+                z_min: 0.0,
+                z_max: 1.0,
+            })
+            .collect();
+        let step = 1e-4;
+        let at =
+            |x: f64| obstacles_distance(&posts, &Point3::new(x, 0.0, 0.5), 0.1, 0.03, 0.05, 1.0, SminCount::Nearby);
+        let (mut last, mut last_g) = (at(-0.5).unwrap().value, at(-0.5).unwrap().gradient);
+        let (mut worst, mut worst_g) = (0.0f64, 0.0f64);
+        let mut x = -0.5;
+        while x < 5.0 {
+            x += step;
+            let d = at(x).expect("a post is always within range on this walk");
+            worst = worst.max((d.value - last).abs());
+            worst_g = worst_g.max((d.gradient - last_g).norm());
+            last = d.value;
+            last_g = d.gradient;
+        }
+        // a Lipschitz-1 distance moves at most a step per step; a count that
+        // jumped would move it by h ln 2 = 0.021 m at once, and its gradient by
+        // the count term
+        assert!(worst < 2.0 * step, "largest change per step {worst}");
+        assert!(worst_g < 0.05, "largest gradient change per step {worst_g}");
+        // where the count is whole, the mean over the posts counted
+        let (v, _) = smin_nearby(&[0.3, 0.45, 2.0], 0.03, 1.0);
+        let (m, _) = smin(&[0.3, 0.45], 0.03);
+        assert!((v - m).abs() < 1e-9, "{v} vs {m}");
+        // the derivatives are the weights, inside the ramp too
+        let d = [0.3, 0.7, 0.85];
+        let (_, w) = smin_nearby(&d, 0.03, 1.0);
+        for i in 0..3 {
+            let (mut a, mut b) = (d, d);
+            a[i] += 1e-7;
+            b[i] -= 1e-7;
+            let fd = (smin_nearby(&a, 0.03, 1.0).0 - smin_nearby(&b, 0.03, 1.0).0) / 2e-7;
+            assert!((fd - w[i]).abs() < 1e-6, "{i}: {fd} vs {}", w[i]);
         }
     }
 

@@ -160,6 +160,13 @@ pub struct MotionStats {
     /// Control steps whose QP was infeasible with the circulation row and
     /// was solved without it.
     pub circulation_dropped: usize,
+    /// Control steps whose QP was still infeasible and was solved with its
+    /// violated safety rows relaxed ([`crate::control::qp::Qp::relaxed`]).
+    pub qp_relaxed_steps: usize,
+    /// Safety rows relaxed, summed over control steps.
+    pub qp_relaxed_rows: usize,
+    /// QP rows left out for a non-finite entry or bound, summed over control steps.
+    pub qp_rows_dropped: usize,
     /// Median QP solve time (ms, wall).
     pub qp_solve_ms_median: f64,
     /// Largest excursion past an arm joint limit (rad; 0 when none).
@@ -281,6 +288,9 @@ pub fn drive(
         min_visibility_distance_m: None,
         qp_failures: 0,
         circulation_dropped: 0,
+        qp_relaxed_steps: 0,
+        qp_relaxed_rows: 0,
+        qp_rows_dropped: 0,
         qp_solve_ms_median: f64::NAN,
         max_joint_limit_violation_rad: 0.0,
         camera_travel_m: 0.0,
@@ -300,6 +310,9 @@ pub fn drive(
             stats.qp_failures += 1;
         }
         stats.circulation_dropped += usize::from(out.circulation_dropped);
+        stats.qp_relaxed_steps += usize::from(out.relaxed_rows > 0);
+        stats.qp_relaxed_rows += out.relaxed_rows;
+        stats.qp_rows_dropped += out.dropped_rows;
         if let Some(d) = out.visibility {
             let m = d.iter().cloned().fold(f64::INFINITY, f64::min);
             stats.max_visibility_violation_m = stats.max_visibility_violation_m.max(-m);

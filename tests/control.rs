@@ -4,7 +4,7 @@
 use focusnbv::control::avoidance::obstacle_distance;
 use focusnbv::control::visibility::visibility_distances;
 use focusnbv::control::{Controller, ControllerConfig, Task};
-use focusnbv::geometry::segment_point_distance;
+use focusnbv::geometry::{segment_point_distance, SminCount};
 use focusnbv::goto::{self, goto_scene, GotoOptions};
 use focusnbv::motion::{self, MotionLimits, Termination, Watch};
 use focusnbv::planning::rng::Rng;
@@ -72,10 +72,10 @@ fn jacobians_match_finite_differences() {
             // joints, base spheres over the base joints
             let solids: Vec<_> = cluttered().iter().map(|o| o.solid()).collect();
             let d_ee = |st: &focusnbv::robot::KinematicState| {
-                obstacle_distance(&st.ee_sphere, &solids, 0.03, 0.05, 100.0).unwrap()
+                obstacle_distance(&st.ee_sphere, &solids, 0.03, 0.05, 100.0, SminCount::Nearby).unwrap()
             };
             let d_base = |st: &focusnbv::robot::KinematicState| {
-                obstacle_distance(&st.base_spheres[0], &solids, 0.03, 0.05, 100.0).unwrap()
+                obstacle_distance(&st.base_spheres[0], &solids, 0.03, 0.05, 100.0, SminCount::Nearby).unwrap()
             };
             let g_ee = d_ee(&st).gradient;
             let g_base = d_base(&st).gradient;
@@ -609,4 +609,73 @@ fn a_held_circulation_sense_gets_the_base_past_an_obstacle_straight_in_the_way()
     assert_eq!(held.stats.robot_obstacle_contacts, 0);
     let afresh = run(0.0);
     assert!(afresh.stats.final_position_error_m > 1.0, "{:?}", afresh.stats);
+}
+
+#[test]
+fn a_start_past_a_joint_limit_is_driven_back_by_the_relaxed_qp() {
+    // the wheeled arm's second joint 0.35 rad past its upper limit: its limit
+    // row asks qdot <= -0.35 rad/s, the velocity limit allows -0.1, so the QP
+    // is infeasible and, unrelaxed, commanded zero velocities at every step
+    let (target, direction) = view(RobotKind::Wheeled, 20.0);
+    let mut opts = GotoOptions::new(RobotKind::Wheeled, target, direction);
+    let (scene, robot) = goto_scene(&opts).unwrap();
+    let hi = robot.arm_limits[1].1;
+    let mut start: Vec<f64> = robot.q(&scene).iter().cloned().collect();
+    start[4] = hi + 0.35;
+    opts.start = Some(start.clone());
+    let (mut scene, robot) = goto_scene(&opts).unwrap();
+    scene.data.forward();
+    let c = motion::controller_for(&robot, opts.controller, vec![], &opts.camera).unwrap();
+    let st = robot.state(&scene);
+    assert!((st.q[4] - (hi + 0.35)).abs() < 1e-9);
+    let task = Task { position: target, direction: direction.normalize(), focus: None };
+    let (qp, _) = c.build(&st, &task);
+    assert_eq!(qp.solve().unwrap().1, focusnbv::control::qp::QpStatus::Infeasible);
+    let out = c.compute(&st, &task);
+    assert!(out.status.accepted(), "{:?}", out.status);
+    assert_eq!(out.relaxed_rows, 1, "only the violated limit row is relaxed");
+    // back towards the limit as fast as the velocity limit allows, every other
+    // row held (the velocity limits among them)
+    assert!((out.qdot[4] + 0.1).abs() < 1e-4, "{}", out.qdot[4]);
+    let x: Vec<f64> = out.qdot.iter().cloned().collect();
+    let limit_row = |r: &Vec<f64>, b: f64| r[4] > 0.5 && b < 0.0;
+    for (r, &b) in qp.a.iter().zip(&qp.b) {
+        let v: f64 = r.iter().zip(&x).map(|(a, z)| a * z).sum();
+        if limit_row(r, b) {
+            assert!(v <= 1e-9, "the relaxed row lets the joint go no further out: {v}");
+        } else {
+            assert!(v <= b + 1e-6, "row {r:?}: {v} > {b}");
+        }
+    }
+    // and the robot drives on to the view
+    let r = goto::run(&opts).unwrap().0;
+    assert_eq!(r.stats.termination, Termination::Converged, "{:?}", r.stats);
+    assert!(r.stats.qp_relaxed_steps > 0 && r.stats.qp_failures == 0, "{:?}", r.stats);
+}
+
+#[test]
+fn the_relaxed_qp_is_feasible_at_rest_and_never_softens_a_row_that_holds() {
+    use focusnbv::control::qp::{Qp, QpStatus};
+    use focusnbv::control::Constraint;
+    // z in R^2: a violated VFI asking z0 >= 0.5, a velocity limit |z0| <= 0.1,
+    // a VFI that holds (z1 <= 0.2) and a cost pulling z1 to 1
+    let mut qp = Qp::new(2);
+    qp.p[(0, 0)] = 2.0;
+    qp.p[(1, 1)] = 2.0;
+    qp.q[1] = -2.0;
+    qp.push(vec![-1.0, 0.0], -0.5, Constraint::EeObstacles);
+    qp.push(vec![1.0, 0.0], 0.1, Constraint::VelocityLimits);
+    qp.push(vec![-1.0, 0.0], 0.1, Constraint::VelocityLimits);
+    qp.push(vec![0.0, 1.0], 0.2, Constraint::BaseObstacles);
+    qp.push(vec![f64::NAN, 0.0], 1.0, Constraint::EeObstacles);
+    assert_eq!(qp.dropped, 1, "the non-finite row is counted");
+    assert_eq!(qp.solve().unwrap().1, QpStatus::Infeasible);
+    let (r, k) = qp.relaxed(&focusnbv::control::SAFETY_GROUPS, focusnbv::control::RELAXATION_WEIGHT);
+    assert_eq!(k, 1);
+    let (z, status) = r.solve().unwrap();
+    assert!(status.accepted());
+    // out of the margin at the velocity limit; the row that held still holds
+    assert!((z[0] - 0.1).abs() < 1e-5 && z[1] <= 0.2 + 1e-6 && z[1] > 0.19, "{z:?}");
+    // the slack covers the rest of the violation and no more
+    assert!((z[2] - 0.4).abs() < 1e-5, "{z:?}");
 }

@@ -9,8 +9,12 @@ use std::sync::atomic::AtomicBool;
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method, Quiet};
 use focusnbv::sim::scene::RobotKind;
 
-const SMALL: [&str; 7] = [
+const SMALL: [&str; 9] = [
     "map.resolution_m=0.06",
+    // tight skip-if-still thresholds: the frame at each view is taken unless
+    // the last one was within 1 mm and 0.05 deg of it
+    "camera.min_motion_m=0.001",
+    "camera.min_rotation_deg=0.05",
     "camera.width=96",
     "camera.height=74",
     "views.positions=20",
@@ -56,8 +60,22 @@ fn check_steps(r: &EpisodeResult, nbvs: usize) {
             w[0].coverage,
             w[1].coverage
         );
-        assert!(w[1].entropy <= w[0].entropy + 1e-6, "{:?}: entropy rose", r.method);
+        // (entropy may rise a little at a step: OctoMap's misses can turn an
+        // occupied voxel back towards unknown, tests/mapping.rs)
         assert!(w[1].map_coverage <= w[1].coverage + 1e-12);
+    }
+    assert!(r.entropy < r.steps[0].entropy, "{:?}: the episode left the map as uncertain as it found it", r.method);
+    // every step's metrics (and the next NBV) read a map with the frame taken
+    // where the step's motion ended
+    for s in &r.steps {
+        assert!(
+            s.frame_offset_m <= 0.001 && s.frame_offset_deg <= 0.05,
+            "{:?} step {}: the last frame was {:.4} m and {:.3} deg from where the step ended",
+            r.method,
+            s.nbv,
+            s.frame_offset_m,
+            s.frame_offset_deg
+        );
     }
     for s in &r.steps[1..] {
         assert!(s.t_comp_s.is_finite() && s.t_exec_s.is_finite() && s.t_exec_s > 0.0 && s.t_nbv_s.is_finite());

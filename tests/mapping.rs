@@ -285,3 +285,54 @@ fn more_views_cover_more() {
     assert!(all.observable_voxels < all.surface_voxels);
     assert!(all.complete && few.complete);
 }
+
+/// The episode's map path at the paper's 640 x 480 (discretized, far returns
+/// and no-return pixels among the frames): the threaded pipeline, the serial
+/// one and OctoMap's own `insertPointCloud(discretize = true)` of the same
+/// frames write byte-identical `.bt` files.
+#[test]
+fn the_threaded_and_serial_pipelines_equal_octomap_on_full_size_frames() {
+    use focusnbv::config::ViewSpaceConfig;
+    use focusnbv::map::pipeline::PipelinedMap;
+    use focusnbv::planning::view_space;
+    use focusnbv::sim::camera::depth_to_cloud;
+    use focusnbv::sim::scan_rig::ScanRig;
+    // the floor mapped as occupied (OctoMap has no free-only ends of its own;
+    // no-return pixels are points beyond max range, as OctoMap takes them)
+    let cam = CameraConfig { floor_z_m: -1000.0, ..CameraConfig::default() };
+    let mcfg = MapConfig::default();
+    let views = view_space::generate(&ViewSpaceConfig::default());
+    let mut rig = ScanRig::new(&placed("chair"), &cam).unwrap();
+    let mut threaded = PipelinedMap::new(Map::new(&mcfg, &cam).unwrap(), true).unwrap();
+    let mut serial = PipelinedMap::new(Map::new(&mcfg, &cam).unwrap(), false).unwrap();
+    assert!(serial.map().unwrap().discretize, "640 x 480 frames are discretized");
+    let mut octomap = octomap_sys::OcTree::new(mcfg.resolution_m).unwrap();
+    let mut cloud = Cloud::default();
+    let (mut far, mut none) = (0, 0);
+    for v in views.iter().step_by(29) {
+        rig.place(&v.pose);
+        let img = rig.camera.render(&mut rig.scene).unwrap();
+        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
+        threaded.integrate(&cloud).unwrap();
+        serial.integrate(&cloud).unwrap();
+        let o = cloud.origin;
+        let range = |p: &[f32]| ((p[0] - o[0]).powi(2) + (p[1] - o[1]).powi(2) + (p[2] - o[2]).powi(2)).sqrt();
+        far += cloud.hits.chunks(3).filter(|p| range(p) as f64 > cam.max_range_m).count();
+        none += cloud.free_ends.len() / 3;
+        let mut all = cloud.hits.clone();
+        all.extend_from_slice(&cloud.free_ends);
+        octomap.insert_point_cloud(&all, o, cam.max_range_m, false, true).unwrap();
+    }
+    assert!(far > 0 && none > 0, "far returns {far}, no-return pixels {none}");
+    let dir = tempfile::tempdir().unwrap();
+    let bytes = |name: &str, t: &mut octomap_sys::OcTree| {
+        let p = dir.path().join(name);
+        t.write_binary(&p).unwrap();
+        std::fs::read(p).unwrap()
+    };
+    let a = bytes("threaded.bt", &mut threaded.map().unwrap().tree);
+    let b = bytes("serial.bt", &mut serial.map().unwrap().tree);
+    let c = bytes("octomap.bt", &mut octomap);
+    assert!(a == b, "threaded and serial maps differ");
+    assert!(a == c, "the pipeline's map differs from insertPointCloud's");
+}

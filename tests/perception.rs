@@ -101,30 +101,40 @@ fn image_rows_go_down_and_columns_go_right() {
 
 #[test]
 fn the_robot_does_not_see_itself() {
-    let object = wall_object(0.5, 0.5, 0.5);
+    // a small object at the origin, the robot at its home pose 3.5 m away,
+    // nothing between them and the teleported camera
+    let object = wall_object(0.2, 0.2, 0.2);
     let cam = CameraConfig::default();
     let spec =
         SceneSpec { object: &object, robot: Some(RobotKind::Wheeled), obstacles: vec![], camera: cam, scan_rig: true };
     let mut scene = Scene::build(&spec).unwrap();
-    // the robot stands at the origin of its frame (x = 0, inside the wall
-    // object's box is irrelevant: the wall is 0.5 m high at x in [-0.5, 0.5]);
-    // look at it from 1.2 m away with the teleported camera
+    let robot = focusnbv::robot::Robot::resolve(&scene, RobotKind::Wheeled).unwrap();
+    robot.set_home(&mut scene);
+    let base = robot.spec.home_base;
     let mut cam_rig = DepthCamera::new(&scene, focusnbv::sim::scene::SCAN_CAMERA, &cam).unwrap();
     let body = scene.body_id(focusnbv::sim::scene::SCAN_RIG_BODY).unwrap();
     let mocap = scene.model.body_mocapid()[body] as usize;
-    let pose = pose_looking([0.0, -1.2, 0.6], [0.0, 1.0, -0.3]);
-    scene.data.mocap_pos_mut()[mocap] = [pose.position.x, pose.position.y, pose.position.z];
-    scene.data.mocap_quat_mut()[mocap] = pose.mujoco_quat();
-    scene.data.forward();
-    let img = cam_rig.render(&mut scene).unwrap();
-    let mut cloud = Cloud::default();
-    depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
-    // every return is the wall object or the floor, never the robot's base or arm
-    for p in cloud.hits.chunks(3) {
-        let on_wall = p[0].abs() <= 0.501 && p[1].abs() <= 0.501 && p[2] <= 1.001;
-        assert!(on_wall, "return {p:?} is not on the object: the robot is visible");
-    }
-    // the robot's own camera renders too, and neither sees the robot
+    let mut look = |scene: &mut Scene, from: [f64; 3], at: [f64; 3]| {
+        let pose = pose_looking(from, [at[0] - from[0], at[1] - from[1], at[2] - from[2]]);
+        scene.data.mocap_pos_mut()[mocap] = from;
+        scene.data.mocap_quat_mut()[mocap] = pose.mujoco_quat();
+        scene.data.forward();
+        let img = cam_rig.render(scene).unwrap();
+        let mut cloud = Cloud::default();
+        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
+        cloud.hits.chunks(3).map(|p| Point3::new(p[0] as f64, p[1] as f64, p[2] as f64)).collect::<Vec<_>>()
+    };
+    // the control: the same look at the object, from as far, sees it
+    let seen = look(&mut scene, [0.0, -1.5, 0.8], [0.0, 0.0, 0.2]);
+    assert!(seen.len() > 1000, "the object is seen: {} returns", seen.len());
+    // the robot's base and arm fill the middle of the image 1.5 m away, yet
+    // no return lies near them: the depth camera skips the robot's geom group
+    let near_robot = look(&mut scene, [base[0], base[1] - 1.5, 0.8], [base[0], base[1], 0.3])
+        .into_iter()
+        .filter(|p| (p.x - base[0]).hypot(p.y - base[1]) < 0.8)
+        .count();
+    assert_eq!(near_robot, 0, "returns on the robot: it is visible to the depth camera");
+    // the robot's own camera renders too, and does not see the robot either
     let mut own = DepthCamera::new(&scene, "depth_camera", &cam).unwrap();
     let img = own.render(&mut scene).unwrap();
     let nearest = img.depth.iter().cloned().fold(f32::INFINITY, f32::min);

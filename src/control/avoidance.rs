@@ -5,7 +5,9 @@
 
 use nalgebra::{DVector, Point3, Vector3};
 
-use crate::geometry::{line_distance, obstacles_distance, segment_point_distance, smin, Distance, Solid};
+use crate::geometry::{
+    line_distance, obstacles_distance, segment_point_distance, smin_nearby, Distance, SminCount, Solid,
+};
 use crate::robot::Sphere;
 
 /// A distance in configuration space: value and gradient over the joints it
@@ -16,22 +18,42 @@ pub struct ConfigDistance {
     pub value: f64,
     /// Its gradient over the joints (n, or 3 for a base sphere).
     pub gradient: DVector<f64>,
+    /// The planar size of the gradients combined into this one: the sum of
+    /// their weighted norms over the first two joints (base x, y); the
+    /// gradient's own planar norm when nothing was combined. Where the
+    /// gradient's planar norm is a small fraction of this, the gradients
+    /// cancel and its direction means nothing.
+    pub planar_scale: f64,
+}
+
+impl ConfigDistance {
+    /// A distance and its gradient, nothing combined.
+    pub fn new(value: f64, gradient: DVector<f64>) -> Self {
+        let planar_scale = planar_norm(&gradient);
+        Self { value, gradient, planar_scale }
+    }
+}
+
+fn planar_norm(g: &DVector<f64>) -> f64 {
+    g[0].hypot(g[1])
 }
 
 fn to_config(d: &Distance, sphere: &Sphere) -> ConfigDistance {
     // dD/dq = J^T dD/dp
-    ConfigDistance { value: d.value, gradient: sphere.jacobian.transpose() * d.gradient }
+    ConfigDistance::new(d.value, sphere.jacobian.transpose() * d.gradient)
 }
 
-/// `D~` of a sphere to the obstacles (smooth min less `delta`), in configuration space.
+/// `D~` of a sphere to the obstacles (smooth min less `delta`, its mean over
+/// `count` obstacles), in configuration space.
 pub fn obstacle_distance(
     sphere: &Sphere,
     solids: &[Solid],
     h: f64,
     delta: f64,
     influence: f64,
+    count: SminCount,
 ) -> Option<ConfigDistance> {
-    obstacles_distance(solids, &sphere.center, sphere.radius, h, delta, influence).map(|d| to_config(&d, sphere))
+    obstacles_distance(solids, &sphere.center, sphere.radius, h, delta, influence, count).map(|d| to_config(&d, sphere))
 }
 
 /// Distance of a sphere to the outside of the forbidden vertical cylinder of
@@ -43,36 +65,53 @@ pub fn forbidden_distance(sphere: &Sphere, radius: f64) -> ConfigDistance {
 }
 
 /// Combines several base distances (one per base sphere, or obstacles and
-/// the forbidden cylinder) into one smooth minimum, for the circulation.
-pub fn combine(ds: &[ConfigDistance], h: f64) -> Option<ConfigDistance> {
+/// the forbidden cylinder) into one smooth minimum, for the circulation; its
+/// mean counts each distance continuously up to `influence`
+/// ([`crate::geometry::smin_nearby`]), so that a sphere whose obstacle comes
+/// into range does not make the combined distance jump.
+pub fn combine(ds: &[ConfigDistance], h: f64, influence: f64) -> Option<ConfigDistance> {
     if ds.is_empty() {
         return None;
     }
     let values: Vec<f64> = ds.iter().map(|d| d.value).collect();
-    let (value, w) = smin(&values, h);
+    let (value, w) = smin_nearby(&values, h, influence);
     let mut gradient = DVector::zeros(ds[0].gradient.len());
+    let mut planar_scale = 0.0;
     for (d, wi) in ds.iter().zip(&w) {
         gradient += &d.gradient * *wi;
+        planar_scale += wi.abs() * d.planar_scale;
     }
-    Some(ConfigDistance { value, gradient })
+    Some(ConfigDistance { value, gradient, planar_scale })
 }
+
+/// Below this fraction of its [`ConfigDistance::planar_scale`], a combined
+/// gradient's planar part is taken to cancel: its tangent would point
+/// anywhere (two equal obstacles either side of the base).
+pub const TANGENT_RELATIVE_THRESHOLD: f64 = 1e-3;
 
 /// The circulation row for the base: `-T^T qdot_base <= -beta(D_b)` with
 /// `T = Omega grad D_b / ||Omega grad D_b||`, `beta = b (1 - D_b / D_0)`.
-/// Returns (row over the 3 base joints, bound), or None where the tangent is undefined.
+/// Returns (row over the 3 base joints, bound), or None where the tangent is
+/// undefined: the planar gradient vanishes, or is below
+/// [`TANGENT_RELATIVE_THRESHOLD`] of the gradients it combines.
 ///
 /// `sense` (+1 or -1, see [`sense_towards`]) multiplies `T`: +1 is `Omega`'s
-/// fixed sense as in the paper, -1 the other way round.
-pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, sense: f64) -> Option<([f64; 3], f64)> {
+/// fixed sense as in the paper, -1 the other way round. `fade` (0..1)
+/// multiplies beta where it is positive (within D_0: the push along T) and
+/// leaves it where it is negative: beyond D_0 the paper's row caps the speed
+/// against T at `b (D_b / D_0 - 1)`, and a faded cap would hold the base
+/// still near the target.
+pub fn circulation_row(d: &ConfigDistance, b: f64, d0: f64, sense: f64, fade: f64) -> Option<([f64; 3], f64)> {
     let g = &d.gradient;
     // Omega = [[0, 1, 0], [-1, 0, 0], [0, 0, 0]]
     let t = [g[1], -g[0], 0.0];
     let norm = (t[0] * t[0] + t[1] * t[1]).sqrt();
-    if norm < 1e-9 {
+    if !(norm > 1e-12 && norm >= TANGENT_RELATIVE_THRESHOLD * d.planar_scale) {
         return None;
     }
     let t = [sense * t[0] / norm, sense * t[1] / norm, 0.0];
-    let beta = b * (1.0 - d.value / d0);
+    let paper = b * (1.0 - d.value / d0);
+    let beta = if paper > 0.0 { paper * fade } else { paper };
     Some(([-t[0], -t[1], -t[2]], -beta))
 }
 
@@ -208,13 +247,13 @@ mod tests {
     #[test]
     fn the_circulation_sense_follows_the_heading() {
         // a distance growing with x (an obstacle at -x): Omega grad = (0, -1)
-        let d = ConfigDistance { value: 0.05, gradient: DVector::from_vec(vec![1.0, 0.0, 0.0]) };
+        let d = ConfigDistance::new(0.05, DVector::from_vec(vec![1.0, 0.0, 0.0]));
         for (v, sense, ty) in [([0.0, -1.0], 1.0, -1.0), ([0.0, 1.0], -1.0, 1.0)] {
             let s = sense_towards(&d, v, None, 0.2);
             assert_eq!(s, sense);
             // a held sense heading straight away gives way
             assert_eq!(sense_towards(&d, v, Some(-sense), 0.2), sense);
-            let (row, bound) = circulation_row(&d, 0.044, 0.14, s).unwrap();
+            let (row, bound) = circulation_row(&d, 0.044, 0.14, s, 1.0).unwrap();
             // -T^T qdot <= -beta: the row is -T; T heads along v
             assert!((-row[1] - ty).abs() < 1e-12 && row[0].abs() < 1e-12);
             assert!((bound + 0.044 * (1.0 - 0.05 / 0.14)).abs() < 1e-12);
@@ -222,8 +261,36 @@ mod tests {
     }
 
     #[test]
+    fn the_fade_takes_the_push_within_d0_and_leaves_the_cap_beyond_it() {
+        let at = |value: f64| ConfigDistance::new(value, DVector::from_vec(vec![1.0, 0.0, 0.0]));
+        // within D_0: beta > 0, faded
+        let (_, bound) = circulation_row(&at(0.07), 0.044, 0.14, 1.0, 0.25).unwrap();
+        assert!((bound + 0.25 * 0.044 * 0.5).abs() < 1e-12, "{bound}");
+        // beyond D_0: the paper's cap on motion against T, whatever the fade
+        // (faded, it would tend to 0 at the target and hold the base still)
+        let (_, bound) = circulation_row(&at(0.28), 0.044, 0.14, 1.0, 0.0).unwrap();
+        assert!((bound - 0.044).abs() < 1e-12, "{bound}");
+    }
+
+    #[test]
+    fn a_tangent_of_cancelling_gradients_is_undefined() {
+        // the base midway between two equal obstacles: their gradients cancel
+        // but for rounding, and the tangent of what is left points anywhere
+        let left = ConfigDistance::new(0.1, DVector::from_vec(vec![1.0, 0.0, 0.0]));
+        let right = ConfigDistance::new(0.1 + 1e-9, DVector::from_vec(vec![-1.0, 1e-10, 0.0]));
+        let d = combine(&[left.clone(), right], 0.03, 1.0).unwrap();
+        assert!(d.gradient.norm() > 1e-9, "an absolute threshold of 1e-9 lets it through");
+        assert!(circulation_row(&d, 0.044, 0.14, 1.0, 1.0).is_none());
+        // one obstacle clearly nearer: defined, along the nearer one's tangent
+        let far = ConfigDistance::new(0.3, DVector::from_vec(vec![-1.0, 0.0, 0.0]));
+        let d = combine(&[left, far], 0.03, 1.0).unwrap();
+        let (row, _) = circulation_row(&d, 0.044, 0.14, 1.0, 1.0).unwrap();
+        assert!((row[1] - 1.0).abs() < 1e-6 && row[0].abs() < 1e-9, "{row:?}");
+    }
+
+    #[test]
     fn a_held_sense_gives_way_only_when_it_heads_clearly_away() {
-        let d = ConfigDistance { value: 0.05, gradient: DVector::from_vec(vec![1.0, 0.0, 0.0]) };
+        let d = ConfigDistance::new(0.05, DVector::from_vec(vec![1.0, 0.0, 0.0]));
         // T = (0, -1) for +1; v at 60 deg from T: cos(T, v) = 0.5
         let v = [0.866, -0.5];
         assert_eq!(sense_towards(&d, v, None, 0.2), 1.0);

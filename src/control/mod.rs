@@ -28,7 +28,7 @@ use nalgebra::{DMatrix, DVector, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
-use crate::geometry::Solid;
+use crate::geometry::{SminCount, Solid};
 use crate::robot::KinematicState;
 use avoidance::{
     circulation_row, combine, forbidden_distance, obstacle_distance, path_round_cylinder, sense_towards, ConfigDistance,
@@ -227,9 +227,15 @@ pub struct ControllerConfig {
     pub h_m: f64,
     /// Offset delta (m): the smooth-min distance is lowered by it (smin >= min).
     pub delta_m: f64,
-    /// Obstacles farther than this from a sphere are left out of its smooth
-    /// minimum (and its VFI when none is nearer), m.
+    /// A sphere's VFI is left out when no obstacle is nearer than this (m);
+    /// with `smin_count = "nearby"` the smooth minimum's mean counts an
+    /// obstacle fully within half of it and not at all beyond it.
     pub influence_distance_m: f64,
+    /// Over how many obstacles the smooth minimum takes its mean: `nearby`
+    /// (those within the influence distance, counted continuously) or `scene`
+    /// (every obstacle: the paper's fixed N_o, whose offset h ln N_o exceeds
+    /// delta for more than five obstacles at the paper's h and delta).
+    pub smin_count: SminCount,
     /// Circulation speed factor b (m/s): the base's speed along the tangent T is
     /// at least beta = b (1 - D_b / D_0).
     pub circulation_b: f64,
@@ -254,7 +260,9 @@ pub struct ControllerConfig {
     /// speed along the obstacle that the view's pose cannot have, so the view
     /// is no equilibrium (the legged robot ended 0.01 m short at the time
     /// limit, commanded 0.043 m/s along a box: `goto --robot legged --scene
-    /// cluttered:1`, view 153). False: the paper's beta everywhere.
+    /// cluttered:1`, view 153). Only the push (beta > 0, within D_0) fades:
+    /// beyond D_0 the row's cap on motion against the tangent stays the
+    /// paper's. False: the paper's beta everywhere.
     pub circulation_fades_near_target: bool,
     /// The sense towards the target is held while the base stays within D_0
     /// of an obstacle, unless the held tangent heads away from the camera's
@@ -302,6 +310,7 @@ impl Default for ControllerConfig {
             h_m: 0.03,
             delta_m: 0.05,
             influence_distance_m: 1.0,
+            smin_count: SminCount::Nearby,
             circulation_b: 0.044,
             circulation_d0_m: 0.14,
             circulate_forbidden: true,
@@ -424,6 +433,11 @@ pub struct ControlOutput {
     pub status: QpStatus,
     /// The QP was infeasible with the circulation row and was solved without it.
     pub circulation_dropped: bool,
+    /// Safety rows relaxed because the QP was infeasible without them
+    /// relaxed (0: none; see [`Qp::relaxed`]).
+    pub relaxed_rows: usize,
+    /// Rows left out of the QP for a non-finite entry or bound.
+    pub dropped_rows: usize,
     /// Wall time of the QP solve (s).
     pub solve_s: f64,
     /// Task error x~ = x - x_d: camera position (m), then optical axis l - d.
@@ -501,7 +515,9 @@ impl Controller {
         }
         if c.constraints.ee_obstacles {
             let inf = c.influence_distance_m;
-            if let Some(d) = crate::geometry::obstacles_distance(&self.obstacles, &p, ee_radius, c.h_m, c.delta_m, inf)
+            let count = c.smin_count;
+            if let Some(d) =
+                crate::geometry::obstacles_distance(&self.obstacles, &p, ee_radius, c.h_m, c.delta_m, inf, count)
             {
                 if d.value < 0.0 {
                     return Some(format!("the target is {:.3} m inside an obstacle's margin", -d.value));
@@ -600,7 +616,7 @@ impl Controller {
         // 1. end-effector (and arm) VFIs against obstacles
         if g.ee_obstacles {
             for s in &arm_spheres {
-                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
+                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf, c.smin_count) {
                     let r = full_row(&d.gradient, n + nk);
                     qp.push(r, c.lambda_e * d.value, Constraint::EeObstacles);
                     info.ee_distance = Some(info.ee_distance.map_or(d.value, |v: f64| v.min(d.value)));
@@ -611,7 +627,7 @@ impl Controller {
         let mut base_ds: Vec<ConfigDistance> = vec![];
         if g.base_obstacles || g.circulation {
             for s in &st.base_spheres {
-                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf) {
+                if let Some(d) = obstacle_distance(s, &self.obstacles, c.h_m, c.delta_m, inf, c.smin_count) {
                     if g.base_obstacles {
                         qp.push(base_row(&d.gradient), c.lambda_d * d.value, Constraint::BaseObstacles);
                     }
@@ -641,7 +657,7 @@ impl Controller {
             if c.circulate_forbidden {
                 all.extend(base_forbidden);
             }
-            if let Some(d) = combine(&all, c.h_m) {
+            if let Some(d) = combine(&all, c.h_m, inf) {
                 // the paper's fixed sense, or the one heading towards the target
                 // (held only while it does not clearly head away: holding it for
                 // the whole motion once chosen was measured worse round the
@@ -654,12 +670,8 @@ impl Controller {
                 if d.value < c.circulation_d0_m {
                     held = Some(sense);
                 }
-                let b = if c.circulation_fades_near_target {
-                    c.circulation_b * near_target_fade(p_err)
-                } else {
-                    c.circulation_b
-                };
-                if let Some((row, bound)) = circulation_row(&d, b, c.circulation_d0_m, sense) {
+                let fade = if c.circulation_fades_near_target { near_target_fade(p_err) } else { 1.0 };
+                if let Some((row, bound)) = circulation_row(&d, c.circulation_b, c.circulation_d0_m, sense, fade) {
                     let mut r = vec![0.0; n + nk];
                     r[..3].copy_from_slice(&row);
                     qp.push(r, bound, Constraint::Circulation);
@@ -717,8 +729,13 @@ impl Controller {
     /// the forbidden cylinder that speed can exceed what the VFIs allow the
     /// camera (measured: the wheeled robot wedged between a box and the
     /// cylinder, every QP infeasible, zero commands for the rest of a sweep).
+    /// When it is still infeasible, a safety row (VFI, forbidden cylinder,
+    /// joint limit) asks more than the velocity limits allow (a state deep in
+    /// a margin or past a limit): the QP is solved once more with those rows
+    /// relaxed, never past "no further in" ([`Qp::relaxed`], `relaxed_rows`).
     pub fn compute(&self, st: &KinematicState, task: &Task) -> ControlOutput {
         let (mut qp, info) = self.build(st, task);
+        let dropped_rows = qp.dropped;
         let t = std::time::Instant::now();
         let mut sol = qp.solve();
         let mut circulation_dropped = false;
@@ -726,6 +743,15 @@ impl Controller {
             qp = qp.without(Constraint::Circulation);
             sol = qp.solve();
             circulation_dropped = true;
+        }
+        let mut relaxed_rows = 0;
+        if matches!(sol, Ok((_, QpStatus::Infeasible))) {
+            let (r, k) = qp.relaxed(&SAFETY_GROUPS, RELAXATION_WEIGHT);
+            if k > 0 {
+                qp = r;
+                sol = qp.solve();
+                relaxed_rows = k;
+            }
         }
         let solve_s = t.elapsed().as_secs_f64();
         let n = st.q.len();
@@ -740,6 +766,8 @@ impl Controller {
             qdot,
             status,
             circulation_dropped,
+            relaxed_rows,
+            dropped_rows,
             solve_s,
             error: info.error,
             visibility: info.visibility,
@@ -749,6 +777,15 @@ impl Controller {
         }
     }
 }
+
+/// The rows that keep the robot safe, relaxed as a last resort ([`Qp::relaxed`]).
+pub const SAFETY_GROUPS: [Constraint; 4] =
+    [Constraint::EeObstacles, Constraint::BaseObstacles, Constraint::ForbiddenRegion, Constraint::JointLimits];
+
+/// Weight of a relaxed row's slack, per m/s (or rad/s) and its square: the
+/// task's terms are of order 0.1 at the velocity limits, so the solver gives
+/// up task progress before it uses any slack it can avoid.
+pub const RELAXATION_WEIGHT: f64 = 1e4;
 
 /// `[-grad; 0...]`: a VFI row over all joints, padded to the QP's size.
 fn full_row(grad: &DVector<f64>, len: usize) -> Vec<f64> {

@@ -54,8 +54,8 @@ impl QpStatus {
 /// The controller's variables are the joint velocities, then one slack per FoV
 /// plane when the visibility constraint is in. Every row belongs to a
 /// [`Constraint`] group (kept in `groups`, for checks and logs). [`Qp::push`]
-/// drops rows with a non-finite entry or bound, so that inactive constraints
-/// never reach clarabel as infinite bounds.
+/// drops rows with a non-finite entry or bound, so that they never reach
+/// clarabel as infinite bounds, and counts them (`dropped`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Qp {
     /// The quadratic term P (n x n; only its symmetric part counts).
@@ -68,12 +68,14 @@ pub struct Qp {
     pub b: Vec<f64>,
     /// Constraint group of each row (for checks and logs).
     pub groups: Vec<Constraint>,
+    /// Rows left out by [`Qp::push`] for a non-finite entry or bound.
+    pub dropped: usize,
 }
 
 impl Qp {
     /// An empty QP over `n` variables: P = 0, q = 0, no rows.
     pub fn new(n: usize) -> Self {
-        Self { p: DMatrix::zeros(n, n), q: DVector::zeros(n), a: vec![], b: vec![], groups: vec![] }
+        Self { p: DMatrix::zeros(n, n), q: DVector::zeros(n), a: vec![], b: vec![], groups: vec![], dropped: 0 }
     }
 
     /// Number of variables.
@@ -81,14 +83,54 @@ impl Qp {
         self.q.len()
     }
 
-    /// Adds `row . z <= bound`; a row with a non-finite entry is left out.
+    /// Adds `row . z <= bound`; a row with a non-finite entry is left out
+    /// and counted in `dropped`.
     pub fn push(&mut self, row: Vec<f64>, bound: f64, group: Constraint) {
         debug_assert_eq!(row.len(), self.n());
         if bound.is_finite() && row.iter().all(|v| v.is_finite()) {
             self.a.push(row);
             self.b.push(bound);
             self.groups.push(group);
+        } else {
+            self.dropped += 1;
         }
+    }
+
+    /// The last resort for an infeasible QP: each row of `groups` that the
+    /// current state violates (bound < 0: the row asks the robot to move out
+    /// of a margin or back inside a limit, maybe faster than the velocity
+    /// limits allow) gets a slack `s >= 0` in `row . z <= bound + s`, bounded
+    /// by `s <= -bound` and weighted `weight (s + s^2)`. At worst the row then
+    /// reads `row . z <= 0`: the robot never moves further into the margin or
+    /// past the limit, and z = 0 is always feasible when the other rows hold
+    /// at 0. Rows that hold now stay hard. Returns the QP over `n + k`
+    /// variables (the slacks last) and `k`, the rows given a slack.
+    pub fn relaxed(&self, groups: &[Constraint], weight: f64) -> (Qp, usize) {
+        let soft: Vec<usize> =
+            (0..self.a.len()).filter(|&i| groups.contains(&self.groups[i]) && self.b[i] < 0.0).collect();
+        let (n, k) = (self.n(), soft.len());
+        let mut r = Qp::new(n + k);
+        r.p.view_mut((0, 0), (n, n)).copy_from(&self.p);
+        r.q.rows_mut(0, n).copy_from(&self.q);
+        r.dropped = self.dropped;
+        for (i, (row, &b)) in self.a.iter().zip(&self.b).enumerate() {
+            let mut long = row.clone();
+            long.resize(n + k, 0.0);
+            if let Some(j) = soft.iter().position(|&s| s == i) {
+                long[n + j] = -1.0;
+            }
+            r.push(long, b, self.groups[i]);
+        }
+        for (j, &i) in soft.iter().enumerate() {
+            r.p[(n + j, n + j)] = 2.0 * weight;
+            r.q[n + j] = weight;
+            let mut lo = vec![0.0; n + k];
+            lo[n + j] = -1.0;
+            r.push(lo.clone(), 0.0, self.groups[i]);
+            lo[n + j] = 1.0;
+            r.push(lo, -self.b[i], self.groups[i]);
+        }
+        (r, k)
     }
 
     /// The same QP with the rows of `group` left out.
@@ -100,6 +142,7 @@ impl Qp {
             a: keep.iter().map(|&i| self.a[i].clone()).collect(),
             b: keep.iter().map(|&i| self.b[i]).collect(),
             groups: keep.iter().map(|&i| self.groups[i]).collect(),
+            dropped: self.dropped,
         }
     }
 

@@ -197,7 +197,7 @@ impl Profile {
         }
     }
 
-    /// The profile's settings as `--set` values (see `notes/authors-protocol.md`).
+    /// The profile's settings as `--set` values (see `docs/authors-protocol.md`).
     pub fn sets(&self) -> Vec<String> {
         match self {
             Profile::Paper => vec![],

@@ -119,6 +119,8 @@ impl Episode {
         self.recorder.result.add_contacts(&seg);
         let mut rec = seg.record(k, nbv.map(|n| (n.view.id, n.gain)), &m, nbv.map_or(0.0, |n| n.t_nbv_s));
         rec.final_q = self.robot.q(&self.scene).iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(",");
+        (rec.frame_offset_m, rec.frame_offset_deg) =
+            self.sensing.offset_from_last_frame(&self.robot.camera_pose(&self.scene));
         self.recorder.step(rec, self.log.as_ref(), now)?;
         progress.step(k, m.coverage, now);
         Ok(())

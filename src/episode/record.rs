@@ -74,6 +74,23 @@ pub struct StepRecord {
     pub voxels_visited: u64,
     /// Control steps whose QP was not accepted.
     pub qp_failures: usize,
+    /// Control steps whose QP was infeasible with the circulation row and was
+    /// solved without it.
+    pub circulation_dropped: usize,
+    /// Control steps whose QP was infeasible without the circulation too and
+    /// was solved with its violated safety rows relaxed (never past "no
+    /// further in").
+    pub qp_relaxed_steps: usize,
+    /// Safety rows relaxed, summed over those control steps.
+    pub qp_relaxed_rows: usize,
+    /// QP rows left out for a non-finite entry or bound, summed over control steps.
+    pub qp_rows_dropped: usize,
+    /// How far the camera was, when the step ended, from where the last
+    /// integrated frame was taken (m): within the skip-if-still thresholds
+    /// (`camera.min_motion_m`), since a frame is taken where every leg ends.
+    pub frame_offset_m: f64,
+    /// The same for the camera's rotation (deg; `camera.min_rotation_deg`).
+    pub frame_offset_deg: f64,
     /// Robot-obstacle contacts in the step, summed over physics steps.
     pub robot_obstacle_contacts: usize,
     /// The robot's controlled joints when the step ended (base x, y, yaw, then
@@ -231,6 +248,14 @@ pub struct Segment {
     pub base_travel: f64,
     /// Control steps whose QP was not accepted.
     pub qp_failures: usize,
+    /// Control steps solved without the circulation row.
+    pub circulation_dropped: usize,
+    /// Control steps solved with safety rows relaxed.
+    pub qp_relaxed_steps: usize,
+    /// Safety rows relaxed, summed over control steps.
+    pub qp_relaxed_rows: usize,
+    /// Non-finite QP rows left out, summed over control steps.
+    pub qp_rows_dropped: usize,
     /// Robot-obstacle contacts, summed over physics steps.
     pub contacts: usize,
     /// Geom pairs that touched ("robot/obstacle").
@@ -253,6 +278,10 @@ impl Default for Segment {
             camera_travel: 0.0,
             base_travel: 0.0,
             qp_failures: 0,
+            circulation_dropped: 0,
+            qp_relaxed_steps: 0,
+            qp_relaxed_rows: 0,
+            qp_rows_dropped: 0,
             contacts: 0,
             contact_pairs: vec![],
             min_distance: DISTANCE_CAP_M,
@@ -271,6 +300,10 @@ impl Segment {
         self.camera_travel += s.camera_travel_m;
         self.base_travel += s.base_travel_m;
         self.qp_failures += s.qp_failures;
+        self.circulation_dropped += s.circulation_dropped;
+        self.qp_relaxed_steps += s.qp_relaxed_steps;
+        self.qp_relaxed_rows += s.qp_relaxed_rows;
+        self.qp_rows_dropped += s.qp_rows_dropped;
         self.contacts += s.robot_obstacle_contacts;
         extend_unique(&mut self.contact_pairs, &s.contact_pairs);
         self.min_distance = self.min_distance.min(s.min_obstacle_distance_m);
@@ -305,6 +338,12 @@ impl Segment {
             rays_cast: self.cost.rays.rays_cast,
             voxels_visited: self.cost.rays.voxels_visited,
             qp_failures: self.qp_failures,
+            circulation_dropped: self.circulation_dropped,
+            qp_relaxed_steps: self.qp_relaxed_steps,
+            qp_relaxed_rows: self.qp_relaxed_rows,
+            qp_rows_dropped: self.qp_rows_dropped,
+            frame_offset_m: 0.0,
+            frame_offset_deg: 0.0,
             robot_obstacle_contacts: self.contacts,
             final_q: String::new(),
         }

@@ -126,6 +126,12 @@ impl Episode {
             };
             method.update_focus(&mut ctx, &rec.camera, task, false)
         })?;
+        // the frame at the leg's end: the view itself (or the sampling
+        // method's intermediate view) is sensed before anything reads the map
+        let now = scene.data.time();
+        if sensing.sense_at_rest(scene, robot, map, log, timer, now)? {
+            progress.tick(now);
+        }
         timer.add(Stage::Control, solve_s);
         seg.control_s += solve_s;
         seg.add_motion(&stats);

@@ -1,6 +1,9 @@
 //! Sensing during an episode: render the depth camera, turn the image into a
 //! cloud, integrate it into the map (and log it). A frame is due every
-//! `camera.integration_period_s`; a camera that has not moved since the last
+//! `camera.integration_period_s`, and one is taken where every leg ends (at
+//! each NBV and at the sampling method's intermediate views: an NBV method
+//! senses *at* the view, and the step's metrics and the next NBV's choice
+//! read the map with it); a camera that has not moved since the last
 //! integrated frame would see that frame again, so it is skipped.
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
@@ -90,6 +93,38 @@ impl Sensing {
             self.skipped += 1;
         }
         Ok(true)
+    }
+
+    /// Where a leg ends: a frame now unless the last one was taken within the
+    /// skip-if-still thresholds of the camera's pose. True when one was taken.
+    pub fn sense_at_rest(
+        &mut self,
+        scene: &mut Scene,
+        robot: &Robot,
+        map: &mut PipelinedMap,
+        log: Option<&EpisodeLog>,
+        timer: &mut StageTimer,
+        t: f64,
+    ) -> Result<bool> {
+        if !self.moved(&robot.camera_pose(scene)) {
+            return Ok(false);
+        }
+        self.sense(scene, robot, map, log, timer, t)?;
+        Ok(true)
+    }
+
+    /// How far `pose` is from where the last integrated frame was taken: the
+    /// position (m) and the larger of the optical axis's and the frame's
+    /// rotation (deg); zeros before the first frame.
+    pub fn offset_from_last_frame(&self, pose: &CameraPose) -> (f64, f64) {
+        match &self.last_pose {
+            None => (0.0, 0.0),
+            Some(p) => {
+                let axis = pose.optical_axis().angle(&p.optical_axis());
+                let frame = (pose.rotation.inverse() * p.rotation).angle();
+                ((pose.position - p.position).norm(), axis.max(frame).to_degrees())
+            }
+        }
     }
 
     /// Renders, integrates and logs a frame now.

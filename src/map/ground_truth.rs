@@ -7,7 +7,7 @@
 //! at the view height and at the lowest and highest camera heights the robot
 //! can hold, rendered without the robot at 640 x 480, no map update. It is
 //! what the authors' ground truth is in effect (see
-//! `notes/authors-protocol.md`). The reference scan costs a few hundred
+//! `docs/authors-protocol.md`). The reference scan costs a few hundred
 //! renders, so its result is cached on disk, keyed by everything it depends on.
 
 use std::collections::HashSet;

@@ -131,6 +131,11 @@ impl FocusTracker {
         }
     }
 
+    /// Forgets the current focus point: the next check finds one due.
+    pub fn reset(&mut self) {
+        self.current = None;
+    }
+
     /// Makes `f` the current focus point and counts it.
     pub fn set(&mut self, f: FocusPoint) {
         self.current = Some(f);

@@ -3,14 +3,18 @@
 //! keeps it in view.
 //!
 //! The focus point is recomputed whenever the camera has moved more than
-//! `focus.update_distance_m` from where the last one was computed: at the
-//! start of each leg and after every control step (paper Section IV-B).
+//! `focus.update_distance_m` from where the last one was computed, checked at
+//! the start of each leg and after every control step (paper Section IV-B),
+//! and afresh at the start of every segment: the last segment's point was
+//! computed on a map without the frames taken since, from where that
+//! segment's camera was.
 
 use nalgebra::Point3;
 
 use super::{Planning, Strategy};
 use crate::control::Task;
 use crate::error::Result;
+use crate::geometry::CameraPose;
 use crate::planning::focus::{focus_point, FocusTracker};
 
 /// Where the focus point comes from.
@@ -62,6 +66,11 @@ impl Strategy for FocusMethod {
         self.in_view
     }
 
+    fn begin(&mut self, _ctx: &mut Planning, _k: usize, _from: &Point3<f64>, _view: &CameraPose) -> Result<()> {
+        self.tracker.reset();
+        Ok(())
+    }
+
     fn update_focus(&mut self, ctx: &mut Planning, camera: &Point3<f64>, task: &mut Task, start: bool) -> Result<()> {
         match self.source {
             FocusSource::SearchCentre => {
@@ -78,5 +87,50 @@ impl Strategy for FocusMethod {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::episode::config::EpisodeConfig;
+    use crate::episode::methods::PlanCost;
+    use crate::map::metrics::KeyBox;
+    use crate::map::pipeline::PipelinedMap;
+    use crate::map::Map;
+    use crate::planning::rays::Fov;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    #[test]
+    fn a_new_segment_computes_its_own_focus_point() {
+        let mut cfg = EpisodeConfig::default();
+        cfg.map.resolution_m = 0.1;
+        let map = PipelinedMap::new(Map::new(&cfg.map, &cfg.camera).unwrap(), false).unwrap();
+        let bounds = KeyBox::from_config(&cfg.map);
+        let mut cost = PlanCost::default();
+        let mut ctx = Planning {
+            cfg: &cfg,
+            map: &map,
+            bounds: &bounds,
+            fov: Fov { h: 1.0, v: 0.8 },
+            obstacles: &[],
+            log: None,
+            time_s: 0.0,
+            cost: &mut cost,
+        };
+        let mut m = FocusMethod::new(FocusSource::Computed, true);
+        let camera = Point3::new(3.0, 0.0, 0.45);
+        let view = CameraPose { position: Point3::new(-3.0, 0.0, 0.45), rotation: UnitQuaternion::identity() };
+        let mut task = Task { position: view.position, direction: Vector3::x(), focus: None };
+        // the last segment's point, computed where this segment starts
+        m.update_focus(&mut ctx, &camera, &mut task, true).unwrap();
+        assert_eq!(ctx.cost.focus_points, 1);
+        // a new segment from the same place: its first leg gets a point of its own
+        m.begin(&mut ctx, 2, &camera, &view).unwrap();
+        m.update_focus(&mut ctx, &camera, &mut task, true).unwrap();
+        assert_eq!(ctx.cost.focus_points, 2, "the first leg kept the last segment's point");
+        // within a segment the point is kept until the camera has moved 1 m
+        m.update_focus(&mut ctx, &Point3::new(2.9, 0.3, 0.45), &mut task, false).unwrap();
+        assert_eq!(ctx.cost.focus_points, 2);
     }
 }

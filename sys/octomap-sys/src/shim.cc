@@ -315,7 +315,10 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     for (size_t i = 0; i < pts.size(); i += 3) {
       bool in_range;
       octomap::OcTreeKey k;
-      if (!keys_.coordToKeyChecked(ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range), k)) continue;
+      const octomap::point3d p(pts[i], pts[i + 1], pts[i + 2]);
+      // discretized, the end voxels are those of the points themselves (far
+      // ones included): the grid that de-duplicates them must hold them
+      if (!keys_.coordToKeyChecked(discretize ? p : ray_end(p, in_range), k)) continue;
       for (int a = 0; a < 3; ++a) {
         lo[a] = std::min(lo[a], int32_t(k[a]));
         hi[a] = std::max(hi[a], int32_t(k[a]));
@@ -365,8 +368,10 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     }
   } else {
     // computeDiscreteUpdate: one ray per distinct end voxel, to its centre.
-    // Returns beyond range and free-only ends are clipped first, then
-    // discretized (their rays stop at max range).
+    // As OctoMap, every point is discretized first, far returns included, and
+    // a centre beyond max range is then clipped (its ray clears space along
+    // the centre's direction and stops at max range). Free-only ends are
+    // discretized alike; their voxels are never occupied.
     if (hit_end_bits_.size() < nwords) {
       hit_end_bits_.assign(nwords, 0);
       free_end_bits_.assign(nwords, 0);
@@ -374,11 +379,9 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     for (auto pts : {hits, free_ends}) {
       const bool are_hits = pts.data() == hits.data() && pts.size() == hits.size();
       for (size_t i = 0; i < pts.size(); i += 3) {
-        bool in_range;
-        const octomap::point3d e = ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range);
         octomap::OcTreeKey k;
-        if (!keys_.coordToKeyChecked(e, k)) continue;
-        set_bit(are_hits && in_range ? hit_end_bits_ : free_end_bits_, k);
+        if (!keys_.coordToKeyChecked(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), k)) continue;
+        set_bit(are_hits ? hit_end_bits_ : free_end_bits_, k);
       }
     }
     auto each_key = [&](std::vector<uint64_t> &v, auto &&f) {
