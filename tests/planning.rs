@@ -302,18 +302,56 @@ fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_include
         ..paper
     };
     let rear_side_grid = RayConfig { rsv_gain: RsvGain::RearSide, ..authors };
-    let mut floor_raised = false;
+    // the oracle: OctoMap's own computeRayKeys over the OcTree (not our port
+    // over the mirror) to max range, keys outside the box skipped; a ray
+    // counts for any-occupied when it meets an occupied key, for rear side
+    // when the in-box key before that one is unknown
+    let step = authors.angular_step_deg.to_radians();
+    let oracle = |v: &View, bounds: &KeyBox| -> (u32, u32) {
+        let dirs = focusnbv::planning::rays::grid_rays(
+            &v.pose.rotation,
+            &authors.rsv_h_deg.angles(fov.h, step),
+            &authors.rsv_v_deg.angles(fov.v, step),
+            0.0,
+        );
+        let (mut any, mut rear) = (0, 0);
+        let mut keys = Vec::new();
+        for d in dirs {
+            let o = v.pose.position;
+            let e = o + d * authors.max_range_m;
+            let (o32, e32) = ([o.x as f32, o.y as f32, o.z as f32], [e.x as f32, e.y as f32, e.z as f32]);
+            let (o, e) = (o32.map(f64::from), e32.map(f64::from));
+            map.tree.compute_ray_keys(o, e, &mut keys).unwrap();
+            let mut prev: Option<bool> = None;
+            for k in &keys {
+                if !bounds.contains(k) {
+                    prev = None;
+                    continue;
+                }
+                let n = map.tree.search_key(*k, octomap_sys::TREE_DEPTH).unwrap();
+                if n.known && n.log_odds >= 0.0 {
+                    any += 1;
+                    rear += u32::from(prev == Some(false));
+                    break;
+                }
+                prev = Some(n.known);
+            }
+        }
+        (any, rear)
+    };
+    let (mut floor_raised, mut some_front) = (false, false);
     for v in all.iter().step_by(23) {
         let mut c = RayCounters::default();
         let any = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &authors, &mut c);
         assert_eq!(c.rays_cast, 180);
         let rear = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &rear_side_grid, &mut c);
-        assert!(any >= rear, "view {}: any-occupied {any} < rear-side {rear}", v.id);
+        assert_eq!((any, rear), oracle(v, &with_floor), "view {}: any-occupied, rear-side", v.id);
         let no_floor = rsv_gain(&map.mirror, &kb, 0.05, v, fov, &authors, &mut c);
-        assert!(any >= no_floor);
+        assert_eq!(no_floor, oracle(v, &kb).0, "view {}: without the floor layer", v.id);
         floor_raised |= any > no_floor;
-        assert!(any <= 180);
+        some_front |= any > rear;
     }
     assert!(floor_raised, "floor voxels count for some view");
+    assert!(some_front, "rays that meet a voxel seen from the front count for some view");
     let _ = paper;
 }
