@@ -86,9 +86,7 @@ impl Sensing {
         if t - self.last_t < self.period - 1e-9 {
             return Ok(false);
         }
-        if self.moved(&robot.camera_pose(scene)) {
-            self.sense(scene, robot, map, log, timer, t)?;
-        } else {
+        if !self.sense_at_rest(scene, robot, map, log, timer, t)? {
             self.last_t = t;
             self.skipped += 1;
         }

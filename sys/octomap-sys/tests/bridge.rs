@@ -221,18 +221,18 @@ fn free_only_rays_clear_without_occupying() {
     assert!(!c.search([1.05, 0.05, 0.05]).unwrap().known);
 }
 
-/// Discretized integration equals insertPointCloud(discretize = true) for
-/// returns within range.
-#[test]
-fn discretized_integration_equals_octomap_discretize() {
-    let mut rng = Lcg(11);
+/// Six frames of 4000 returns round a sensor near the origin, `far` of them
+/// beyond the 2 m max range: discretized integration equals
+/// insertPointCloud(discretize = true) after every frame.
+fn check_discretized(seed: u64, far: f64) {
+    let mut rng = Lcg(seed);
     let mut a = OcTree::new(0.05).unwrap();
     let mut b = OcTree::new(0.05).unwrap();
     for frame in 0..6 {
         let origin = [rng.range(-0.2, 0.2) as f32, rng.range(-0.2, 0.2) as f32, 0.5];
         let mut hits = Vec::new();
         for _ in 0..4000 {
-            let r = rng.range(0.5, 1.9);
+            let r = if far > 0.0 && rng.next() < far { rng.range(2.05, 3.5) } else { rng.range(0.5, 1.9) };
             let th = rng.range(0.0, std::f64::consts::TAU);
             let z = rng.range(-0.7, 0.7);
             let s = (1.0 - z * z).sqrt();
@@ -244,8 +244,15 @@ fn discretized_integration_equals_octomap_discretize() {
         }
         a.insert_point_cloud(&hits, origin, 2.0, false, true).unwrap();
         b.integrate_frame(&hits, &[], origin, 2.0, false, true).unwrap();
-        assert_eq!(all_leaves(&a), all_leaves(&b), "frame {frame}");
+        assert_eq!(all_leaves(&a), all_leaves(&b), "seed {seed} frame {frame}");
     }
+}
+
+/// Discretized integration equals insertPointCloud(discretize = true) for
+/// returns within range.
+#[test]
+fn discretized_integration_equals_octomap_discretize() {
+    check_discretized(11, 0.0);
 }
 
 /// A tree read from a `.bt` of resolution 0.05 must trace new frames on the
@@ -279,26 +286,5 @@ fn a_tree_read_from_a_file_integrates_at_the_file_resolution() {
 /// then clips its ray), as a depth image's far returns are.
 #[test]
 fn discretized_integration_equals_octomap_discretize_with_far_returns() {
-    let mut rng = Lcg(23);
-    let mut a = OcTree::new(0.05).unwrap();
-    let mut b = OcTree::new(0.05).unwrap();
-    for frame in 0..6 {
-        let origin = [rng.range(-0.2, 0.2) as f32, rng.range(-0.2, 0.2) as f32, 0.5];
-        let mut hits = Vec::new();
-        for _ in 0..4000 {
-            let far = rng.next() < 0.3;
-            let r = if far { rng.range(2.05, 3.5) } else { rng.range(0.5, 1.9) };
-            let th = rng.range(0.0, std::f64::consts::TAU);
-            let z = rng.range(-0.7, 0.7);
-            let s = (1.0 - z * z).sqrt();
-            hits.extend_from_slice(&[
-                origin[0] + (r * s * th.cos()) as f32,
-                origin[1] + (r * s * th.sin()) as f32,
-                origin[2] + (r * z) as f32,
-            ]);
-        }
-        a.insert_point_cloud(&hits, origin, 2.0, false, true).unwrap();
-        b.integrate_frame(&hits, &[], origin, 2.0, false, true).unwrap();
-        assert_eq!(all_leaves(&a), all_leaves(&b), "frame {frame}");
-    }
+    check_discretized(23, 0.3);
 }
