@@ -1,9 +1,39 @@
 //! Emits an rpath to MuJoCo's runtime so that the binary, tests and benches run
 //! without LD_LIBRARY_PATH. A dependency's build script cannot do this for us:
 //! link arguments only reach the final artefact from the root package.
-use std::path::PathBuf;
+//!
+//! It also embeds the git commit the program is built from (and whether the
+//! tree had uncommitted changes), so every result says what made it.
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn git(args: &[&str]) -> Option<String> {
+    let out = Command::new("git").args(args).output().ok()?;
+    out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
+}
+
+fn embed_commit() {
+    // rebuild the stamp when HEAD moves (a commit, a checkout) or the index changes
+    if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
+        let dir = PathBuf::from(dir);
+        println!("cargo::rerun-if-changed={}", dir.join("HEAD").display());
+        println!("cargo::rerun-if-changed={}", dir.join("index").display());
+        if let Some(head) = git(&["symbolic-ref", "-q", "HEAD"]) {
+            let r = dir.join(&head);
+            if Path::new(&r).exists() {
+                println!("cargo::rerun-if-changed={}", r.display());
+            }
+        }
+    }
+    let commit = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
+    // tracked files only: the campaign and results folders a user writes do not count
+    let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    println!("cargo::rustc-env=FOCUSNBV_GIT_COMMIT={commit}");
+    println!("cargo::rustc-env=FOCUSNBV_GIT_DIRTY={dirty}");
+}
 
 fn main() {
+    embed_commit();
     println!("cargo::rerun-if-env-changed=MUJOCO_DYNAMIC_LINK_DIR");
     let dir = std::env::var("MUJOCO_DYNAMIC_LINK_DIR").unwrap_or_default();
     if dir.is_empty() {

@@ -36,10 +36,12 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
     let map_cfg = MapConfig::default();
     let views = view_space::generate(&ViewSpaceConfig::default());
     let mut rig = ScanRig::new(&object, camera)?;
-    let mut map = Map::new(&map_cfg, camera)?;
+    // as an episode integrates (deferred tree updates), on this thread alone
+    let mut map = crate::map::pipeline::PipelinedMap::new(Map::new(&map_cfg, camera)?, false)?;
     let mut img = rig.camera.render(&mut rig.scene)?;
     let mut cloud = Cloud::default();
     let (mut render, mut convert, mut integrate, mut voxels) = (vec![], vec![], vec![], vec![]);
+    let (mut trace, mut apply, mut steps) = (vec![], vec![], vec![]);
     for i in 0..frames {
         // forward views, stepping round the circle
         let v = &views[(i * 5 * 3) % views.len() / 5 * 5];
@@ -53,11 +55,17 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
         let st = map.integrate(&cloud)?;
         integrate.push(t.elapsed().as_secs_f64() * 1e3);
         voxels.push((st.free_updates + st.occupied_updates) as f64);
+        trace.push(st.trace_us * 1e-3);
+        apply.push(st.update_us * 1e-3);
+        steps.push(st.ray_voxels as f64);
     }
     out.insert(format!("render{suffix}_ms"), median(&render));
     out.insert(format!("cloud{suffix}_ms"), median(&convert));
     out.insert(format!("integrate{suffix}_ms"), median(&integrate));
     out.insert(format!("integrate{suffix}_voxels"), median(&voxels));
+    out.insert(format!("integrate{suffix}_trace_ms"), median(&trace));
+    out.insert(format!("integrate{suffix}_apply_ms"), median(&apply));
+    out.insert(format!("integrate{suffix}_ray_steps"), median(&steps));
     if suffix.is_empty() {
         // Episode-like: the camera moving along the view circle, 5 cm per
         // frame (0.1 m/s at one frame per 0.5 s), on the map built above.
@@ -79,6 +87,15 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
         let mut ent = vec![];
         let mut cov = vec![];
         let mut covered = metrics::Covered::new();
+        let map = map.map()?;
+        // the tree receiving the deferred updates, as at an episode's step
+        out.insert(
+            "tree_catch_up_ms".into(),
+            time_ms(|| {
+                map.tree.catch_up();
+                Ok(())
+            })?,
+        );
         for _ in 0..5 {
             ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt, &mut covered).map(|_| ()))?);
             cov.push(time_ms(|| covered.update(&map.tree, &gt).map(|_| ()))?);

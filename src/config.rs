@@ -107,6 +107,11 @@ pub struct MapConfig {
     /// Frames with more pixels are integrated with OctoMap's `discretize`
     /// (one ray per end voxel): 640 x 480 at 4.5 m has several rays per voxel.
     pub discretize_above_pixels: u64,
+    /// Frames update an exact store of the finest voxels' log-odds, and the
+    /// OctoMap receives them when it is next read (metrics, log, `map.bt`):
+    /// the same tree as updating it frame by frame (tested), in a fraction of
+    /// the time. `false` updates the tree at every frame.
+    pub deferred_tree_updates: bool,
 }
 
 impl Default for MapConfig {
@@ -122,6 +127,7 @@ impl Default for MapConfig {
             box_z_min_m: 0.05,
             gt_z_min_m: 0.01,
             discretize_above_pixels: 100_000,
+            deferred_tree_updates: true,
         }
     }
 }

@@ -27,6 +27,7 @@
 //! - [`geometry`]: the camera-frame convention, poses, smooth min / max, distances.
 //! - [`robot`]: the robot descriptions and the kinematic state read from MuJoCo.
 //! - [`error`]: the library's [`Error`]: bad input or runtime failure.
+//! - [`provenance`]: the program's commit and results epoch, the machine, for every result.
 //! - [`util`]: atomic file writes, medians, order-keeping vectors.
 //!
 //! The architecture note is `docs/architecture.md`.
@@ -43,6 +44,7 @@ pub mod log;
 pub mod map;
 pub mod motion;
 pub mod planning;
+pub mod provenance;
 pub mod report;
 pub mod robot;
 pub mod scan;

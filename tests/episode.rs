@@ -32,7 +32,11 @@ fn cache_dir() -> Option<std::path::PathBuf> {
 /// voxels earlier views occupied (with thin parts OctoMap's misses can lower
 /// coverage between steps, as they do for the barrier with sampling).
 fn small(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool) -> EpisodeResult {
-    let mut sets: Vec<String> = SMALL.iter().map(|s| s.to_string()).collect();
+    small_with(kind, method, nbvs, out, mcap, &[])
+}
+
+fn small_with(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool, extra: &[&str]) -> EpisodeResult {
+    let mut sets: Vec<String> = SMALL.iter().chain(extra).map(|s| s.to_string()).collect();
     sets.push(format!("nbvs={nbvs}"));
     sets.push(format!("log.mcap={mcap}"));
     let cfg = LoadedConfig::load(None, &sets).unwrap().for_robot(kind.spec()).unwrap().config;
@@ -110,18 +114,34 @@ fn fingerprint(r: &EpisodeResult) -> Vec<String> {
 
 const PINS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/episode_pins.json");
 
-/// Compares with the metrics recorded before the episode loop was split into
-/// stages and methods (`FOCUSNBV_REPIN=1` rewrites them after a change that is
-/// meant to change behaviour; say why in the commit).
+/// Compares with the pinned metrics. `FOCUSNBV_REPIN=1` rewrites them after a
+/// change meant to move results, and only after that change bumped
+/// `focusnbv::provenance::RESULTS_EPOCH` (results of one epoch are the same
+/// episodes whatever the commit): say what moved in the commit.
 fn check_pins(got: &std::collections::BTreeMap<String, Vec<String>>) {
-    if std::env::var_os("FOCUSNBV_REPIN").is_some() {
-        std::fs::write(PINS, serde_json::to_string_pretty(got).unwrap() + "\n").unwrap();
-        return;
-    }
+    const EPOCH: &str = "results_epoch";
+    let mut got = got.clone();
+    got.insert(EPOCH.into(), vec![focusnbv::provenance::RESULTS_EPOCH.to_string()]);
     let want: std::collections::BTreeMap<String, Vec<String>> =
         serde_json::from_str(&std::fs::read_to_string(PINS).unwrap()).unwrap();
+    let metrics = |m: &std::collections::BTreeMap<String, Vec<String>>| {
+        m.iter().filter(|(k, _)| k.as_str() != EPOCH).map(|(k, v)| (k.clone(), v.clone())).collect::<Vec<_>>()
+    };
+    let moved = metrics(&got) != metrics(&want);
+    if std::env::var_os("FOCUSNBV_REPIN").is_some() {
+        assert!(
+            !moved || want.get(EPOCH) != got.get(EPOCH),
+            "the results moved: bump RESULTS_EPOCH in src/provenance.rs, then re-pin"
+        );
+        std::fs::write(PINS, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap();
+        return;
+    }
     for (method, steps) in &want {
-        assert_eq!(got.get(method), Some(steps), "{method}: the pinned metrics changed");
+        assert_eq!(
+            got.get(method),
+            Some(steps),
+            "{method}: the pinned results changed (if meant: bump RESULTS_EPOCH, re-pin with FOCUSNBV_REPIN=1)"
+        );
     }
     assert_eq!(got.len(), want.len());
 }
@@ -378,4 +398,49 @@ fn the_authors_profile_switches_what_their_code_does_and_user_values_win() {
     assert!(Profile::parse("nobody").unwrap_err().is_input());
     let e = LoadedConfig::load(None, &["rays.rsv_h_deg=[10.0, -10.0]".into()]).unwrap_err();
     assert!(e.is_input() && e.to_string().contains("rsv_h_deg"), "{e}");
+}
+
+/// `result.json` without what may differ between runs of one episode: wall
+/// times (and what sums them), the program, and the setting compared.
+fn results_but_wall_times(dir: &Path) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        if let Some(o) = v.as_object_mut() {
+            for k in ["wall_s", "t_comp_s", "t_nbv_s", "t_total_s", "real_time_factor", "wall_breakdown", "program"] {
+                o.remove(k);
+            }
+            for (_, c) in o.iter_mut() {
+                strip(c);
+            }
+        } else if let Some(a) = v.as_array_mut() {
+            a.iter_mut().for_each(strip);
+        }
+    }
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
+    strip(&mut v);
+    v["config"]["map"].as_object_mut().unwrap().remove("deferred_tree_updates");
+    v
+}
+
+/// Deferred tree updates are an implementation of the same map: whole
+/// episodes (a focus one, whose focus point reads the map while it moves, and
+/// a sampling one, whose views and RRT* read it) give a byte-identical
+/// `map.bt` and the same metrics, step by step, with the tree updated at
+/// every frame.
+#[test]
+fn deferred_tree_updates_give_the_same_episodes() {
+    let dir = tempfile::tempdir().unwrap();
+    for m in [Method::Focus, Method::Sampling] {
+        let mut got = vec![];
+        for deferred in [false, true] {
+            let out = dir.path().join(format!("{}-{deferred}", m.name()));
+            let set = format!("map.deferred_tree_updates={deferred}");
+            let r = small_with(RobotKind::Wheeled, m, 2, &out, false, &[&set]);
+            check_steps(&r, 2);
+            assert_eq!(r.config.map.deferred_tree_updates, deferred);
+            got.push((std::fs::read(out.join("map.bt")).unwrap(), results_but_wall_times(&out)));
+        }
+        assert!(got[0].0 == got[1].0, "{}: map.bt differs", m.name());
+        assert_eq!(got[0].1, got[1].1, "{}: result.json differs", m.name());
+    }
 }

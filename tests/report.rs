@@ -121,3 +121,62 @@ fn odd_folders_give_messages_not_panics() {
     let (_, out) = report(dir.path(), &["--nbv", "5"]);
     assert!(out.contains("fewer than NBV 5"), "{out}");
 }
+
+/// Writes an episode with a per-step T_comp and the program that made it.
+fn episode_by(dir: &Path, object: &str, method: &str, t_comp: f64, program: serde_json::Value) {
+    let steps: Vec<serde_json::Value> = (0..=3)
+        .map(|k| {
+            json!({"nbv": k, "coverage": 0.2 * k as f64, "entropy": 1000.0 - 10.0 * k as f64,
+                   "t_comp_s": if k == 0 { 0.0 } else { t_comp }, "t_exec_s": if k == 0 { 0.0 } else { 10.0 },
+                   "occupied": 10, "free": 90, "unknown": 900})
+        })
+        .collect();
+    let d = dir.join(format!("{object}_{method}"));
+    std::fs::create_dir_all(&d).unwrap();
+    let r = json!({"robot": "wheeled", "object": object, "method": method, "seed": 0, "scene": "free",
+                   "complete": true, "steps": steps, "config": {"nbvs": 3}, "program": program});
+    std::fs::write(d.join("result.json"), r.to_string()).unwrap();
+}
+
+/// T_comp is compared as the paper states it, a factor (BEST on the paired
+/// log ratio), and not at all against a method that plans nothing; each
+/// group says which commits computed it and flags mixed results epochs.
+#[test]
+fn t_comp_is_a_factor_and_groups_name_their_commits() {
+    let dir = tempfile::tempdir().unwrap();
+    let program = |commit: &str, epoch: u32| json!({"version": "0.1.0", "commit": commit.repeat(40), "dirty": false, "results_epoch": epoch});
+    for i in 0..10 {
+        let obj = format!("obj{i}");
+        let wobble = 1.0 + 0.05 * ((i * 7 % 5) as f64 - 2.0);
+        let commit = if i < 5 { "a" } else { "b" };
+        episode_by(dir.path(), &obj, "focus", 0.1 * wobble, program(commit, 1));
+        episode_by(dir.path(), &obj, "sampling", 1.0, program(commit, 1));
+        episode_by(dir.path(), &obj, "no_path", 0.0, program(commit, 1));
+    }
+    let (code, out) = report(dir.path(), &[]);
+    assert_eq!(code, 0, "{out}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report/summary.json")).unwrap()).unwrap();
+    let g = &s["groups"][0];
+    let tc = g["comparisons"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["metric"] == "t_comp" && c["method"] == "focus" && c["against"] == "sampling")
+        .unwrap();
+    assert_eq!(tc["ratio"], true);
+    // focus plans in a tenth of sampling's time: ln(0.1) = -2.30
+    let median = tc["result"]["median"].as_f64().unwrap();
+    assert!((median.exp() - 0.1).abs() < 0.01, "factor {}", median.exp());
+    assert_eq!(tc["result"]["verdict"], "different");
+    let notes: Vec<&str> = g["notes"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    assert!(notes.iter().any(|n| n.contains("T_comp of focus against no_path") && n.contains("no ratio")), "{notes:?}");
+    assert!(!notes.iter().any(|n| n.contains("epochs")), "{notes:?}");
+    let md = std::fs::read_to_string(dir.path().join("report/report.md")).unwrap();
+    assert!(md.contains("computed by commits aaaaaaaaaa (15 episodes), bbbbbbbbbb (15 episodes)"), "{md}");
+    assert!(md.contains("| focus / sampling | T_comp | ×0.1"), "{md}");
+    // a run of another results epoch in the group is flagged
+    episode_by(dir.path(), "obj0", "focus", 0.1, program("c", 2));
+    let (_, out) = report(dir.path(), &[]);
+    assert!(out.contains("mixed results epochs in this group: epoch 1 (29), epoch 2 (1)"), "{out}");
+}

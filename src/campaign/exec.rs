@@ -237,7 +237,16 @@ fn read_result(dir: &Path) -> Option<ResultHead> {
 }
 
 fn hostname() -> String {
-    std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default()
+    crate::provenance::Machine::this().host
+}
+
+/// `run.json`: the run, the program that ran it and the machine.
+#[derive(Serialize)]
+struct RunRecord<'a> {
+    #[serde(flatten)]
+    run: &'a Run,
+    program: crate::provenance::Program,
+    machine: crate::provenance::Machine,
 }
 
 /// True when the lock names a live process: on this host, a process that is
@@ -284,7 +293,9 @@ fn spawn(c: &Campaign, run: &Run, exe: &Path) -> Result<Running> {
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     // a rerun starts the episode over: the old failure no longer stands
     let _ = std::fs::remove_file(dir.join(FAILED));
-    write_json_atomic(&dir.join("run.json"), run)?;
+    let record =
+        RunRecord { run, program: crate::provenance::Program::this(), machine: crate::provenance::Machine::this() };
+    write_json_atomic(&dir.join("run.json"), &record)?;
     let log = File::create(dir.join(LOG)).map_err(|e| Error::io(dir.join(LOG), e))?;
     let err = log.try_clone().map_err(|e| Error::io(dir.join(LOG), e))?;
     use std::os::unix::process::CommandExt;

@@ -162,6 +162,8 @@ pub struct EpisodeResult {
     pub wall_breakdown: WallBreakdown,
     /// True once every NBV step is done and the episode ended without error.
     pub complete: bool,
+    /// The program that computed it (version, git commit, results epoch).
+    pub program: crate::provenance::Program,
 }
 
 impl EpisodeResult {
@@ -193,6 +195,7 @@ impl EpisodeResult {
             observable_voxels: None,
             wall_breakdown: WallBreakdown::default(),
             complete: false,
+            program: crate::provenance::Program::this(),
         }
     }
 

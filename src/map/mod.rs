@@ -78,9 +78,14 @@ impl Map {
         Ok(st)
     }
 
-    /// Applies a traced frame (see [`pipeline`]) to the tree and the mirror.
+    /// Applies a traced frame (see [`pipeline`]) to the tree (deferred with
+    /// `MapConfig::deferred_tree_updates`) and the mirror.
     pub fn apply_batch(&mut self, batch: &mut octomap_sys::UpdateBatch) -> Result<FrameStats> {
-        let st = self.tree.apply_batch(batch, true)?;
+        let st = if self.cfg.deferred_tree_updates {
+            self.tree.apply_batch_deferred(batch, true)?
+        } else {
+            self.tree.apply_batch(batch, true)?
+        };
         self.mirror.apply(self.tree.frame_changes());
         Ok(st)
     }

@@ -101,7 +101,8 @@ impl PipelinedMap {
         })
     }
 
-    /// Traces the frame here and hands its updates to the map.
+    /// Traces the frame here and hands its updates to the map. Without the
+    /// map thread the counts and apply time of the frame are in the stats.
     pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
         if let Some(back) = &self.back {
             while let Ok(b) = back.try_recv() {
@@ -130,9 +131,16 @@ impl PipelinedMap {
             }
             None => {
                 let mut m = self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))?;
-                m.apply_batch(&mut batch)?;
+                let applied = m.apply_batch(&mut batch)?;
                 drop(m);
                 self.tracer.recycle(batch);
+                // applied here: the frame's counts and apply time are known
+                return Ok(FrameStats {
+                    free_updates: applied.free_updates,
+                    occupied_updates: applied.occupied_updates,
+                    update_us: applied.update_us,
+                    ..st
+                });
             }
         }
         Ok(st)

@@ -120,6 +120,10 @@ pub struct MethodComparison {
     pub against: String,
     /// The metric.
     pub metric: Metric,
+    /// True when the comparison is of the paired log ratio ln(method /
+    /// against) (T_comp, which the paper states as a factor): its median and
+    /// HDI read as factors after exp.
+    pub ratio: bool,
     /// The posterior.
     pub result: Comparison,
 }
@@ -142,7 +146,11 @@ pub struct GroupReport {
     pub comparisons: Vec<MethodComparison>,
     /// Per object: (object, baseline coverage, method, method coverage), for the scatter.
     pub scatter: Vec<(String, f64, String, f64)>,
-    /// Things the reader must know (mixed settings, missing methods, unpaired runs).
+    /// The commits its episodes were computed by, with their episode
+    /// counts (`unrecorded` for results older than the record).
+    pub commits: Vec<(String, usize)>,
+    /// Things the reader must know (mixed settings or results epochs,
+    /// missing methods, unpaired runs).
     pub notes: Vec<String>,
 }
 
@@ -164,14 +172,27 @@ impl Default for ReportOptions {
 }
 
 /// The ROPE of a metric: coverage and AUC +-0.01; entropy +-1 % of the
-/// largest entropy of the box; times +-5 % of the baseline's mean T_total.
+/// largest entropy of the box; T_total and T_exec +-5 % of the baseline's
+/// mean T_total; T_comp, compared as a log ratio, a factor within 1.05.
 fn rope(metric: Metric, max_entropy: f64, baseline_t_total: f64) -> Rope {
     let half_width = match metric {
         Metric::Coverage | Metric::Auc => 0.01,
         Metric::Entropy => 0.01 * max_entropy,
-        Metric::TTotal | Metric::TComp | Metric::TExec => 0.05 * baseline_t_total,
+        Metric::TTotal | Metric::TExec => 0.05 * baseline_t_total,
+        Metric::TComp => 1.05f64.ln(),
     };
     Rope { half_width }
+}
+
+/// The paired values a comparison is made on: differences, or for T_comp
+/// log ratios (None when a method plans nothing: no ratio exists).
+fn paired_values(met: Metric, a: &[&EpisodeRun], b: &[&EpisodeRun], k: usize) -> Option<Vec<f64>> {
+    let pairs = a.iter().zip(b).filter_map(|(e, o)| Some((met.of(e, k)?, met.of(o, k)?)));
+    if met == Metric::TComp {
+        pairs.map(|(x, y)| (x > 0.0 && y > 0.0).then(|| (x / y).ln())).collect()
+    } else {
+        Some(pairs.map(|(x, y)| x - y).collect())
+    }
 }
 
 /// The report of every group of a collection.
@@ -212,6 +233,7 @@ fn group(key: GroupKey, runs: &[&EpisodeRun], opts: &ReportOptions) -> GroupRepo
             differing.into_iter().collect::<Vec<_>>().join(", ")
         ));
     }
+    let commits = provenance_notes(runs, &mut notes);
     let methods: BTreeSet<&str> = runs.iter().map(|r| r.method.as_str()).collect();
     let order: Vec<&str> = crate::episode::Method::ALL
         .iter()
@@ -300,18 +322,54 @@ fn group(key: GroupKey, runs: &[&EpisodeRun], opts: &ReportOptions) -> GroupRepo
         for (m, against) in pairs {
             let (eps, other) = (runs_of(m), runs_of(against));
             for met in Metric::ALL {
-                let d: Vec<f64> =
-                    eps.iter().zip(&other).filter_map(|(e, o)| Some(met.of(e, k)? - met.of(o, k)?)).collect();
+                let Some(d) = paired_values(met, &eps, &other, k) else {
+                    notes.push(format!(
+                        "T_comp of {m} against {against}: one of them plans nothing (T_comp 0), so no ratio"
+                    ));
+                    continue;
+                };
                 if let Some(result) = compare(&d, rope(met, max_entropy, t_total), &opts.sampler) {
                     comparisons.push(MethodComparison {
                         method: m.to_string(),
                         against: against.to_string(),
                         metric: met,
+                        ratio: met == Metric::TComp,
                         result,
                     });
                 }
             }
         }
     }
-    GroupReport { key, nbv: k, paired, rows, baseline, comparisons, scatter, notes }
+    GroupReport { key, nbv: k, paired, rows, baseline, comparisons, scatter, commits, notes }
+}
+
+/// The group's commits; a note where its episodes come from builds whose
+/// results could differ (different results epochs, or results that do not
+/// say), or from a build with uncommitted changes.
+fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> Vec<(String, usize)> {
+    let mut commits: BTreeMap<String, usize> = BTreeMap::new();
+    let mut epochs: BTreeMap<String, usize> = BTreeMap::new();
+    let mut dirty = 0;
+    for r in runs {
+        let (c, e) = match &r.program {
+            Some(p) => {
+                dirty += usize::from(p.dirty);
+                (p.short_commit(), format!("epoch {}", p.results_epoch))
+            }
+            None => ("unrecorded".to_string(), "unrecorded".to_string()),
+        };
+        *commits.entry(c).or_default() += 1;
+        *epochs.entry(e).or_default() += 1;
+    }
+    if epochs.len() > 1 {
+        let list: Vec<String> = epochs.iter().map(|(e, n)| format!("{e} ({n})")).collect();
+        notes.push(format!(
+            "mixed results epochs in this group: {}; builds of different epochs compute different episodes",
+            list.join(", ")
+        ));
+    }
+    if dirty > 0 {
+        notes.push(format!("{dirty} episode(s) from a build with uncommitted changes: their commit does not say all"));
+    }
+    commits.into_iter().collect()
 }

@@ -52,6 +52,9 @@ pub struct EpisodeRun {
     pub steps: Vec<StepRow>,
     /// The episode's settings.
     pub config: serde_json::Value,
+    /// The program that computed it (None: a result written before results
+    /// recorded it).
+    pub program: Option<crate::provenance::Program>,
 }
 
 #[derive(Deserialize)]
@@ -64,6 +67,8 @@ struct ResultFile {
     complete: bool,
     steps: Vec<serde_json::Value>,
     config: serde_json::Value,
+    #[serde(default)]
+    program: Option<crate::provenance::Program>,
 }
 
 #[derive(Deserialize)]
@@ -153,6 +158,7 @@ fn read_one(path: &Path, run_dir: &Path) -> Result<EpisodeRun> {
         complete: f.complete,
         steps,
         config: f.config,
+        program: f.program,
     })
 }
 

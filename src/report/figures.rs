@@ -70,6 +70,46 @@ fn colour(i: usize) -> RGBColor {
     C[i % C.len()]
 }
 
+/// A method's colour, the same in every figure: by its place in
+/// [`crate::episode::Method::ALL`] (other names after them, in order of use).
+fn method_colour(method: &str, others: &[&str]) -> RGBColor {
+    let all = crate::episode::Method::ALL;
+    let i = all
+        .iter()
+        .position(|m| m.name() == method)
+        .unwrap_or_else(|| all.len() + others.iter().position(|m| *m == method).unwrap_or(0));
+    colour(i)
+}
+
+/// Tick labels that read: 3 significant digits, no "3000000.0".
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 10.0 {
+        format!("{v:.1}")
+    } else if a >= 0.1 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.3}")
+    }
+}
+
+/// How a metric's values are shown on an axis: entropy in thousands of nats
+/// (as the paper's tables), the others as they are.
+fn axis_scale(metric: Metric) -> (f64, &'static str) {
+    match metric {
+        Metric::Entropy => (1e-3, "entropy (10³ nats)"),
+        Metric::Coverage => (1.0, "coverage"),
+        Metric::Auc => (1.0, "AUC"),
+        Metric::TTotal => (1.0, "T_total (s)"),
+        Metric::TComp => (1.0, "T_comp (s)"),
+        Metric::TExec => (1.0, "T_exec (s)"),
+    }
+}
+
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) =
         values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
@@ -93,19 +133,21 @@ type Curve = fn(&super::analysis::MethodRow) -> &Vec<(f64, f64)>;
 impl Draw for Curves<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let g = self.0;
-        let panels: [(&str, Curve); 3] = [
-            ("coverage", |r| &r.coverage_curve),
-            ("entropy (nats)", |r| &r.entropy_curve),
-            ("T_total (s)", |r| &r.time_curve),
+        let panels: [(Metric, Curve); 3] = [
+            (Metric::Coverage, |r| &r.coverage_curve),
+            (Metric::Entropy, |r| &r.entropy_curve),
+            (Metric::TTotal, |r| &r.time_curve),
         ];
+        let names: Vec<&str> = g.rows.iter().map(|r| r.method.as_str()).collect();
         root.fill(&WHITE).map_err(fig_err)?;
         let areas = root.split_evenly((1, 3));
-        for (area, (title, get)) in areas.iter().zip(panels.iter()) {
+        for (area, (metric, get)) in areas.iter().zip(panels.iter()) {
+            let (scale, title) = axis_scale(*metric);
             let (lo, hi) = range(
                 g.rows.iter().flat_map(|r| get(r).iter().flat_map(|(m, s)| [m - s.max(0.0), m + s.max(0.0), *m])),
             );
             let mut chart = ChartBuilder::on(area)
-                .caption(*title, ("sans-serif", 18))
+                .caption(title, ("sans-serif", 18))
                 .margin(12)
                 .x_label_area_size(32)
                 .y_label_area_size(60)
@@ -116,10 +158,11 @@ impl Draw for Curves<'_> {
                 .x_desc("NBV")
                 .x_labels(g.nbv + 1)
                 .x_label_formatter(&|x| format!("{x:.0}"))
+                .y_label_formatter(&|y| tick(y * scale))
                 .draw()
                 .map_err(fig_err)?;
-            for (i, r) in g.rows.iter().enumerate() {
-                let c = colour(i);
+            for r in &g.rows {
+                let c = method_colour(&r.method, &names);
                 let pts = get(r);
                 let sd = |s: f64| if s.is_finite() { s } else { 0.0 };
                 let mut band: Vec<(f64, f64)> =
@@ -170,6 +213,7 @@ impl Draw for Posteriors<'_> {
         let cols = Metric::ALL.len();
         root.fill(&WHITE).map_err(fig_err)?;
         let areas = root.split_evenly((methods.len(), cols));
+        let names: Vec<&str> = g.rows.iter().map(|r| r.method.as_str()).collect();
         for (i, (m, against)) in methods.iter().enumerate() {
             for (j, met) in Metric::ALL.iter().enumerate() {
                 let area = &areas[i * cols + j];
@@ -193,14 +237,28 @@ impl Draw for Posteriors<'_> {
                     counts[(((v - lo) / w) as usize).min(bins - 1)] += 1;
                 }
                 let top = counts.iter().copied().max().unwrap_or(1).max(1) as f64 * 1.15;
+                // a log ratio is shown as its factor, entropy in thousands
+                let caption = if c.ratio {
+                    format!("{m} / {against}: {} (factor)", met.name())
+                } else {
+                    format!("{m} - {against}: {}", axis_scale(*met).1)
+                };
                 let mut chart = ChartBuilder::on(area)
-                    .caption(format!("{m} - {against}: {}", met.name()), ("sans-serif", 14))
+                    .caption(caption, ("sans-serif", 14))
                     .margin(8)
                     .x_label_area_size(28)
                     .y_label_area_size(10)
                     .build_cartesian_2d(lo..hi, 0f64..top)
                     .map_err(fig_err)?;
-                chart.configure_mesh().disable_y_mesh().y_labels(0).x_labels(4).draw().map_err(fig_err)?;
+                let (ratio, scale) = (c.ratio, axis_scale(*met).0);
+                chart
+                    .configure_mesh()
+                    .disable_y_mesh()
+                    .y_labels(0)
+                    .x_labels(4)
+                    .x_label_formatter(&|x| if ratio { format!("×{}", tick(x.exp())) } else { tick(x * scale) })
+                    .draw()
+                    .map_err(fig_err)?;
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
                         [(-rope, 0.0), (rope, top)],
@@ -210,7 +268,7 @@ impl Draw for Posteriors<'_> {
                 chart
                     .draw_series(counts.iter().enumerate().map(|(b, n)| {
                         let x0 = lo + b as f64 * w;
-                        Rectangle::new([(x0, 0.0), (x0 + w, *n as f64)], colour(i).mix(0.6).filled())
+                        Rectangle::new([(x0, 0.0), (x0 + w, *n as f64)], method_colour(m, &names).mix(0.6).filled())
                     }))
                     .map_err(fig_err)?;
                 chart
@@ -263,11 +321,14 @@ impl Draw for Scatter<'_> {
             .configure_mesh()
             .x_desc(g.baseline.clone().unwrap_or_default())
             .y_desc("method")
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
             .draw()
             .map_err(fig_err)?;
         chart.draw_series(LineSeries::new([(lo, lo), (hi, hi)], BLACK.mix(0.4))).map_err(fig_err)?;
-        for (i, m) in methods.iter().enumerate() {
-            let c = colour(i + 1);
+        let names: Vec<&str> = g.rows.iter().map(|r| r.method.as_str()).collect();
+        for m in methods {
+            let c = method_colour(m, &names);
             chart
                 .draw_series(g.scatter.iter().filter(|s| &s.2 == m).map(|s| Circle::new((s.1, s.3), 5, c.filled())))
                 .map_err(fig_err)?

@@ -72,13 +72,19 @@ fn comparison_rows(g: &GroupReport) -> Vec<Vec<String>> {
         .iter()
         .map(|c| {
             let r = &c.result;
-            let f = |v: f64| num(c.metric, v);
+            // a log ratio reads as the factor method / against
+            let f = |v: f64| if c.ratio { format!("×{:.3}", v.exp()) } else { num(c.metric, v) };
+            let (name, rope) = if c.ratio {
+                (format!("{} / {}", c.method, c.against), format!("×/÷{:.2}", r.rope.half_width.exp()))
+            } else {
+                (format!("{} - {}", c.method, c.against), format!("±{}", num(c.metric, r.rope.half_width)))
+            };
             vec![
-                format!("{} - {}", c.method, c.against),
+                name,
                 c.metric.name().to_string(),
                 f(r.median),
                 format!("[{}, {}]", f(r.hdi.0), f(r.hdi.1)),
-                format!("±{}", f(r.rope.half_width)),
+                rope,
                 format!("{:.3}", r.p_rope),
                 format!("{:.3}", r.p_positive),
                 r.verdict.name().to_string(),
@@ -111,15 +117,24 @@ fn plain(rows: Vec<Vec<String>>) -> Vec<Vec<(String, bool)>> {
     rows.into_iter().map(|r| r.into_iter().map(|c| (c, false)).collect()).collect()
 }
 
+/// "computed by commit C (n episodes), ...".
+fn commits(g: &GroupReport) -> String {
+    let list: Vec<String> = g.commits.iter().map(|(c, n)| format!("{c} ({n} episodes)")).collect();
+    let word = if g.commits.len() == 1 { "commit" } else { "commits" };
+    format!("computed by {word} {}", list.join(", "))
+}
+
 /// The report as Markdown; `figures` are per group: (caption, relative path).
 pub fn markdown(groups: &[GroupReport], figures: &[Vec<(String, String)>], problems: &[String], took_s: f64) -> String {
     let mut s = String::from("# focusnbv report\n\n");
     s += "Metrics at NBV K over the objects every method has (paired by object and seed): mean ± sd, best in bold. \
           Bayesian comparisons: difference of means (first method − second, for every pair) under a Student-t likelihood (Kruschke's BEST, \
           paired), median and 95 % HDI, ROPE coverage/AUC ±0.01, entropy ±1 % of the box's largest entropy, times ±5 % \
-          of the baseline's mean T_total.\n\n";
+          of the baseline's mean T_total; T_comp as a ratio (BEST on the paired log ratio, median and HDI as factors, ROPE a factor \
+          within 1.05; the paper states it as \"times faster\").\n\n";
     for (g, figs) in groups.iter().zip(figures) {
-        s += &format!("## {}\n\nNBV {}; {} paired object(s).\n\n", g.key.label(), g.nbv, g.paired.len());
+        s +=
+            &format!("## {}\n\nNBV {}; {} paired object(s); {}.\n\n", g.key.label(), g.nbv, g.paired.len(), commits(g));
         let (head, rows) = table(g);
         s += &md_table(&head, &rows);
         if !g.comparisons.is_empty() {
@@ -179,13 +194,21 @@ pub fn html(groups: &[GroupReport], svgs: &[Vec<(String, String)>], problems: &[
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>focusnbv report</title><style>\
          body{font-family:sans-serif;max-width:1600px;margin:2em auto}table{border-collapse:collapse;margin:1em 0}\
          td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}figure{margin:1em 0}\
+         figure svg{max-width:100%;height:auto}\
          </style></head><body><h1>focusnbv report</h1>",
     );
     s += "<p>Metrics at NBV K over the objects every method has (paired by object and seed): mean ± sd, best in bold. \
           Bayesian comparisons: Kruschke's BEST on paired differences; ROPE coverage/AUC ±0.01, entropy ±1 % of the \
-          box's largest entropy, times ±5 % of the baseline's mean T_total.</p>";
+          box's largest entropy, T_total and T_exec ±5 % of the baseline's mean T_total; T_comp as a ratio (BEST on the \
+          paired log ratio, median and HDI as factors, ROPE a factor within 1.05).</p>";
     for (g, figs) in groups.iter().zip(svgs) {
-        s += &format!("<h2>{}</h2><p>NBV {}; {} paired object(s).</p>", esc(&g.key.label()), g.nbv, g.paired.len());
+        s += &format!(
+            "<h2>{}</h2><p>NBV {}; {} paired object(s); {}.</p>",
+            esc(&g.key.label()),
+            g.nbv,
+            g.paired.len(),
+            esc(&commits(g))
+        );
         let (head, rows) = table(g);
         s += &html_table(&head, &rows);
         if !g.comparisons.is_empty() {

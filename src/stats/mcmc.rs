@@ -13,7 +13,7 @@ pub struct SamplerConfig {
     pub warmup: usize,
     /// Draws kept per chain.
     pub draws: usize,
-    /// Seed of the first chain (chain c uses `seed + c`).
+    /// The run's seed: chain c starts from [`chain_seed`]`(seed, c)`.
     pub seed: u64,
 }
 
@@ -85,11 +85,22 @@ fn slice_step(logp: &impl Fn(&[f64]) -> f64, x: &mut [f64], lp: f64, k: usize, w
     }
 }
 
+/// The seed of chain `c` of a run seeded `seed`: a bijective mix of
+/// `seed * 2^16 + c`, so that runs with different seeds (below 2^48) share no
+/// chain, as `seed + c` made seeds S and S + 1 share all but one.
+pub fn chain_seed(seed: u64, c: usize) -> u64 {
+    // splitmix64's finaliser: a bijection of u64
+    let mut z = (seed << 16) ^ (c as u64 & 0xffff);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
 /// Samples the density `exp(logp)` from `init` (a point of finite density),
 /// with slice widths `widths` per coordinate; chains run on separate threads.
 pub fn sample(logp: &(impl Fn(&[f64]) -> f64 + Sync), init: &[f64], widths: &[f64], cfg: &SamplerConfig) -> Draws {
     let run = |c: usize| {
-        let mut rng = Rng::new(cfg.seed.wrapping_add(c as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut rng = Rng::new(chain_seed(cfg.seed, c));
         let mut x = init.to_vec();
         // chains start apart: a small jitter of the start
         for (k, v) in x.iter_mut().enumerate() {
@@ -205,6 +216,20 @@ mod tests {
         assert!((s - post_sd).abs() < 0.01 * post_sd, "sd {s} vs {post_sd}");
         assert!(rhat(&d.param(0)) < 1.01);
         assert!(ess(&d.param(0)) > 10_000.0, "slice draws of a normal are nearly independent");
+    }
+
+    #[test]
+    fn runs_with_neighbouring_seeds_share_no_chain() {
+        let logp = |x: &[f64]| -0.5 * x[0] * x[0];
+        let run = |seed| sample(&logp, &[0.0], &[1.0], &SamplerConfig { chains: 4, warmup: 10, draws: 50, seed });
+        let (a, b) = (run(7), run(8));
+        for ca in &a.chains {
+            for cb in &b.chains {
+                assert_ne!(ca, cb, "seed 7 and seed 8 share a chain");
+            }
+        }
+        // and a run is its seed's: the same seed, the same draws
+        assert_eq!(run(7).chains, a.chains);
     }
 
     #[test]

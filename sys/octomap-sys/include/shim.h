@@ -2,6 +2,7 @@
 // throws std::exception; cxx turns that into a Rust Result.
 #pragma once
 #include <memory>
+#include <unordered_map>
 #include <octomap/OcTree.h>
 #include "rust/cxx.h"
 
@@ -59,6 +60,15 @@ class Tracer {
 
 std::unique_ptr<Tracer> new_tracer(double resolution);
 
+// The exact per-voxel log-odds of the tree's finest voxels in 16^3 blocks
+// (Morton order inside a block, NaN: no node), and which of them changed
+// since the tree last received them. See Tree::apply_batch_deferred.
+struct StoreBlock {
+  float v[4096];
+  uint64_t dirty[64];
+  bool any_dirty;
+};
+
 // Subclass so that the shim reaches OctoMap's protected state (change
 // detection set, clamping) without copying the library.
 class Tree : public octomap::OcTree {
@@ -74,6 +84,17 @@ class Tree : public octomap::OcTree {
                              float oz, double max_range, bool lazy_eval, bool discretize, bool track);
   // Applies a traced frame (the updates integrate_frame would make).
   FrameStats apply_batch(UpdateBatch &batch, bool lazy_eval, bool track);
+  // The same frame as apply_batch(batch, lazy_eval = false), with the tree
+  // itself left behind: the new values go to the store and reach the tree in
+  // one pass (flush_pending), before anything reads or changes the tree.
+  FrameStats apply_batch_deferred(UpdateBatch &batch, bool track);
+  // Writes every pending value into the tree: the same tree as updating it
+  // frame by frame. Logically const (the tree's content is unchanged).
+  void flush_pending() const;
+  // Forgets the store (after the tree was changed by another path).
+  void drop_store();
+  // Cells with values the tree has not received.
+  std::size_t pending_cells() const;
   // Leaves written by the last integrate_frame with `track` (key, new log-odds).
   rust::Slice<const KeyValue> frame_changes() const;
   void set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds);
@@ -101,7 +122,15 @@ class Tree : public octomap::OcTree {
   bool update_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const Update *b,
                       const Update *e, bool lazy_eval);
 
+  StoreBlock &store_block(const int32_t base[3]);
+  void fill_from_tree(StoreBlock &b, const int32_t base[3]) const;
+  bool set_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const KeyValue *b,
+                   const KeyValue *e);
+
   mutable octomap::KeyRay keyray_;  // 100k keys: allocate once, reuse
+  // the deferred updates' store: mutable because flush_pending is const
+  mutable std::unordered_map<uint64_t, std::unique_ptr<StoreBlock>> store_;
+  mutable std::size_t pending_ = 0;
   Tracer tracer_;
   std::vector<uint32_t> block_order_;
   bool track_ = false;

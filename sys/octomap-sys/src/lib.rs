@@ -142,6 +142,10 @@ mod ffi {
             track: bool,
         ) -> Result<FrameStats>;
         fn set_node_value_key(self: Pin<&mut Tree>, x: u16, y: u16, z: u16, log_odds: f32) -> Result<()>;
+        fn apply_batch_deferred(self: Pin<&mut Tree>, batch: Pin<&mut UpdateBatch>, track: bool) -> Result<FrameStats>;
+        fn flush_pending(self: &Tree);
+        fn drop_store(self: Pin<&mut Tree>);
+        fn pending_cells(self: &Tree) -> usize;
 
         fn search_key(self: &Tree, x: u16, y: u16, z: u16, depth: u32) -> Result<NodeInfo>;
         fn search_coord(self: &Tree, x: f64, y: f64, z: f64) -> Result<NodeInfo>;
@@ -341,17 +345,27 @@ impl OcTree {
         Ok(())
     }
 
+    /// The tree to change: with every deferred update in it, and the store
+    /// of deferred updates dropped (the change may not go through it).
     fn pin(&mut self) -> Pin<&mut ffi::Tree> {
         // The UniquePtr is never null: every constructor above checks it.
+        self.inner.pin_mut().drop_store();
         self.inner.pin_mut()
     }
 
+    /// The tree to read: with every deferred update in it.
     fn tree(&self) -> &ffi::Tree {
+        self.inner.flush_pending();
+        &self.inner
+    }
+
+    /// The tree's settings and key arithmetic, which deferred updates do not change.
+    fn settings(&self) -> &ffi::Tree {
         &self.inner
     }
 
     pub fn resolution(&self) -> f64 {
-        self.tree().getResolution()
+        self.settings().getResolution()
     }
 
     pub fn set_sensor_model(&mut self, m: &SensorModel) -> Result<()> {
@@ -366,7 +380,7 @@ impl OcTree {
     }
 
     pub fn sensor_model(&self) -> SensorModel {
-        let t = self.tree();
+        let t = self.settings();
         SensorModel {
             prob_hit: t.getProbHit(),
             prob_miss: t.getProbMiss(),
@@ -444,20 +458,43 @@ impl OcTree {
         )?)
     }
 
-    /// The leaves written by the last [`OcTree::integrate_frame_tracked`].
+    /// The leaves written by the last [`OcTree::integrate_frame_tracked`]
+    /// (or tracked batch).
     pub fn frame_changes(&self) -> &[KeyValue] {
-        self.tree().frame_changes()
+        self.settings().frame_changes()
     }
 
     /// The tree's hit and miss log-odds, as its updates use them.
     pub fn hit_miss_log_odds(&self) -> (f32, f32) {
-        (self.tree().getProbHitLog(), self.tree().getProbMissLog())
+        (self.settings().getProbHitLog(), self.settings().getProbMissLog())
     }
 
     /// Applies a traced frame: the same tree as [`OcTree::integrate_frame`] of
     /// that frame. With `track`, the written leaves are in [`OcTree::frame_changes`].
     pub fn apply_batch(&mut self, batch: &mut UpdateBatch, track: bool) -> Result<FrameStats> {
         Ok(self.pin().apply_batch(batch.inner.pin_mut(), false, track)?)
+    }
+
+    /// [`OcTree::apply_batch`] with the tree itself deferred: the frame's
+    /// voxels get their new log-odds (OctoMap's clamped f32 addition, its
+    /// early abort) in a store of the finest voxels, and the tree receives
+    /// them all at once when it is next read or changed (any other method).
+    /// The tree it then holds is the one frame-by-frame updates give (the
+    /// log-odds of a voxel depend on its own updates alone, inner nodes and
+    /// pruning on the leaves alone): the bridge tests compare them. With
+    /// change detection or a bounding box on, it is [`OcTree::apply_batch`].
+    pub fn apply_batch_deferred(&mut self, batch: &mut UpdateBatch, track: bool) -> Result<FrameStats> {
+        Ok(self.inner.pin_mut().apply_batch_deferred(batch.inner.pin_mut(), track)?)
+    }
+
+    /// Writes the deferred values into the tree now (every read does it first).
+    pub fn catch_up(&self) {
+        self.tree();
+    }
+
+    /// Voxels whose deferred values the tree has not received yet.
+    pub fn pending_voxels(&self) -> usize {
+        self.settings().pending_cells()
     }
 
     /// OctoMap's `setNodeValue` (log-odds, clamped to the thresholds).
@@ -477,13 +514,13 @@ impl OcTree {
     }
 
     pub fn coord_to_key(&self, p: [f64; 3]) -> Result<Key> {
-        Ok(self.tree().coord_to_key_checked(p[0], p[1], p[2])?)
+        Ok(self.settings().coord_to_key_checked(p[0], p[1], p[2])?)
     }
 
     /// Centre of the voxel of `key`.
     pub fn key_to_coord(&self, key: Key) -> [f64; 3] {
         let (mut x, mut y, mut z) = (0.0, 0.0, 0.0);
-        self.tree().key_to_coord_xyz(key.x, key.y, key.z, &mut x, &mut y, &mut z);
+        self.settings().key_to_coord_xyz(key.x, key.y, key.z, &mut x, &mut y, &mut z);
         [x, y, z]
     }
 
@@ -506,7 +543,7 @@ impl OcTree {
     pub fn compute_ray_keys(&self, origin: [f64; 3], end: [f64; 3], out: &mut Vec<Key>) -> Result<bool> {
         finite3("ray origin", origin)?;
         finite3("ray end", end)?;
-        Ok(self.tree().compute_ray_keys_into(origin[0], origin[1], origin[2], end[0], end[1], end[2], out))
+        Ok(self.settings().compute_ray_keys_into(origin[0], origin[1], origin[2], end[0], end[1], end[2], out))
     }
 
     /// Every leaf that `begin_leafs_bbx` yields for the box (coarse leaves may
@@ -533,7 +570,7 @@ impl OcTree {
     }
 
     pub fn bbx_limited(&self) -> bool {
-        self.tree().bbxSet()
+        self.settings().bbxSet()
     }
 
     /// Turns on OctoMap's change detection (new nodes and occupancy flips).
@@ -542,7 +579,7 @@ impl OcTree {
     }
 
     pub fn change_detection_enabled(&self) -> bool {
-        self.tree().isChangeDetectionEnabled()
+        self.settings().isChangeDetectionEnabled()
     }
 
     pub fn reset_change_detection(&mut self) {

@@ -2,6 +2,7 @@
 #include "octomap-sys/src/lib.rs.h"
 
 #include <algorithm>
+#include <emmintrin.h>
 #include <chrono>
 #include <limits>
 #include <cmath>
@@ -186,35 +187,48 @@ size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, 
   double tMax[3];
   double tDelta[3];
   const float length = float(dda_init(t, origin, end, key_origin, step, tMax, tDelta));
-  int32_t k[3] = {key_origin[0], key_origin[1], key_origin[2]};
-  const int32_t ke[3] = {key_end[0], key_end[1], key_end[2]};
-  const double len = length;
+  // The loop of computeRayKeys without branches on the data: the axis to
+  // step is chosen by the same comparisons (ties as OctoMap breaks them),
+  // made as SSE2 masks, and tMax[dim] += tDelta[dim] becomes an add of
+  // tDelta or +0.0 to each axis (exact: t + 0.0 == t). Keys are packed in
+  // one word (21-bit fields, offset so a step never borrows) for a single
+  // compare with the end key. The in-block Morton code of a negative axis is
+  // kept complemented, so that every step is an increment of one field.
+  const __m128d dl0 = _mm_set_sd(tDelta[0]), dl1 = _mm_set_sd(tDelta[1]), dl2 = _mm_set_sd(tDelta[2]);
+  __m128d t0 = _mm_set_sd(tMax[0]), t1 = _mm_set_sd(tMax[1]), t2 = _mm_set_sd(tMax[2]);
+  const __m128d lenv = _mm_set_sd(double(length)), ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  constexpr uint64_t kOff = uint64_t(1) << 19;
+  auto pack = [](const octomap::OcTreeKey &k) {
+    return (uint64_t(k[0]) + kOff) | ((uint64_t(k[1]) + kOff) << 21) | ((uint64_t(k[2]) + kOff) << 42);
+  };
+  uint64_t pk = pack(key_origin);
+  const uint64_t pke = pack(key_end);
+  uint64_t dk[3];
+  uint32_t flip = 0;
+  size_t bst[3];
+  for (int i = 0; i < 3; ++i) {
+    dk[i] = uint64_t(int64_t(step[i]) * int64_t(uint64_t(1) << (21 * i)));
+    if (step[i] < 0) flip |= 0x249u << i;
+    bst[i] = step[i] < 0 ? size_t(0) - bstride[i] : bstride[i];
+  }
+  uint32_t mm = m ^ flip;
   while (true) {
-    unsigned dim;
-    if (tMax[0] < tMax[1])
-      dim = tMax[0] < tMax[2] ? 0 : 2;
-    else
-      dim = tMax[1] < tMax[2] ? 1 : 2;
-    k[dim] += step[dim];
-    tMax[dim] += tDelta[dim];
-    if (k[0] == ke[0] && k[1] == ke[1] && k[2] == ke[2]) break;
-    if (std::min(std::min(tMax[0], tMax[1]), tMax[2]) > len) break;
+    const __m128d c01 = _mm_cmplt_sd(t0, t1);
+    const __m128d s0 = _mm_and_pd(c01, _mm_cmplt_sd(t0, t2));
+    const __m128d s1 = _mm_andnot_pd(c01, _mm_cmplt_sd(t1, t2));
+    const __m128d s2 = _mm_xor_pd(_mm_or_pd(s0, s1), ones);
+    t0 = _mm_add_sd(t0, _mm_and_pd(dl0, s0));
+    t1 = _mm_add_sd(t1, _mm_and_pd(dl1, s1));
+    t2 = _mm_add_sd(t2, _mm_and_pd(dl2, s2));
+    const unsigned dim = unsigned(_mm_movemask_pd(s1) & 1) | (unsigned(_mm_movemask_pd(s2) & 1) << 1);
+    pk += dk[dim];
+    if (pk == pke) break;
+    if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(t0, t1), t2), lenv)) break;
     const uint32_t mask = 0x249u << dim;  // the dilated field of this axis
-    if (step[dim] > 0) {
-      if ((m & mask) == mask) {
-        m &= ~mask;
-        block += bstride[dim];
-      } else {
-        m = (((m | ~mask) + 1) & mask) | (m & ~mask);
-      }
-    } else {
-      if ((m & mask) == 0) {
-        m |= mask;
-        block -= bstride[dim];
-      } else {
-        m = (((m & mask) - 1) & mask) | (m & ~mask);
-      }
-    }
+    const bool wrap = (mm & mask) == mask;
+    mm = (mm & ~mask) | (((mm | ~mask) + 1) & mask);
+    block += wrap ? bst[dim] : 0;
+    m = mm ^ flip;
     emit();
   }
   return n;
@@ -697,5 +711,234 @@ void Tree::set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds
 }
 
 std::size_t Tree::num_leaves() const { return getNumLeafNodes(); }
+
+// ---- Deferred updates ------------------------------------------------------
+//
+// A frame's updates change each voxel by OctoMap's clamped addition, whose
+// result depends only on the voxel's own sequence of updates; inner nodes are
+// the maximum of their children and a node is pruned exactly when its eight
+// children are equal leaves. So the tree after N frames is a function of its
+// finest voxels' values alone: keeping those values exactly (same f32
+// arithmetic, same early abort) and writing them into the tree once gives
+// the tree that N frame-by-frame updates give. The store holds them.
+
+namespace {
+
+inline uint64_t store_key(const int32_t base[3]) {
+  return uint64_t(base[0] >> 4) | (uint64_t(base[1] >> 4) << 12) | (uint64_t(base[2] >> 4) << 24);
+}
+
+inline uint64_t block_morton(uint64_t k) {
+  uint64_t code = 0;
+  for (int a = 0; a < 3; ++a) {
+    const uint64_t c = (k >> (12 * a)) & 0xfff;
+    for (int b = 0; b < 12; ++b) code |= ((c >> b) & 1u) << (3 * b + a);
+  }
+  return code;
+}
+
+// The cells of `n`'s subtree (levels: its height above the finest voxels),
+// starting at Morton index m; a leaf covers 8^levels consecutive cells.
+void fill_cells(const octomap::OcTree &t, const octomap::OcTreeNode *n, unsigned levels, uint32_t m, float *v) {
+  if (!t.nodeHasChildren(n)) {
+    std::fill(v + m, v + m + (uint32_t(1) << (3 * levels)), n->getLogOdds());
+    return;
+  }
+  for (unsigned pos = 0; pos < 8; ++pos) {
+    if (t.nodeChildExists(n, pos)) fill_cells(t, t.getNodeChild(n, pos), levels - 1, m + (pos << (3 * (levels - 1))), v);
+  }
+}
+
+}  // namespace
+
+void Tree::fill_from_tree(StoreBlock &b, const int32_t base[3]) const {
+  std::fill(std::begin(b.v), std::end(b.v), std::numeric_limits<float>::quiet_NaN());
+  const octomap::OcTreeNode *n = root;
+  if (n == NULL) return;
+  const octomap::OcTreeKey key{uint16_t(base[0]), uint16_t(base[1]), uint16_t(base[2])};
+  // search(key, depth 12): a coarse leaf on the way covers the whole block
+  for (unsigned d = 0; d < tree_depth - 4; ++d) {
+    if (!nodeHasChildren(n)) break;
+    const unsigned pos = octomap::computeChildIdx(key, tree_depth - 1 - d);
+    if (!nodeChildExists(n, pos)) return;
+    n = getNodeChild(n, pos);
+  }
+  if (nodeHasChildren(n))
+    fill_cells(*this, n, 4, 0, b.v);  // the node of depth 12 is the block
+  else
+    std::fill(std::begin(b.v), std::end(b.v), n->getLogOdds());
+}
+
+StoreBlock &Tree::store_block(const int32_t base[3]) {
+  auto &slot = store_[store_key(base)];
+  if (!slot) {
+    slot = std::make_unique<StoreBlock>();
+    std::fill(std::begin(slot->dirty), std::end(slot->dirty), 0);
+    slot->any_dirty = false;
+    fill_from_tree(*slot, base);
+  }
+  return *slot;
+}
+
+FrameStats Tree::apply_batch_deferred(UpdateBatch &batch, bool track) {
+  // the paths the store does not model
+  if (use_change_detection || use_bbx_limit) {
+    flush_pending();
+    drop_store();
+    return apply_batch(batch, false, track);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  changes_.clear();
+  track_ = track;
+  FrameStats st{};
+  FrameGrid grid;
+  for (int i = 0; i < 3; ++i) {
+    grid.k0[i] = batch.k0[i];
+    grid.nb[i] = batch.nb[i];
+  }
+  const MortonTables &mt = morton_tables();
+  const float cmin = clamping_thres_min, cmax = clamping_thres_max;
+  for (uint32_t blk = 0; blk < grid.blocks() && !batch.gathered; ++blk) {
+    const size_t w0 = size_t(blk) * 64;
+    uint64_t any_word = 0;
+    for (size_t w = w0; w < w0 + 64; ++w) any_word |= batch.free_bits[w] | batch.occ_bits[w];
+    if (!any_word) continue;
+    int32_t base[3];
+    grid.block_base(blk, base);
+    StoreBlock &sb = store_block(base);
+    for (size_t w = w0; w < w0 + 64; ++w) {
+      uint64_t any = batch.free_bits[w] | batch.occ_bits[w];
+      if (!any) continue;
+      const uint64_t occ = batch.occ_bits[w];
+      batch.free_bits[w] = 0;
+      batch.occ_bits[w] = 0;
+      const uint32_t m0 = uint32_t(w - w0) << 6;
+      uint64_t written = 0;
+      while (any) {
+        const int bit = __builtin_ctzll(any);
+        any &= any - 1;
+        const bool o = (occ >> bit) & 1u;
+        const float u = o ? batch.hit : batch.miss;
+        if (o)
+          st.occupied_updates++;
+        else
+          st.free_updates++;
+        float &v = sb.v[m0 | uint32_t(bit)];
+        float x;
+        if (std::isnan(v)) {
+          x = 0.0f;  // a new node's value, then updateNodeLogOdds
+        } else {
+          // updateNode's early abort on a clamped leaf
+          if ((u >= 0 && v >= cmax) || (u <= 0 && v <= cmin)) continue;
+          x = v;
+        }
+        x += u;
+        if (x < cmin)
+          x = cmin;
+        else if (x > cmax)
+          x = cmax;
+        v = x;
+        written |= uint64_t(1) << bit;
+        if (track) {
+          const uint16_t *c = mt.inv[m0 | uint32_t(bit)];
+          changes_.push_back(KeyValue{Key{uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2])}, x});
+        }
+      }
+      if (written) {
+        pending_ += size_t(__builtin_popcountll(written & ~sb.dirty[w - w0]));
+        sb.dirty[w - w0] |= written;
+        sb.any_dirty = true;
+      }
+    }
+  }
+  batch.gathered = true;  // its bit grids are all zero again: recyclable
+  st.update_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+void Tree::flush_pending() const {
+  if (pending_ == 0) return;
+  struct Dirty {
+    uint64_t morton, key;
+    StoreBlock *block;
+  };
+  std::vector<Dirty> blocks;
+  for (auto &e : store_) {
+    if (e.second->any_dirty) blocks.push_back(Dirty{block_morton(e.first), e.first, e.second.get()});
+  }
+  std::sort(blocks.begin(), blocks.end(), [](const Dirty &a, const Dirty &b) { return a.morton < b.morton; });
+  // the pending values in octree depth-first order
+  std::vector<KeyValue> values;
+  values.reserve(pending_);
+  const MortonTables &mt = morton_tables();
+  for (auto &e : blocks) {
+    const int32_t base[3] = {int32_t((e.key & 0xfff) << 4), int32_t(((e.key >> 12) & 0xfff) << 4),
+                             int32_t(((e.key >> 24) & 0xfff) << 4)};
+    StoreBlock &b = *e.block;
+    for (unsigned w = 0; w < 64; ++w) {
+      uint64_t d = b.dirty[w];
+      b.dirty[w] = 0;
+      while (d) {
+        const int bit = __builtin_ctzll(d);
+        d &= d - 1;
+        const uint32_t m = (w << 6) | uint32_t(bit);
+        const uint16_t *c = mt.inv[m];
+        values.push_back(KeyValue{Key{uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2])}, b.v[m]});
+      }
+    }
+    b.any_dirty = false;
+  }
+  pending_ = 0;
+  // the content is what it was: only its representation catches up
+  Tree *self = const_cast<Tree *>(this);
+  bool created_root = false;
+  if (self->root == NULL) {
+    self->root = new octomap::OcTreeNode();
+    self->tree_size++;
+    created_root = true;
+  }
+  if (!values.empty()) self->set_subtree(self->root, created_root, 0, values.data(), values.data() + values.size());
+}
+
+// setNodeValue(key, value, lazy_eval = false) for every key of a sorted range
+// below `node`, in one descent: child creation, the expansion of pruned
+// leaves, and pruning / inner occupancy of every touched node once its
+// children are done.
+bool Tree::set_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const KeyValue *b,
+                       const KeyValue *e) {
+  if (depth == tree_depth) {
+    node->setLogOdds(b->log_odds);
+    return true;
+  }
+  const unsigned level = tree_depth - 1 - depth;
+  auto child_of = [level](const KeyValue *p) {
+    return octomap::computeChildIdx(octomap::OcTreeKey(p->key.x, p->key.y, p->key.z), level);
+  };
+  for (const KeyValue *p = b; p < e;) {
+    const unsigned pos = child_of(p);
+    const KeyValue *q = p + 1;
+    while (q < e && child_of(q) == pos) ++q;
+    bool created = false;
+    if (!nodeChildExists(node, pos)) {
+      if (!nodeHasChildren(node) && !just_created) {
+        expandNode(node);
+      } else {
+        createNodeChild(node, pos);
+        created = true;
+      }
+    }
+    set_subtree(getNodeChild(node, pos), created, depth + 1, p, q);
+    p = q;
+  }
+  if (!pruneNode(node)) node->updateOccupancyChildren();
+  return true;
+}
+
+void Tree::drop_store() {
+  flush_pending();
+  store_.clear();
+}
+
+std::size_t Tree::pending_cells() const { return pending_; }
 
 }  // namespace focusnbv

@@ -288,3 +288,104 @@ fn a_tree_read_from_a_file_integrates_at_the_file_resolution() {
 fn discretized_integration_equals_octomap_discretize_with_far_returns() {
     check_discretized(23, 0.3);
 }
+
+/// A frame of `n` returns round `origin`, quantised so that rays share voxels.
+fn frame(rng: &mut Lcg, origin: [f32; 3], n: usize) -> Vec<f32> {
+    let mut hits = Vec::new();
+    for _ in 0..n {
+        let r = if rng.next() < 0.2 { rng.range(2.05, 3.0) } else { rng.range(0.6, 1.6) };
+        let th = rng.range(0.0, std::f64::consts::TAU);
+        let z = rng.range(-0.6, 0.6);
+        let s = (1.0 - z * z).sqrt();
+        let q = |v: f64| (v * 30.0).round() / 30.0;
+        hits.extend_from_slice(&[
+            origin[0] + q(r * s * th.cos()) as f32,
+            origin[1] + q(r * s * th.sin()) as f32,
+            origin[2] + q(r * z) as f32,
+        ]);
+    }
+    hits
+}
+
+fn bt_bytes(t: &mut OcTree, name: &str) -> Vec<u8> {
+    let dir = std::env::temp_dir().join(format!("octomap-sys-deferred-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    t.write_binary(&path).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    std::fs::remove_file(&path).ok();
+    bytes
+}
+
+/// Deferred updates give the tree that frame-by-frame insertPointCloud gives:
+/// the same leaves (values, depths: the same pruning) and node count whenever
+/// the tree is read, the same written leaves per frame (what the mirror
+/// follows), and byte-identical `.bt` files; also on a tree read from a file
+/// (pruned leaves to expand) and with reads at irregular frames.
+#[test]
+fn deferred_updates_give_the_tree_of_frame_by_frame_updates() {
+    for (seed, discretize, from_file) in [(31u64, true, false), (32, false, false), (33, true, true)] {
+        let mut rng = Lcg(seed);
+        let res = 0.05;
+        let (mut a, mut c, mut d) = if from_file {
+            // a pruned start: saturated free space read back from a .bt
+            let mut t = OcTree::new(res).unwrap();
+            for _ in 0..8 {
+                let hits = frame(&mut rng, [0.0, 0.0, 0.5], 3000);
+                t.insert_point_cloud(&hits, [0.0, 0.0, 0.5], 2.0, false, true).unwrap();
+            }
+            let dir = std::env::temp_dir().join(format!("octomap-sys-deferred-start-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            let p = dir.join("start.bt");
+            t.write_binary(&p).unwrap();
+            let trees =
+                (OcTree::read_binary(&p).unwrap(), OcTree::read_binary(&p).unwrap(), OcTree::read_binary(&p).unwrap());
+            std::fs::remove_dir_all(&dir).ok();
+            assert!(trees.0.num_nodes() > trees.0.num_leaves(), "a tree to descend");
+            trees
+        } else {
+            (OcTree::new(res).unwrap(), OcTree::new(res).unwrap(), OcTree::new(res).unwrap())
+        };
+        let mut tracer = octomap_sys::Tracer::new(res).unwrap();
+        let mut pruned = false;
+        for f in 0..14 {
+            let origin = [rng.range(-0.1, 0.1) as f32, rng.range(-0.1, 0.1) as f32, rng.range(0.45, 0.55) as f32];
+            let hits = frame(&mut rng, origin, 3000);
+            a.insert_point_cloud(&hits, origin, 2.0, false, discretize).unwrap();
+            let hm = c.hit_miss_log_odds();
+            let (_, mut bc) = tracer.trace(&hits, &[], origin, 2.0, discretize, hm).unwrap();
+            c.apply_batch(&mut bc, true).unwrap();
+            tracer.recycle(bc);
+            let (_, mut bd) = tracer.trace(&hits, &[], origin, 2.0, discretize, hm).unwrap();
+            d.apply_batch_deferred(&mut bd, true).unwrap();
+            tracer.recycle(bd);
+            let sorted = |t: &OcTree| {
+                let mut v: Vec<(Key, u32)> = t.frame_changes().iter().map(|k| (k.key, k.log_odds.to_bits())).collect();
+                v.sort();
+                v
+            };
+            assert_eq!(sorted(&c), sorted(&d), "seed {seed} frame {f}: written leaves");
+            assert!(d.pending_voxels() > 0, "seed {seed} frame {f}: the tree is left behind");
+            // read at irregular frames: the tree catches up exactly there
+            if f % 3 == 1 || f == 13 {
+                let la = all_leaves(&a);
+                pruned |= la.iter().any(|l| l.1 < 16);
+                assert_eq!(all_leaves(&d), la, "seed {seed} frame {f}: leaves");
+                assert_eq!(d.pending_voxels(), 0);
+                assert_eq!(d.num_nodes(), a.num_nodes(), "seed {seed} frame {f}: node count");
+                for k in la.iter().step_by(101) {
+                    for depth in [3u32, 9, 14] {
+                        assert_eq!(d.search_key(k.0, depth).unwrap(), a.search_key(k.0, depth).unwrap());
+                    }
+                }
+            }
+        }
+        assert!(pruned, "seed {seed}: the frames prune the tree (the case to get right)");
+        // pending values also reach the tree before a write
+        let hits = frame(&mut rng, [0.0, 0.0, 0.5], 3000);
+        a.insert_point_cloud(&hits, [0.0, 0.0, 0.5], 2.0, false, discretize).unwrap();
+        let (_, mut bd) = tracer.trace(&hits, &[], [0.0, 0.0, 0.5], 2.0, discretize, d.hit_miss_log_odds()).unwrap();
+        d.apply_batch_deferred(&mut bd, false).unwrap();
+        assert!(bt_bytes(&mut d, "d.bt") == bt_bytes(&mut a, "a.bt"), "seed {seed}: .bt files differ");
+    }
+}

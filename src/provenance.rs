@@ -1,0 +1,95 @@
+//! What made a result: the program's version and git commit (embedded at
+//! build time by `build.rs`), its results epoch, and the machine.
+//!
+//! Two builds with the same [`RESULTS_EPOCH`] compute the same episodes: a
+//! change that moves any result (a re-pin of `tests/fixtures/episode_pins.json`)
+//! bumps it, a change that keeps them (speed, refactors) does not. Reports
+//! list each group's commits and flag a group that mixes epochs.
+
+use serde::{Deserialize, Serialize};
+
+/// Bumped by every change meant to move results (the episode pins' test
+/// refuses a re-pin that does not bump it).
+///
+/// 1: the episode after issue 20 (a frame at every leg end, the continuous
+/// smooth minimum, the relaxed safety rows, OctoMap's discretization of far
+/// returns).
+pub const RESULTS_EPOCH: u32 = 1;
+
+/// The program that computed a result.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Program {
+    /// The crate's version.
+    pub version: String,
+    /// The git commit it was built from (`unknown` outside a git checkout).
+    pub commit: String,
+    /// Whether tracked files differed from that commit at build time.
+    pub dirty: bool,
+    /// See [`RESULTS_EPOCH`].
+    pub results_epoch: u32,
+}
+
+impl Program {
+    /// This build.
+    pub fn this() -> Self {
+        Self {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            commit: env!("FOCUSNBV_GIT_COMMIT").to_string(),
+            dirty: env!("FOCUSNBV_GIT_DIRTY") == "true",
+            results_epoch: RESULTS_EPOCH,
+        }
+    }
+
+    /// The commit's first 10 hex digits, `+dirty` when the tree had changes.
+    pub fn short_commit(&self) -> String {
+        let c: String = self.commit.chars().take(10).collect();
+        if self.dirty {
+            format!("{c}+dirty")
+        } else {
+            c
+        }
+    }
+}
+
+/// The machine a run ran on.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Machine {
+    /// Its host name.
+    pub host: String,
+    /// Logical cores available to the process.
+    pub cores: usize,
+}
+
+impl Machine {
+    /// This machine.
+    pub fn this() -> Self {
+        let host =
+            std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default();
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        Self { host, cores }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_build_embeds_a_commit() {
+        let p = Program::this();
+        let head = std::process::Command::new("git")
+            .args(["rev-parse", "HEAD"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+        match head {
+            // built from a git checkout: its HEAD (build.rs reruns when HEAD moves)
+            Some(h) => assert_eq!(p.commit, h),
+            None => assert_eq!(p.commit, "unknown"),
+        }
+        assert!(p.short_commit().starts_with(&p.commit[..p.commit.len().min(10)]));
+        assert!(Machine::this().cores >= 1);
+    }
+}
