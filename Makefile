@@ -10,7 +10,7 @@ SLURM_PACKAGES := slurmctld slurmd slurm-client munge
 CARGO          ?= cargo
 PYTHON         ?= python3
 
-.PHONY: setup apt slurm-setup mujoco build demo test test-slurm bench clean-mujoco
+.PHONY: setup apt slurm-setup mujoco build demo test test-slurm bench results results-run clean-mujoco
 
 setup: apt mujoco
 
@@ -66,6 +66,24 @@ test-slurm: setup slurm-setup
 
 bench: setup
 	$(CARGO) run --release -- bench all
+
+# The paper's campaigns, kept in results/ (result.json and run.json per run).
+RESULTS := table2 table4 table5 table3 legged
+
+# Every report regenerated from the committed data (no episode is run).
+results: build
+	@for c in $(RESULTS); do \
+	  if [ -f results/$$c/campaign.toml ]; then \
+	    echo "results: $$c"; ./target/release/focusnbv report results/$$c --out results/$$c/report || exit 1; \
+	  fi; \
+	done
+
+# Runs (or resumes: complete runs are skipped) the campaigns themselves:
+# many hours on 2 cores; Ctrl-C stops cleanly, the same command goes on.
+results-run: build
+	@for c in $(RESULTS); do \
+	  ./target/release/focusnbv campaign --preset $$c --out results/$$c || exit 1; \
+	done
 
 clean-mujoco:
 	rm -rf $(MUJOCO_DIR)

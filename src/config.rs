@@ -112,6 +112,11 @@ pub struct MapConfig {
     /// the same tree as updating it frame by frame (tested), in a fraction of
     /// the time. `false` updates the tree at every frame.
     pub deferred_tree_updates: bool,
+    /// A coarser map for planning (m; 0: the map itself): a second OctoMap
+    /// fed the same frames, which the focus point and the sampling method's
+    /// view evaluation read, as the paper's Table III does at 0.12 m. The map
+    /// of record, the NBV choice and every metric stay at `resolution_m`.
+    pub planning_resolution_m: f64,
 }
 
 impl Default for MapConfig {
@@ -128,6 +133,7 @@ impl Default for MapConfig {
             gt_z_min_m: 0.01,
             discretize_above_pixels: 100_000,
             deferred_tree_updates: true,
+            planning_resolution_m: 0.0,
         }
     }
 }
@@ -141,6 +147,13 @@ impl MapConfig {
         }
         if !(self.box_size_xy_m > 0.0 && self.box_height_m > 0.0) {
             return Err(Error::Input("map.box_size_xy_m and map.box_height_m must be > 0".into()));
+        }
+        let r = self.planning_resolution_m;
+        if r != 0.0 && !(r >= self.resolution_m && r <= 1.0) {
+            return Err(Error::Input(format!(
+                "map.planning_resolution_m = {r}: expected 0 (the map itself) or map.resolution_m ({}) .. 1.0 m",
+                self.resolution_m
+            )));
         }
         validate_sensor_model(&self.sensor_model())
     }

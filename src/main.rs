@@ -47,10 +47,17 @@ enum Command {
     /// any folder of episodes: writes report.md, report.html, summary.csv,
     /// summary.json and figures/ into --out (default DIR/report).
     Report {
-        /// A campaign folder or any folder with episodes' result.json files.
-        dir: PathBuf,
+        /// Campaign folders or any folders with episodes' result.json files
+        /// (several are read as one: Table IV takes focus and no_path from
+        /// Table II's campaign).
+        #[arg(required = true, num_args = 1..)]
+        dirs: Vec<PathBuf>,
+        /// Where the report goes (default: the first folder's report/).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Only these methods (comma-separated; default: every method found).
+        #[arg(long, value_delimiter = ',')]
+        methods: Vec<String>,
         /// The NBV the tables are read at (default: the episodes' NBV count).
         #[arg(long)]
         nbv: Option<usize>,
@@ -603,20 +610,21 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Campaign(args) => campaign(args)?,
-        Command::Report { dir, out, nbv, baseline, chains, draws, seed } => {
+        Command::Report { dirs, out, methods, nbv, baseline, chains, draws, seed } => {
             if chains < 2 || draws < 100 {
                 return Err(focusnbv::Error::Input(
                     "--chains must be >= 2 and --draws >= 100 (R-hat needs them)".into(),
                 )
                 .into());
             }
-            let out = out.unwrap_or_else(|| dir.join("report"));
+            let out = out.unwrap_or_else(|| dirs[0].join("report"));
             let opts = focusnbv::report::ReportOptions {
                 nbv,
                 baseline,
+                methods,
                 sampler: focusnbv::stats::mcmc::SamplerConfig { chains, draws, seed, ..Default::default() },
             };
-            let w = focusnbv::report::write(&dir, &out, &opts)?;
+            let w = focusnbv::report::write(&dirs, &out, &opts)?;
             print!("{}", w.terminal);
             for p in &w.problems {
                 println!("left out: {p}");

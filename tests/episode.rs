@@ -171,6 +171,15 @@ fn the_five_methods_complete_short_episodes() {
     assert_eq!(comp["no_path"].0, 0.0, "no_path computes nothing");
     assert_eq!(comp["only_visibility"].0, 0.0);
     assert!(comp["focus"].2 > 0 && comp["only_focus"].2 > 0, "focus points computed");
+    // only_focus computes focus points that constrain nothing: it moves, maps
+    // and measures exactly as no_path (Table IV reuses no_path's episodes)
+    let motion = |m: &str| -> Vec<String> {
+        pins[m]
+            .iter()
+            .map(|l| l.split(' ').filter(|f| !f.starts_with("focus_points=")).collect::<Vec<_>>().join(" "))
+            .collect()
+    };
+    assert_eq!(motion("only_focus"), motion("no_path"));
     assert!(comp["sampling"].1 > 0, "sampling evaluated views");
     assert!(
         comp["sampling"].0 > comp["focus"].0,
@@ -442,5 +451,30 @@ fn deferred_tree_updates_give_the_same_episodes() {
         }
         assert!(got[0].0 == got[1].0, "{}: map.bt differs", m.name());
         assert_eq!(got[0].1, got[1].1, "{}: result.json differs", m.name());
+    }
+}
+
+/// Table III's coarse planning map: the focus point and the sampling
+/// method's views read a second map at `map.planning_resolution_m`, while the
+/// map of record (`map.bt`) and the metrics keep the map's resolution; what
+/// the methods plan on it differs from planning on the map itself.
+#[test]
+fn a_planning_resolution_moves_planning_and_keeps_the_map_of_record() {
+    let dir = tempfile::tempdir().unwrap();
+    for m in [Method::Focus, Method::Sampling] {
+        let fine = small(RobotKind::Wheeled, m, 2, &dir.path().join(format!("{}-fine", m.name())), false);
+        let out = dir.path().join(format!("{}-coarse", m.name()));
+        let coarse = small_with(RobotKind::Wheeled, m, 2, &out, false, &["map.planning_resolution_m=0.24"]);
+        check_steps(&coarse, 2);
+        assert_eq!(coarse.config.map.planning_resolution_m, 0.24);
+        let tree = octomap_sys::OcTree::read_binary(&out.join("map.bt")).unwrap();
+        assert_eq!(tree.resolution(), 0.06, "the map of record keeps its resolution");
+        assert_eq!(coarse.steps[0].coverage, fine.steps[0].coverage, "the same first view and metrics");
+        assert_ne!(
+            fingerprint(&coarse),
+            fingerprint(&fine),
+            "{}: planning on the coarse map changes nothing",
+            m.name()
+        );
     }
 }

@@ -303,10 +303,15 @@ fn the_threaded_and_serial_pipelines_equal_octomap_on_full_size_frames() {
     let mcfg = MapConfig::default();
     let views = view_space::generate(&ViewSpaceConfig::default());
     let mut rig = ScanRig::new(&placed("chair"), &cam).unwrap();
-    let mut threaded = PipelinedMap::new(Map::new(&mcfg, &cam).unwrap(), true).unwrap();
+    // the threaded map also feeds a planning map at 0.12 m, as Table III's
+    let planning = MapConfig { planning_resolution_m: 0.12, ..mcfg };
+    let mut threaded = PipelinedMap::new(Map::new(&planning, &cam).unwrap(), true).unwrap();
+    let mut coarse = octomap_sys::OcTree::new(0.12).unwrap();
+    coarse.set_sensor_model(&mcfg.sensor_model()).unwrap();
     let mut serial = PipelinedMap::new(Map::new(&mcfg, &cam).unwrap(), false).unwrap();
     assert!(serial.map().unwrap().discretize, "640 x 480 frames are discretized");
     let mut octomap = octomap_sys::OcTree::new(mcfg.resolution_m).unwrap();
+    octomap.set_sensor_model(&mcfg.sensor_model()).unwrap();
     let mut cloud = Cloud::default();
     let (mut far, mut none) = (0, 0);
     for v in views.iter().step_by(29) {
@@ -322,6 +327,7 @@ fn the_threaded_and_serial_pipelines_equal_octomap_on_full_size_frames() {
         let mut all = cloud.hits.clone();
         all.extend_from_slice(&cloud.free_ends);
         octomap.insert_point_cloud(&all, o, cam.max_range_m, false, true).unwrap();
+        coarse.insert_point_cloud(&all, o, cam.max_range_m, false, true).unwrap();
     }
     assert!(far > 0 && none > 0, "far returns {far}, no-return pixels {none}");
     let dir = tempfile::tempdir().unwrap();
@@ -330,9 +336,42 @@ fn the_threaded_and_serial_pipelines_equal_octomap_on_full_size_frames() {
         t.write_binary(&p).unwrap();
         std::fs::read(p).unwrap()
     };
+    // every leaf's log-odds, not only the .bt's maximum-likelihood states
+    let leaves = |t: &octomap_sys::OcTree| {
+        let mut v = vec![];
+        t.leaves_in_box([-10.0, -10.0, -1.0], [10.0, 10.0, 6.0], &mut v).unwrap();
+        let mut v: Vec<_> = v.iter().map(|l| (l.key, l.depth, l.log_odds.to_bits())).collect();
+        v.sort();
+        v
+    };
+    let want = leaves(&octomap);
+    assert!(want.len() > 100_000, "{} leaves", want.len());
+    assert!(leaves(&threaded.map().unwrap().tree) == want, "threaded leaves differ from insertPointCloud's");
+    assert!(leaves(&serial.map().unwrap().tree) == want, "serial leaves differ from insertPointCloud's");
     let a = bytes("threaded.bt", &mut threaded.map().unwrap().tree);
     let b = bytes("serial.bt", &mut serial.map().unwrap().tree);
     let c = bytes("octomap.bt", &mut octomap);
     assert!(a == b, "threaded and serial maps differ");
     assert!(a == c, "the pipeline's map differs from insertPointCloud's");
+    // the planning map is OctoMap's at 0.12 m, and planning reads its mirror
+    let mut m = threaded.map().unwrap();
+    let bounds = KeyBox::from_config(&mcfg);
+    let view = m.planning_view(&bounds);
+    assert_eq!(view.resolution, 0.12);
+    let want = focusnbv::map::mirror::Mirror::from_tree(&coarse, view.bounds.with_floor(0.12)).unwrap();
+    let kb = view.bounds.with_floor(0.12);
+    let mut known = 0;
+    for x in kb.min[0]..=kb.max[0] {
+        for y in kb.min[1]..=kb.max[1] {
+            for z in kb.min[2]..=kb.max[2] {
+                let k = octomap_sys::Key { x: x as u16, y: y as u16, z: z as u16 };
+                use focusnbv::map::raycast::VoxelQuery;
+                assert_eq!(view.mirror.log_odds(k), want.log_odds(k), "planning mirror at {k:?}");
+                known += usize::from(want.log_odds(k).is_some());
+            }
+        }
+    }
+    assert!(known > 1000, "{known} known coarse voxels");
+    let p = bytes("planning.bt", &mut m.planning.as_mut().unwrap().tree);
+    assert!(p == bytes("coarse.bt", &mut coarse), "the planning map differs from OctoMap's at 0.12 m");
 }

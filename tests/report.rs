@@ -180,3 +180,30 @@ fn t_comp_is_a_factor_and_groups_name_their_commits() {
     let (_, out) = report(dir.path(), &[]);
     assert!(out.contains("mixed results epochs in this group: epoch 1 (29), epoch 2 (1)"), "{out}");
 }
+
+/// Table IV's report reads two campaign folders as one, keeping the methods asked for.
+#[test]
+fn a_report_reads_several_folders_and_keeps_the_methods_asked_for() {
+    let (t2, t4) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let cfg = json!({"nbvs": 4, "map": {"resolution_m": 0.03}, "seed": 0});
+    for i in 0..6 {
+        let obj = format!("obj{i}");
+        episode(t2.path(), &obj, "focus", 0.9, 10.0, cfg.clone());
+        episode(t2.path(), &obj, "sampling", 0.9, 12.0, cfg.clone());
+        episode(t2.path(), &obj, "no_path", 0.8, 8.0, cfg.clone());
+        episode(t4.path(), &obj, "only_visibility", 0.82, 8.0, cfg.clone());
+    }
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .args(["report", t2.path().to_str().unwrap(), t4.path().to_str().unwrap(), "--draws", "1000"])
+        .args(["--methods", "focus,only_visibility,no_path", "--out", out.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap()).unwrap();
+    let methods: Vec<&str> =
+        s["groups"][0]["rows"].as_array().unwrap().iter().map(|r| r["method"].as_str().unwrap()).collect();
+    assert_eq!(methods, ["focus", "no_path", "only_visibility"]);
+    assert_eq!(s["groups"][0]["paired"].as_array().unwrap().len(), 6);
+}

@@ -85,11 +85,17 @@ impl CampaignSpec {
                     ("default".to_string(), vec![]),
                     ("fov60x48".to_string(), fov_sets(60.0, 48.0)),
                     ("fov45x36".to_string(), fov_sets(45.0, 36.0)),
-                    ("res0.12".to_string(), vec!["map.resolution_m=0.12".to_string()]),
+                    // the paper: 0.12 m only for the focus point and the
+                    // sampling method's views; map and metrics at 0.03 m
+                    ("res0.12".to_string(), vec!["map.planning_resolution_m=0.12".to_string()]),
                 ]);
             }
             "table4" => {
-                s.methods = ["focus", "only_focus", "only_visibility", "no_path"].map(String::from).to_vec();
+                // focus and no_path come from Table II's campaign, and only_focus
+                // moves exactly as no_path (the focus point is computed but
+                // constrains nothing: tests/episode.rs); the report reads both
+                // folders (`report results/table2 results/table4`)
+                s.methods = vec!["only_visibility".into()];
             }
             "table5" => {
                 // the paper: 20 objects, the proposed method, with and without obstacles
@@ -99,7 +105,13 @@ impl CampaignSpec {
                 s.objects = (0..20).map(|k| format!("{}/0", cats[k * cats.len() / 20])).collect();
                 s.scenes = vec!["free".into(), "cluttered".into()];
             }
-            "legged" => s.robots = vec!["legged".into()],
+            "legged" => {
+                // ours (the paper has no legged table): the Table V objects,
+                // focus and no_path, free and cluttered
+                s = Self::preset("table5")?;
+                s.robots = vec!["legged".into()];
+                s.methods = vec!["focus".into(), "no_path".into()];
+            }
             _ => return Err(Error::Input(format!("unknown preset '{name}': expected one of {}", PRESETS.join(", ")))),
         }
         Ok(s)
@@ -447,9 +459,9 @@ mod tests {
         // Table II: 114 objects x 3 methods = 342 episodes, as the paper's
         assert_eq!(n("table2"), 114 * 3);
         assert_eq!(n("table3"), 4 * 114 * 3);
-        assert_eq!(n("table4"), 114 * 4);
+        assert_eq!(n("table4"), 114);
         assert_eq!(n("table5"), 2 * 20);
-        assert_eq!(n("legged"), 114 * 3);
+        assert_eq!(n("legged"), 20 * 2 * 2);
         assert!(CampaignSpec::preset("table9").unwrap_err().to_string().contains("table2"));
     }
 

@@ -49,6 +49,29 @@ pub struct Map {
     pub discretize: bool,
     /// The read-optimised mirror of the metrics box (for planning queries).
     pub mirror: Mirror,
+    /// The coarser planning map (`MapConfig::planning_resolution_m`), fed the same frames.
+    pub planning: Option<PlanningMap>,
+}
+
+/// A second OctoMap at the planning resolution, with its mirror.
+pub struct PlanningMap {
+    /// The tree (its updates deferred: only the mirror is read).
+    pub tree: OcTree,
+    /// The mirror of the metrics box at this resolution.
+    pub mirror: Mirror,
+    /// The metrics box in this map's keys.
+    pub bounds: KeyBox,
+}
+
+/// What planning reads: a mirror, the metrics box in its keys, its voxel size.
+#[derive(Clone, Copy)]
+pub struct PlanningView<'a> {
+    /// The mirror queried.
+    pub mirror: &'a Mirror,
+    /// The metrics box in the mirror's keys (rays stop at its faces).
+    pub bounds: &'a KeyBox,
+    /// Voxel edge (m).
+    pub resolution: f64,
 }
 
 impl Map {
@@ -60,7 +83,40 @@ impl Map {
         tree.set_sensor_model(&cfg.sensor_model())?;
         let discretize = camera.width as u64 * camera.height as u64 > cfg.discretize_above_pixels;
         let mirror = Mirror::new(KeyBox::from_config(cfg).with_floor(cfg.resolution_m));
-        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m, discretize, mirror })
+        let planning = match cfg.planning_resolution_m {
+            r if r > 0.0 && r != cfg.resolution_m => {
+                let mut tree = OcTree::new(r)?;
+                tree.set_sensor_model(&cfg.sensor_model())?;
+                let coarse = MapConfig { resolution_m: r, ..*cfg };
+                let bounds = KeyBox::from_config(&coarse);
+                Some(PlanningMap { tree, mirror: Mirror::new(bounds.with_floor(r)), bounds })
+            }
+            _ => None,
+        };
+        Ok(Self { tree, cfg: *cfg, max_range_m: camera.max_range_m, discretize, mirror, planning })
+    }
+
+    /// The map planning reads: the planning map when there is one, else this
+    /// map's mirror with `bounds` (the metrics box in this map's keys).
+    pub fn planning_view<'a>(&'a self, bounds: &'a KeyBox) -> PlanningView<'a> {
+        match &self.planning {
+            Some(p) => PlanningView { mirror: &p.mirror, bounds: &p.bounds, resolution: p.tree.resolution() },
+            None => PlanningView { mirror: &self.mirror, bounds, resolution: self.cfg.resolution_m },
+        }
+    }
+
+    /// Applies a frame traced at the planning resolution to the planning map.
+    pub fn apply_planning_batch(&mut self, batch: &mut octomap_sys::UpdateBatch) -> Result<()> {
+        if let Some(p) = &mut self.planning {
+            p.tree.apply_batch_deferred(batch, true)?;
+            p.mirror.apply(p.tree.frame_changes());
+        }
+        Ok(())
+    }
+
+    /// The planning map's resolution, when there is one.
+    pub fn planning_resolution(&self) -> Option<f64> {
+        self.planning.as_ref().map(|p| p.tree.resolution())
     }
 
     /// Integrates one frame: returns are occupied endpoints with free space up
@@ -75,6 +131,17 @@ impl Map {
             self.discretize,
         )?;
         self.mirror.apply(self.tree.frame_changes());
+        if let Some(p) = &mut self.planning {
+            p.tree.integrate_frame_tracked(
+                &cloud.hits,
+                &cloud.free_ends,
+                cloud.origin,
+                self.max_range_m,
+                false,
+                self.discretize,
+            )?;
+            p.mirror.apply(p.tree.frame_changes());
+        }
         Ok(st)
     }
 
@@ -93,6 +160,10 @@ impl Map {
     /// Rebuilds the mirror from the tree (after changes made around `integrate`).
     pub fn resync_mirror(&mut self) -> Result<()> {
         self.mirror = Mirror::from_tree(&self.tree, KeyBox::from_config(&self.cfg).with_floor(self.cfg.resolution_m))?;
+        if let Some(p) = &mut self.planning {
+            let r = p.tree.resolution();
+            p.mirror = Mirror::from_tree(&p.tree, p.bounds.with_floor(r))?;
+        }
         Ok(())
     }
 

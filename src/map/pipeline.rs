@@ -13,6 +13,12 @@ use crate::error::{Error, Result};
 use crate::map::Map;
 use crate::sim::camera::Cloud;
 
+/// A traced frame: for the map, and for the planning map when there is one.
+struct Traced {
+    fine: UpdateBatch,
+    coarse: Option<UpdateBatch>,
+}
+
 struct Shared {
     map: Mutex<Map>,
     /// Frames submitted and not yet applied, and the worker's first error.
@@ -23,11 +29,13 @@ struct Shared {
 /// A map fed through the two-thread pipeline (or synchronously when `threaded` is false).
 pub struct PipelinedMap {
     shared: Arc<Shared>,
-    tx: Option<SyncSender<UpdateBatch>>,
+    tx: Option<SyncSender<Traced>>,
     /// Applied batches coming back for their buffers.
-    back: Option<Receiver<UpdateBatch>>,
+    back: Option<Receiver<Traced>>,
     worker: Option<JoinHandle<()>>,
     tracer: Tracer,
+    /// The planning map's tracer (its resolution), when there is one.
+    coarse_tracer: Option<Tracer>,
     hit_miss: (f32, f32),
     max_range: f64,
     discretize: bool,
@@ -44,13 +52,14 @@ impl PipelinedMap {
     /// is applied in `integrate` itself.
     pub fn new(map: Map, threaded: bool) -> Result<Self> {
         let tracer = Tracer::new(map.resolution())?;
+        let coarse_tracer = map.planning_resolution().map(Tracer::new).transpose()?;
         let hit_miss = map.tree.hit_miss_log_odds();
         let (max_range, discretize) = (map.max_range_m, map.discretize);
         let shared = Arc::new(Shared { map: Mutex::new(map), state: Mutex::new((0, None)), done: Condvar::new() });
         let (tx, back, worker) = if threaded {
             // two frames in flight at most: the tracer never runs far ahead
-            let (tx, rx) = sync_channel::<UpdateBatch>(2);
-            let (back_tx, back) = channel::<UpdateBatch>();
+            let (tx, rx) = sync_channel::<Traced>(2);
+            let (back_tx, back) = channel::<Traced>();
             let s = shared.clone();
             let worker = std::thread::Builder::new()
                 .name("map-update".into())
@@ -74,7 +83,7 @@ impl PipelinedMap {
                             .map
                             .lock()
                             .map_err(|_| "map lock poisoned".to_string())
-                            .and_then(|mut m| m.apply_batch(&mut batch).map(|_| ()).map_err(|e| e.to_string()));
+                            .and_then(|mut m| apply(&mut m, &mut batch).map(|_| ()).map_err(|e| e.to_string()));
                         if let Err(e) = r {
                             s.state.lock().unwrap_or_else(|p| p.into_inner()).1.get_or_insert(e);
                         }
@@ -93,6 +102,7 @@ impl PipelinedMap {
             back,
             worker,
             tracer,
+            coarse_tracer,
             hit_miss,
             max_range,
             discretize,
@@ -104,12 +114,11 @@ impl PipelinedMap {
     /// Traces the frame here and hands its updates to the map. Without the
     /// map thread the counts and apply time of the frame are in the stats.
     pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
-        if let Some(back) = &self.back {
-            while let Ok(b) = back.try_recv() {
-                self.tracer.recycle(b);
-            }
+        let returned: Vec<Traced> = self.back.as_ref().map(|b| b.try_iter().collect()).unwrap_or_default();
+        for b in returned {
+            self.recycle(b);
         }
-        let (st, mut batch) = self.tracer.trace(
+        let (st, fine) = self.tracer.trace(
             &cloud.hits,
             &cloud.free_ends,
             cloud.origin,
@@ -117,6 +126,13 @@ impl PipelinedMap {
             self.discretize,
             self.hit_miss,
         )?;
+        let coarse = match &mut self.coarse_tracer {
+            Some(t) => Some(
+                t.trace(&cloud.hits, &cloud.free_ends, cloud.origin, self.max_range, self.discretize, self.hit_miss)?.1,
+            ),
+            None => None,
+        };
+        let mut batch = Traced { fine, coarse };
         match &self.tx {
             Some(tx) => {
                 self.shared.state.lock().unwrap_or_else(|p| p.into_inner()).0 += 1;
@@ -131,9 +147,9 @@ impl PipelinedMap {
             }
             None => {
                 let mut m = self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))?;
-                let applied = m.apply_batch(&mut batch)?;
+                let applied = apply(&mut m, &mut batch)?;
                 drop(m);
-                self.tracer.recycle(batch);
+                self.recycle(batch);
                 // applied here: the frame's counts and apply time are known
                 return Ok(FrameStats {
                     free_updates: applied.free_updates,
@@ -144,6 +160,13 @@ impl PipelinedMap {
             }
         }
         Ok(st)
+    }
+
+    fn recycle(&mut self, b: Traced) {
+        self.tracer.recycle(b.fine);
+        if let (Some(t), Some(c)) = (&mut self.coarse_tracer, b.coarse) {
+            t.recycle(c);
+        }
     }
 
     /// Waits until every submitted frame is in the map.
@@ -174,6 +197,15 @@ impl PipelinedMap {
         self.flush()?;
         self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))
     }
+}
+
+/// Applies a traced frame to the map and the planning map.
+fn apply(m: &mut Map, b: &mut Traced) -> Result<FrameStats> {
+    let st = m.apply_batch(&mut b.fine)?;
+    if let Some(c) = &mut b.coarse {
+        m.apply_planning_batch(c)?;
+    }
+    Ok(st)
 }
 
 impl Drop for PipelinedMap {

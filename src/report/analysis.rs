@@ -161,13 +161,15 @@ pub struct ReportOptions {
     pub nbv: Option<usize>,
     /// The method the others are compared with.
     pub baseline: String,
+    /// Only these methods (empty: every method found).
+    pub methods: Vec<String>,
     /// The sampler of the Bayesian comparisons.
     pub sampler: SamplerConfig,
 }
 
 impl Default for ReportOptions {
     fn default() -> Self {
-        Self { nbv: None, baseline: "no_path".into(), sampler: SamplerConfig::default() }
+        Self { nbv: None, baseline: "no_path".into(), methods: vec![], sampler: SamplerConfig::default() }
     }
 }
 

@@ -39,11 +39,26 @@ struct SummaryJson<'a> {
     problems: &'a [String],
 }
 
-/// Reads every episode under `dir` and writes the report into `out`:
-/// `report.md`, `report.html`, `summary.csv`, `summary.json` and `figures/`.
-pub fn write(dir: &Path, out: &Path, opts: &ReportOptions) -> Result<Written> {
+/// Reads every episode under `dirs` (as one collection) and writes the
+/// report into `out`: `report.md`, `report.html`, `summary.csv`,
+/// `summary.json` and `figures/`.
+pub fn write(dirs: &[std::path::PathBuf], out: &Path, opts: &ReportOptions) -> Result<Written> {
     let t0 = Instant::now();
-    let c = collect::collect(dir)?;
+    let mut c = collect::Collection::default();
+    for dir in dirs {
+        let one = collect::collect(dir)?;
+        c.runs.extend(one.runs);
+        c.problems.extend(one.problems);
+    }
+    if !opts.methods.is_empty() {
+        c.runs.retain(|r| opts.methods.contains(&r.method));
+        if c.runs.is_empty() {
+            return Err(Error::Input(format!(
+                "no episodes of the methods {} in these folders",
+                opts.methods.join(", ")
+            )));
+        }
+    }
     let groups = analysis::analyse(&c, opts);
     let took_s = t0.elapsed().as_secs_f64();
     let figdir = out.join("figures");

@@ -47,10 +47,11 @@ impl FocusMethod {
             return Ok(false);
         }
         let m = ctx.map.map()?;
-        let (cfg, bounds) = (ctx.cfg, ctx.bounds);
-        let f = ctx
-            .cost
-            .time(|rays| focus_point(&m.mirror, bounds, cfg.map.resolution_m, camera, &cfg.focus, &cfg.rays, rays));
+        let cfg = ctx.cfg;
+        // the planning map (map.planning_resolution_m) when there is one
+        let v = m.planning_view(ctx.bounds);
+        let f =
+            ctx.cost.time(|rays| focus_point(v.mirror, v.bounds, v.resolution, camera, &cfg.focus, &cfg.rays, rays));
         drop(m);
         self.tracker.set(f);
         ctx.cost.focus_points += 1;

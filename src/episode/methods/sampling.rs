@@ -45,12 +45,14 @@ impl Strategy for Sampling {
         while let Some(node) = self.nodes.pop_front() {
             let Some(rng) = self.rng.as_mut() else { return Ok(None) };
             let m = ctx.map.map()?;
-            let (cfg, bounds, fov) = (ctx.cfg, ctx.bounds, ctx.fov);
+            let (cfg, fov) = (ctx.cfg, ctx.fov);
+            // the planning map (map.planning_resolution_m) when there is one
+            let v = m.planning_view(ctx.bounds);
             let (best, n) = ctx.cost.time(|rays| {
                 let candidates = sample_views(&node, &space, rng);
                 let mut best: Option<(f64, CameraPose)> = None;
                 for c in &candidates {
-                    let e = view_entropy(&m.mirror, bounds, cfg.map.resolution_m, c, fov, &cfg.rays, rays);
+                    let e = view_entropy(v.mirror, v.bounds, v.resolution, c, fov, &cfg.rays, rays);
                     if best.is_none_or(|b| e > b.0) {
                         best = Some((e, *c));
                     }

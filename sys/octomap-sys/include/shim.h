@@ -46,6 +46,8 @@ class Tracer {
   std::unique_ptr<UpdateBatch> take_batch();
   // Hands an applied batch's buffer back for reuse.
   void recycle(std::unique_ptr<UpdateBatch> batch);
+  // Steps four rays at once where the CPU has AVX2 (the default), or one by one.
+  void set_simd(bool on);
 
  private:
   friend class Tree;
@@ -56,6 +58,7 @@ class Tracer {
   int32_t pend_k0_[3] = {0, 0, 0};
   uint32_t pend_nb_[3] = {0, 0, 0};
   float pend_hit_ = 0, pend_miss_ = 0;
+  bool simd_ = true;
 };
 
 std::unique_ptr<Tracer> new_tracer(double resolution);

@@ -135,6 +135,7 @@ mod ffi {
         ) -> Result<FrameStats>;
         fn take_batch(self: Pin<&mut Tracer>) -> UniquePtr<UpdateBatch>;
         fn recycle(self: Pin<&mut Tracer>, batch: UniquePtr<UpdateBatch>);
+        fn set_simd(self: Pin<&mut Tracer>, on: bool);
         fn apply_batch(
             self: Pin<&mut Tree>,
             batch: Pin<&mut UpdateBatch>,
@@ -239,6 +240,12 @@ impl Tracer {
             .pin_mut()
             .trace(hits, free_ends, origin[0], origin[1], origin[2], max_range, discretize, hit_miss.0, hit_miss.1)?;
         Ok((st, UpdateBatch { inner: self.inner.pin_mut().take_batch() }))
+    }
+
+    /// Steps four rays at once where the CPU has AVX2 (the default; the same
+    /// keys), or one by one (`false`: the reference the tests compare with).
+    pub fn set_simd(&mut self, on: bool) {
+        self.inner.pin_mut().set_simd(on);
     }
 
     /// Gives an applied batch's buffer back, so the next frames allocate nothing.

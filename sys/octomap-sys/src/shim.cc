@@ -2,7 +2,7 @@
 #include "octomap-sys/src/lib.rs.h"
 
 #include <algorithm>
-#include <emmintrin.h>
+#include <immintrin.h>
 #include <chrono>
 #include <limits>
 #include <cmath>
@@ -160,16 +160,51 @@ struct BitAcc {
   uint64_t bits = 0;
 };
 
-size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
-                      const FrameGrid &g, uint64_t *bits, BitAcc &acc) {
-  octomap::OcTreeKey key_origin, key_end;
-  if (!t.coordToKeyChecked(origin, key_origin) || !t.coordToKeyChecked(end, key_end)) return 0;
-  if (key_origin == key_end) return 0;
-  int32_t rel[3];
-  for (int i = 0; i < 3; ++i) rel[i] = int32_t(key_origin[i]) - g.k0[i];
-  uint32_t m = g.t.fwd[rel[0] & 15][rel[1] & 15][rel[2] & 15];
-  size_t block = (size_t(rel[2] >> 4) * g.nb[1] + size_t(rel[1] >> 4)) * g.nb[0] + size_t(rel[0] >> 4);
+// One ray of computeRayKeys, set up for stepping (the state after OctoMap's
+// initialisation): first crossings, crossing intervals, the packed key and
+// end key, and what a step of each axis does to the key, the in-block Morton
+// code (kept complemented on negative axes, so every step is an increment of
+// one field) and the block.
+struct Ray {
+  double t[3], d[3], len;
+  uint64_t pk, pke, dk[3], bst[3];
+  uint32_t flip;
+};
+
+constexpr uint64_t kKeyOff = uint64_t(1) << 19;
+inline uint64_t pack_key(const octomap::OcTreeKey &k) {
+  return (uint64_t(k[0]) + kKeyOff) | ((uint64_t(k[1]) + kKeyOff) << 21) | ((uint64_t(k[2]) + kKeyOff) << 42);
+}
+
+// computeRayKeys' set-up; false when it yields no keys (either point out of
+// the tree's range, or both in one voxel).
+bool ray_setup(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::OcTreeKey &key_origin,
+               const octomap::point3d &end, const FrameGrid &g, Ray &r) {
+  octomap::OcTreeKey key_end;
+  if (!t.coordToKeyChecked(end, key_end)) return false;
+  if (key_origin == key_end) return false;
+  int step[3];
+  r.len = double(float(dda_init(t, origin, end, key_origin, step, r.t, r.d)));
+  r.pk = pack_key(key_origin);
+  r.pke = pack_key(key_end);
   const size_t bstride[3] = {1, size_t(g.nb[0]), size_t(g.nb[0]) * g.nb[1]};
+  r.flip = 0;
+  for (int i = 0; i < 3; ++i) {
+    r.dk[i] = uint64_t(int64_t(step[i]) * int64_t(uint64_t(1) << (21 * i)));
+    if (step[i] < 0) r.flip |= 0x249u << i;
+    r.bst[i] = step[i] < 0 ? size_t(0) - bstride[i] : bstride[i];
+  }
+  return true;
+}
+
+// The loop of computeRayKeys without branches on the data: the axis to step
+// is chosen by the same comparisons (ties as OctoMap breaks them), made as
+// SSE2 masks, and tMax[dim] += tDelta[dim] becomes an add of tDelta or +0.0
+// to each axis (exact: t + 0.0 == t). Keys are packed in one word (21-bit
+// fields, offset so a step never borrows) for one compare with the end key.
+// Marks the grid from the origin voxel's Morton code m and block on; returns
+// the voxels marked (the origin's included).
+size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, BitAcc &acc) {
   size_t n = 0;
   auto emit = [&]() {
     const size_t idx = (block << 12) | m;
@@ -183,35 +218,11 @@ size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, 
     ++n;
   };
   emit();
-  int step[3];
-  double tMax[3];
-  double tDelta[3];
-  const float length = float(dda_init(t, origin, end, key_origin, step, tMax, tDelta));
-  // The loop of computeRayKeys without branches on the data: the axis to
-  // step is chosen by the same comparisons (ties as OctoMap breaks them),
-  // made as SSE2 masks, and tMax[dim] += tDelta[dim] becomes an add of
-  // tDelta or +0.0 to each axis (exact: t + 0.0 == t). Keys are packed in
-  // one word (21-bit fields, offset so a step never borrows) for a single
-  // compare with the end key. The in-block Morton code of a negative axis is
-  // kept complemented, so that every step is an increment of one field.
-  const __m128d dl0 = _mm_set_sd(tDelta[0]), dl1 = _mm_set_sd(tDelta[1]), dl2 = _mm_set_sd(tDelta[2]);
-  __m128d t0 = _mm_set_sd(tMax[0]), t1 = _mm_set_sd(tMax[1]), t2 = _mm_set_sd(tMax[2]);
-  const __m128d lenv = _mm_set_sd(double(length)), ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
-  constexpr uint64_t kOff = uint64_t(1) << 19;
-  auto pack = [](const octomap::OcTreeKey &k) {
-    return (uint64_t(k[0]) + kOff) | ((uint64_t(k[1]) + kOff) << 21) | ((uint64_t(k[2]) + kOff) << 42);
-  };
-  uint64_t pk = pack(key_origin);
-  const uint64_t pke = pack(key_end);
-  uint64_t dk[3];
-  uint32_t flip = 0;
-  size_t bst[3];
-  for (int i = 0; i < 3; ++i) {
-    dk[i] = uint64_t(int64_t(step[i]) * int64_t(uint64_t(1) << (21 * i)));
-    if (step[i] < 0) flip |= 0x249u << i;
-    bst[i] = step[i] < 0 ? size_t(0) - bstride[i] : bstride[i];
-  }
-  uint32_t mm = m ^ flip;
+  const __m128d dl0 = _mm_set_sd(r.d[0]), dl1 = _mm_set_sd(r.d[1]), dl2 = _mm_set_sd(r.d[2]);
+  __m128d t0 = _mm_set_sd(r.t[0]), t1 = _mm_set_sd(r.t[1]), t2 = _mm_set_sd(r.t[2]);
+  const __m128d lenv = _mm_set_sd(r.len), ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
+  uint64_t pk = r.pk;
+  uint32_t mm = m ^ r.flip;
   while (true) {
     const __m128d c01 = _mm_cmplt_sd(t0, t1);
     const __m128d s0 = _mm_and_pd(c01, _mm_cmplt_sd(t0, t2));
@@ -221,16 +232,135 @@ size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, 
     t1 = _mm_add_sd(t1, _mm_and_pd(dl1, s1));
     t2 = _mm_add_sd(t2, _mm_and_pd(dl2, s2));
     const unsigned dim = unsigned(_mm_movemask_pd(s1) & 1) | (unsigned(_mm_movemask_pd(s2) & 1) << 1);
-    pk += dk[dim];
-    if (pk == pke) break;
+    pk += r.dk[dim];
+    if (pk == r.pke) break;
     if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(t0, t1), t2), lenv)) break;
     const uint32_t mask = 0x249u << dim;  // the dilated field of this axis
     const bool wrap = (mm & mask) == mask;
     mm = (mm & ~mask) | (((mm | ~mask) + 1) & mask);
-    block += wrap ? bst[dim] : 0;
-    m = mm ^ flip;
+    block += wrap ? r.bst[dim] : 0;
+    m = mm ^ r.flip;
     emit();
   }
+  return n;
+}
+
+// step_ray for four rays at once (AVX2: the same double compares and adds,
+// and the key, Morton and block arithmetic in 64-bit lanes), each lane until
+// its ray ends; rays of similar length should come together.
+__attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t count, uint32_t m, size_t block0,
+                                                      uint64_t *bits) {
+  size_t n = 0;
+  const __m256i all = _mm256_set1_epi64x(-1);
+  const __m256i f0 = _mm256_set1_epi64x(0x249), f1 = _mm256_set1_epi64x(0x492), f2 = _mm256_set1_epi64x(0x924);
+  alignas(32) uint64_t ix[4];
+  for (size_t c = 0; c < count; c += 4) {
+    const Ray *r[4];
+    int live = 0;
+    for (int l = 0; l < 4; ++l) {
+      r[l] = c + l < count ? &rays[c + l] : nullptr;
+      if (r[l]) live |= 1 << l;
+    }
+    const Ray z{};  // a dead lane's stand-in
+    auto R = [&](int l) -> const Ray & { return r[l] ? *r[l] : z; };
+    // lanes are filled through memory: a lambda does not inherit the AVX2 target
+    alignas(32) double fd[4];
+    alignas(32) uint64_t fi[4];
+    auto fill_d = [&](auto get) {
+      for (int l = 0; l < 4; ++l) fd[l] = get(R(l));
+    };
+    auto fill_i = [&](auto get) {
+      for (int l = 0; l < 4; ++l) fi[l] = uint64_t(get(R(l)));
+    };
+    fill_d([](const Ray &q) { return q.t[0]; });
+    __m256d t0 = _mm256_load_pd(fd);
+    fill_d([](const Ray &q) { return q.t[1]; });
+    __m256d t1 = _mm256_load_pd(fd);
+    fill_d([](const Ray &q) { return q.t[2]; });
+    __m256d t2 = _mm256_load_pd(fd);
+    fill_d([](const Ray &q) { return q.d[0]; });
+    const __m256d d0 = _mm256_load_pd(fd);
+    fill_d([](const Ray &q) { return q.d[1]; });
+    const __m256d d1 = _mm256_load_pd(fd);
+    fill_d([](const Ray &q) { return q.d[2]; });
+    const __m256d d2 = _mm256_load_pd(fd);
+    fill_d([](const Ray &q) { return q.len; });
+    const __m256d len = _mm256_load_pd(fd);
+    fill_i([](const Ray &q) { return q.pk; });
+    __m256i pk = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.pke; });
+    const __m256i pke = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.dk[0]; });
+    const __m256i dk0 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.dk[1]; });
+    const __m256i dk1 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.dk[2]; });
+    const __m256i dk2 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.bst[0]; });
+    const __m256i bs0 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.bst[1]; });
+    const __m256i bs1 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.bst[2]; });
+    const __m256i bs2 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.flip; });
+    const __m256i flip = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    __m256i mm = _mm256_xor_si256(_mm256_set1_epi64x(m), flip);
+    __m256i block = _mm256_set1_epi64x(int64_t(block0));
+    __m256i act = _mm256_setr_epi64x(live & 1 ? -1 : 0, live & 2 ? -1 : 0, live & 4 ? -1 : 0, live & 8 ? -1 : 0);
+    // every ray marks the origin voxel first
+    const size_t origin_idx = (block0 << 12) | m;
+    if (live) bits[origin_idx >> 6] |= uint64_t(1) << (origin_idx & 63);
+    n += size_t(__builtin_popcount(unsigned(live)));
+    while (_mm256_movemask_pd(_mm256_castsi256_pd(act))) {
+      const __m256d c01 = _mm256_cmp_pd(t0, t1, _CMP_LT_OQ);
+      const __m256d a = _mm256_castsi256_pd(act);
+      const __m256d s0 = _mm256_and_pd(a, _mm256_and_pd(c01, _mm256_cmp_pd(t0, t2, _CMP_LT_OQ)));
+      const __m256d s1 = _mm256_and_pd(a, _mm256_andnot_pd(c01, _mm256_cmp_pd(t1, t2, _CMP_LT_OQ)));
+      const __m256d s2 = _mm256_andnot_pd(_mm256_or_pd(s0, s1), a);
+      t0 = _mm256_add_pd(t0, _mm256_and_pd(d0, s0));
+      t1 = _mm256_add_pd(t1, _mm256_and_pd(d1, s1));
+      t2 = _mm256_add_pd(t2, _mm256_and_pd(d2, s2));
+      const __m256i i0 = _mm256_castpd_si256(s0), i1 = _mm256_castpd_si256(s1), i2 = _mm256_castpd_si256(s2);
+      pk = _mm256_add_epi64(pk, _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(dk0, i0), _mm256_and_si256(dk1, i1)),
+                                               _mm256_and_si256(dk2, i2)));
+      const __m256i at_end = _mm256_cmpeq_epi64(pk, pke);
+      const __m256d tmin = _mm256_min_pd(_mm256_min_pd(t0, t1), t2);
+      const __m256i past = _mm256_castpd_si256(_mm256_cmp_pd(tmin, len, _CMP_GT_OQ));
+      act = _mm256_andnot_si256(_mm256_or_si256(at_end, past), act);
+      // the Morton field of the stepped axis, incremented; its carry moves the block
+      const __m256i mask =
+          _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(f0, i0), _mm256_and_si256(f1, i1)), _mm256_and_si256(f2, i2));
+      const __m256i wrap = _mm256_cmpeq_epi64(_mm256_and_si256(mm, mask), mask);
+      const __m256i inc =
+          _mm256_and_si256(_mm256_add_epi64(_mm256_or_si256(mm, _mm256_xor_si256(mask, all)), _mm256_set1_epi64x(1)), mask);
+      mm = _mm256_or_si256(_mm256_andnot_si256(mask, mm), inc);
+      const __m256i bsel =
+          _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(bs0, i0), _mm256_and_si256(bs1, i1)), _mm256_and_si256(bs2, i2));
+      block = _mm256_add_epi64(block, _mm256_and_si256(bsel, wrap));
+      const __m256i idx = _mm256_or_si256(_mm256_slli_epi64(block, 12), _mm256_xor_si256(mm, flip));
+      int am = _mm256_movemask_pd(_mm256_castsi256_pd(act));
+      if (!am) break;
+      _mm256_store_si256(reinterpret_cast<__m256i *>(ix), idx);
+      n += size_t(__builtin_popcount(unsigned(am)));
+      while (am) {
+        const int l = __builtin_ctz(unsigned(am));
+        am &= am - 1;
+        bits[ix[l] >> 6] |= uint64_t(1) << (ix[l] & 63);
+      }
+    }
+  }
+  return n;
+}
+
+// Marks every voxel of every ray: four at a time where the CPU has AVX2,
+// else one by one.
+size_t step_rays(const std::vector<Ray> &rays, uint32_t m, size_t block, uint64_t *bits, bool simd) {
+  // rays come in image or end-voxel order: neighbours have similar lengths
+  if (simd && __builtin_cpu_supports("avx2")) return step_rays_avx2(rays.data(), rays.size(), m, block, bits);
+  BitAcc acc;
+  size_t n = 0;
+  for (const Ray &r : rays) n += step_ray(r, m, block, bits, acc);
+  if (acc.word != SIZE_MAX) bits[acc.word] |= acc.bits;
   return n;
 }
 
@@ -239,6 +369,8 @@ size_t trace_ray_bits(const octomap::OcTree &t, const octomap::point3d &origin, 
 Tree::Tree(double resolution) : octomap::OcTree(resolution), keyray_(), tracer_(resolution) {}
 
 Tracer::Tracer(double resolution) : keys_(resolution) {}
+
+void Tracer::set_simd(bool on) { simd_ = on; }
 
 void Tree::sync_tracer_resolution() { tracer_.keys_.setResolution(getResolution()); }
 
@@ -359,8 +491,13 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   // Free space. (Tracing on two threads was measured slower here: the work is
   // bound by memory and branches, not arithmetic.)
   uint64_t *bits = free_bits_.data();
-  size_t ray_voxels = 0;
-  BitAcc acc;
+  // the rays are set up first, then stepped together (four at a time with AVX2)
+  thread_local std::vector<Ray> rays;
+  rays.clear();
+  auto add_ray = [&](const octomap::point3d &end) {
+    Ray r;
+    if (ray_setup(keys_, origin, ko, end, grid, r)) rays.push_back(r);
+  };
   auto set_bit = [&](std::vector<uint64_t> &v, const octomap::OcTreeKey &k) {
     const size_t idx = grid.index(k);
     if (idx != SIZE_MAX) v[idx >> 6] |= uint64_t(1) << (idx & 63);
@@ -369,11 +506,9 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     for (auto pts : {hits, free_ends}) {
       for (size_t i = 0; i < pts.size(); i += 3) {
         bool in_range;
-        ray_voxels += trace_ray_bits(keys_, origin, ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range),
-                                     grid, bits, acc);
+        add_ray(ray_end(octomap::point3d(pts[i], pts[i + 1], pts[i + 2]), in_range));
       }
     }
-    if (acc.word != SIZE_MAX) bits[acc.word] |= acc.bits;
     // Occupied endpoints: returns within max range (computeUpdate's test).
     for (size_t i = 0; i < hits.size(); i += 3) {
       const octomap::point3d p(hits[i], hits[i + 1], hits[i + 2]);
@@ -404,6 +539,7 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
         grid.block_base(blk, base);
         for (size_t w = size_t(blk) * 64; w < size_t(blk) * 64 + 64; ++w) {
           uint64_t word = v[w];
+          if (!word) continue;  // most words are empty: no store to them
           v[w] = 0;
           while (word) {
             const int b = __builtin_ctzll(word);
@@ -417,17 +553,20 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     each_key(hit_end_bits_, [&](const octomap::OcTreeKey &k) {
       bool in_range;
       const octomap::point3d c = keys_.keyToCoord(k);
-      ray_voxels += trace_ray_bits(keys_, origin, ray_end(c, in_range), grid, bits, acc);
+      add_ray(ray_end(c, in_range));
       octomap::OcTreeKey kc;
       if (in_range && keys_.coordToKeyChecked(c, kc)) set_bit(occ_bits_, kc);
     });
     each_key(free_end_bits_, [&](const octomap::OcTreeKey &k) {
       bool in_range;
-      ray_voxels += trace_ray_bits(keys_, origin, ray_end(keys_.keyToCoord(k), in_range), grid, bits, acc);
+      add_ray(ray_end(keys_.keyToCoord(k), in_range));
     });
-    if (acc.word != SIZE_MAX) bits[acc.word] |= acc.bits;
   }
-  st.ray_voxels = ray_voxels;
+  int32_t rel[3];
+  for (int i = 0; i < 3; ++i) rel[i] = int32_t(ko[i]) - grid.k0[i];
+  const uint32_t m0 = grid.t.fwd[rel[0] & 15][rel[1] & 15][rel[2] & 15];
+  const size_t block0 = (size_t(rel[2] >> 4) * grid.nb[1] + size_t(rel[1] >> 4)) * grid.nb[0] + size_t(rel[0] >> 4);
+  st.ray_voxels = step_rays(rays, m0, block0, bits, simd_);
 
   // The gather (one update per key, in octree order) is left to whoever
   // applies the batch: on the map thread when the two run in parallel.

@@ -389,3 +389,28 @@ fn deferred_updates_give_the_tree_of_frame_by_frame_updates() {
         assert!(bt_bytes(&mut d, "d.bt") == bt_bytes(&mut a, "a.bt"), "seed {seed}: .bt files differ");
     }
 }
+
+/// Rays stepped four at a time (AVX2) mark exactly the voxels that rays
+/// stepped one by one mark, discretized or not, with returns beyond range.
+#[test]
+fn four_lane_stepping_marks_what_one_by_one_stepping_marks() {
+    for (seed, discretize) in [(41u64, true), (42, false)] {
+        let mut rng = Lcg(seed);
+        let (mut a, mut b) = (OcTree::new(0.05).unwrap(), OcTree::new(0.05).unwrap());
+        let (mut lanes, mut single) =
+            (octomap_sys::Tracer::new(0.05).unwrap(), octomap_sys::Tracer::new(0.05).unwrap());
+        single.set_simd(false);
+        for f in 0..6 {
+            let origin = [rng.range(-0.3, 0.3) as f32, rng.range(-0.3, 0.3) as f32, rng.range(0.3, 0.7) as f32];
+            let hits = frame(&mut rng, origin, 5000);
+            let hm = a.hit_miss_log_odds();
+            let (sa, mut ba) = lanes.trace(&hits, &hits[..300], origin, 2.0, discretize, hm).unwrap();
+            let (sb, mut bb) = single.trace(&hits, &hits[..300], origin, 2.0, discretize, hm).unwrap();
+            assert_eq!(sa.ray_voxels, sb.ray_voxels, "seed {seed} frame {f}: voxels stepped");
+            assert!(sa.ray_voxels > 10_000);
+            a.apply_batch(&mut ba, false).unwrap();
+            b.apply_batch(&mut bb, false).unwrap();
+            assert_eq!(all_leaves(&a), all_leaves(&b), "seed {seed} frame {f}");
+        }
+    }
+}

@@ -1,0 +1,204 @@
+#!/usr/bin/env python3
+"""Writes results/README.md: the paper's tables as this program measures them
+(from results/<campaign>/report/summary.json, which `make results` writes)
+beside the paper's own numbers, and the claims of its abstract and conclusion.
+
+    scripts/results_readme.py [RESULTS_DIR]
+
+The paper's numbers below are copied from its Tables II, IV and V
+(shared/paper/reconstruction-aware-wbc.tex); nothing here is computed from them."""
+import json
+import os
+import sys
+
+ROOT = sys.argv[1] if len(sys.argv) > 1 else "results"
+METRICS = [("coverage", "coverage", 3), ("auc", "AUC", 3), ("entropy", "entropy (10³)", 1),
+           ("t_comp", "T_comp (s)", 1), ("t_exec", "T_exec (s)", 1), ("t_total", "T_total (s)", 1)]
+# (mean, sd); entropy in thousands as the paper prints it
+PAPER_T2 = {
+    "focus": {"coverage": (0.833, 0.093), "auc": (0.684, 0.083), "entropy": (1796.25, 128.95),
+              "t_comp": (11.7, 3.24), "t_exec": (588.76, 124.43), "t_total": (600.46, 126.72)},
+    "sampling": {"coverage": (0.84, 0.094), "auc": (0.693, 0.086), "entropy": (1805.75, 123.30),
+                 "t_comp": (203.61, 74.03), "t_exec": (629.81, 136.74), "t_total": (833.42, 205.05)},
+    "no_path": {"coverage": (0.794, 0.103), "auc": (0.613, 0.103), "entropy": (1989.85, 155.32),
+                "t_comp": None, "t_exec": (555.37, 81.65), "t_total": (555.37, 81.65)},
+}
+PAPER_T4 = {
+    "no_path": {"coverage": (0.794, 0.103), "auc": (0.613, 0.103), "entropy": (1989.85, 155.32), "t_total": (555.37, 81.65)},
+    "only_visibility": {"coverage": (0.798, 0.101), "auc": (0.622, 0.097), "entropy": (2051.85, 148.2), "t_total": (551.46, 93.75)},
+    "focus": {"coverage": (0.833, 0.093), "auc": (0.684, 0.083), "entropy": (1796.25, 128.95), "t_total": (600.46, 126.72)},
+}
+PAPER_T5 = {
+    "free": {"coverage": (0.844, 0.078), "auc": (0.699, 0.075), "entropy": (1770.51, 71.141), "t_total": (600.93, 139.01)},
+    "cluttered": {"coverage": (0.862, 0.069), "auc": (0.71, 0.068), "entropy": (1719.60, 67.974), "t_total": (942.57, 193.24)},
+}
+
+
+def summary(campaign):
+    p = os.path.join(ROOT, campaign, "report", "summary.json")
+    return json.load(open(p)) if os.path.exists(p) else None
+
+
+def counts(campaign):
+    """(complete runs, runs in the spec) from the campaign folder."""
+    d = os.path.join(ROOT, campaign)
+    if not os.path.exists(os.path.join(d, "campaign.toml")):
+        return None
+    done = 0
+    for dirpath, _, files in os.walk(os.path.join(d, "runs")):
+        if "result.json" in files:
+            try:
+                done += json.load(open(os.path.join(dirpath, "result.json"))).get("complete", False)
+            except ValueError:
+                pass
+    text = open(os.path.join(d, "campaign.toml")).read()
+    return done, text
+
+
+def fmt(metric, ms, digits):
+    if ms is None:
+        return "—"
+    m, s = ms
+    if metric == "entropy":
+        m, s = m, s
+    return f"{m:.{digits}f} ({s:.{digits}f})"
+
+
+def ours(row, metric):
+    v = row["metrics"].get(metric)
+    if v is None:
+        return None
+    m, s = v
+    if metric == "entropy":
+        m, s = m / 1000.0, s / 1000.0
+    if metric == "t_comp" and m == 0:
+        return None
+    return (m, s)
+
+
+def side_by_side(group, paper, methods, metrics):
+    rows = {r["method"]: r for r in group["rows"]}
+    head = "| metric | " + " | ".join(f"{m} ours | {m} paper" for m in methods) + " |"
+    out = [head, "|" + " --- |" * (1 + 2 * len(methods))]
+    for key, name, digits in metrics:
+        cells = []
+        for m in methods:
+            cells.append(fmt(key, ours(rows[m], key), digits) if m in rows else "not run")
+            p = paper.get(m, {}).get(key)
+            cells.append(fmt(key, p, digits))
+        out.append(f"| {name} | " + " | ".join(cells) + " |")
+    n = {m: rows[m]["n"] for m in methods if m in rows}
+    return "\n".join(out) + f"\n\nOurs: mean (sd) at NBV {group['nbv']} over {min(n.values()) if n else 0} paired objects.\n"
+
+
+def comparisons(group):
+    out = ["| comparison | metric | median | 95 % HDI | P(ROPE) | verdict |", "| --- | --- | --- | --- | --- | --- |"]
+    for c in group["comparisons"]:
+        r = c["result"]
+        if c.get("ratio"):
+            f = lambda v: f"×{pow(2.718281828459045, v):.3f}"
+            name = f"{c['method']} / {c['against']}"
+        else:
+            scale = 1e-3 if c["metric"] == "entropy" else 1.0
+            f = lambda v, s=scale: f"{v * s:+.4g}"
+            name = f"{c['method']} − {c['against']}"
+        out.append(f"| {name} | {c['metric']}{' (10³)' if c['metric'] == 'entropy' else ''} | {f(r['median'])} | "
+                   f"[{f(r['hdi'][0])}, {f(r['hdi'][1])}] | {r['p_rope']:.3f} | {r['verdict']} |")
+    return "\n".join(out) + "\n"
+
+
+def find(group, method, against, metric):
+    for c in group["comparisons"]:
+        if c["metric"] == metric and {c["method"], c["against"]} == {method, against}:
+            return c
+    return None
+
+
+def claims(group):
+    rows = {r["method"]: r["metrics"] for r in group["rows"]}
+    out = ["| the paper's claim | ours | holds here? |", "| --- | --- | --- |"]
+    c = find(group, "focus", "sampling", "coverage")
+    if c:
+        r = c["result"]
+        out.append(f"| focus and sampling practically equivalent in coverage, P(ROPE) 52.3 % | P(ROPE) "
+                   f"{100 * r['p_rope']:.1f} %, median {r['median']:+.4f}, verdict {r['verdict']} | "
+                   f"{'yes' if r['verdict'] != 'different' else 'no'} |")
+    c = find(group, "focus", "sampling", "entropy")
+    if c:
+        r = c["result"]
+        inside = r["hdi"][0] <= 0 <= r["hdi"][1]
+        out.append(f"| no significant entropy difference, focus vs sampling | HDI [{r['hdi'][0] / 1e3:+.1f}, "
+                   f"{r['hdi'][1] / 1e3:+.1f}] × 10³, verdict {r['verdict']} | {'yes' if inside else 'no'} |")
+    c = find(group, "focus", "sampling", "t_comp")
+    if c:
+        r = c["result"]
+        sign = 1 if c["method"] == "focus" else -1
+        fac = lambda v: pow(2.718281828459045, -sign * v)
+        out.append(f"| T_comp 6.2 to 19.4 times faster than sampling | {fac(r['median']):.1f} times (HDI "
+                   f"{fac(r['hdi'][1]):.1f} to {fac(r['hdi'][0]):.1f}; Table II setting) | "
+                   f"{'yes' if fac(r['hdi'][1]) > 1 else 'no'} |")
+    if "focus" in rows and "sampling" in rows:
+        less = 1 - rows["focus"]["t_total"][0] / rows["sampling"]["t_total"][0]
+        out.append(f"| T_total 13.8 to 27.9 % less than sampling | {100 * less:.1f} % less | "
+                   f"{'yes' if less > 0 else 'no'} |")
+    if "focus" in rows and "no_path" in rows:
+        f, n = rows["focus"], rows["no_path"]
+        cov = f["coverage"][0] / n["coverage"][0] - 1
+        ent = 1 - f["entropy"][0] / n["entropy"][0]
+        tt = f["t_total"][0] / n["t_total"][0] - 1
+        out.append(f"| vs no_path: coverage +4.9 % | {100 * cov:+.1f} % | {'yes' if cov > 0 else 'no'} |")
+        out.append(f"| vs no_path: entropy −9.7 % | {-100 * ent:+.1f} % | {'yes' if ent > 0 else 'no'} |")
+        out.append(f"| vs no_path: time +8.7 % | {100 * tt:+.1f} % | {'yes' if tt > 0 else 'no'} |")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    s = ["# Results: the paper's tables as focusnbv measures them", "",
+         "Generated by `scripts/results_readme.py` from `results/<campaign>/report/summary.json` "
+         "(`make results` regenerates every report from the committed runs). Paper: Tables II, IV and V of "
+         "the paper; ours: the same protocol on the 114-object library (see the README's coverage note for "
+         "what our coverage counts). Each report lists the commits that computed its episodes.", ""]
+    status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
+    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 456, "legged": 80}
+    for c in ["table2", "table4", "table5", "table3", "legged"]:
+        n = counts(c)
+        status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
+    s += ["## Status", ""] + status + [""]
+    t2 = summary("table2")
+    if t2 and t2["groups"]:
+        g = t2["groups"][0]
+        s += ["## Table II: focus, sampling, no_path (wheeled, free, NBV 10)", "",
+              side_by_side(g, PAPER_T2, ["focus", "sampling", "no_path"], METRICS),
+              "### Fig. 6: differences of means (BEST; T_comp as a factor)", "", comparisons(g),
+              "### Fig. 5: the curves", "", "![curves](table2/report/figures/curves_default_wheeled_free.png)", "",
+              "### The claims of the abstract and conclusion", "", claims(g)]
+    else:
+        s += ["## Table II", "", "Not run yet.", ""]
+    t4 = summary("table4")
+    if t4 and t4["groups"]:
+        s += ["## Table IV: the ablations (only_focus moves exactly as no_path: its episodes are no_path's)", "",
+              side_by_side(t4["groups"][0], PAPER_T4, ["no_path", "only_visibility", "focus"],
+                           [m for m in METRICS if m[0] in ("coverage", "auc", "entropy", "t_total")])]
+    else:
+        s += ["## Table IV", "", "Not run yet.", ""]
+    t5 = summary("table5")
+    if t5 and t5["groups"]:
+        by = {g["scene"] if "scene" in g else g["key"]["scene"]: g for g in t5["groups"]}
+        s += ["## Table V: focus without and with obstacles (20 objects)", ""]
+        head = ["| metric | free ours | free paper | cluttered ours | cluttered paper |", "| --- | --- | --- | --- | --- |"]
+        for key, name, digits in [m for m in METRICS if m[0] in ("coverage", "auc", "entropy", "t_total")]:
+            cells = []
+            for sc in ["free", "cluttered"]:
+                g = by.get(sc)
+                row = next((r for r in g["rows"] if r["method"] == "focus"), None) if g else None
+                cells += [fmt(key, ours(row, key), digits) if row else "not run", fmt(key, PAPER_T5[sc][key], digits)]
+            head.append(f"| {name} | " + " | ".join(cells) + " |")
+        s += head + [""]
+    else:
+        s += ["## Table V", "", "Not run yet.", ""]
+    open(os.path.join(ROOT, "README.md"), "w").write("\n".join(s) + "\n")
+    print(f"wrote {os.path.join(ROOT, 'README.md')}")
+
+
+if __name__ == "__main__":
+    main()
