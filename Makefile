@@ -70,13 +70,21 @@ bench: setup
 # The paper's campaigns, kept in results/ (result.json and run.json per run).
 RESULTS := table2 table4 table5 table3 legged
 
-# Every report regenerated from the committed data (no episode is run).
+# Every report regenerated from the committed data (no episode is run), and
+# results/README.md (the paper's numbers beside ours). Table IV reads Table
+# II's focus and no_path runs beside its own only_visibility runs.
 results: build
-	@for c in $(RESULTS); do \
+	@for c in table2 table5 table3 legged; do \
 	  if [ -f results/$$c/campaign.toml ]; then \
 	    echo "results: $$c"; ./target/release/focusnbv report results/$$c --out results/$$c/report || exit 1; \
 	  fi; \
 	done
+	@if [ -f results/table4/campaign.toml ] && [ -f results/table2/campaign.toml ]; then \
+	  echo "results: table4"; \
+	  ./target/release/focusnbv report results/table2 results/table4 --methods focus,only_visibility,no_path \
+	    --out results/table4/report || exit 1; \
+	fi
+	$(PYTHON) scripts/results_readme.py results
 
 # Runs (or resumes: complete runs are skipped) the campaigns themselves:
 # many hours on 2 cores; Ctrl-C stops cleanly, the same command goes on.

@@ -30,14 +30,19 @@ def load(path):
     return v
 
 
-def first_difference(a, b, where=""):
+def first_difference(a, b, where="", added=None):
+    """The first path where a and b differ; settings (under .config) that only
+    one side has, a newer program's, go to `added` instead."""
     if type(a) is not type(b):
         return where or "."
     if isinstance(a, dict):
         for k in sorted(set(a) | set(b)):
             if k not in a or k not in b:
+                if where.startswith(".config") and added is not None:
+                    added.add(f"{where}.{k}")
+                    continue
                 return f"{where}.{k}"
-            d = first_difference(a[k], b[k], f"{where}.{k}")
+            d = first_difference(a[k], b[k], f"{where}.{k}", added)
             if d:
                 return d
         return None
@@ -45,7 +50,7 @@ def first_difference(a, b, where=""):
         if len(a) != len(b):
             return f"{where} (length {len(a)} vs {len(b)})"
         for i, (x, y) in enumerate(zip(a, b)):
-            d = first_difference(x, y, f"{where}[{i}]")
+            d = first_difference(x, y, f"{where}[{i}]", added)
             if d:
                 return d
         return None
@@ -57,6 +62,7 @@ def main():
         sys.exit(__doc__)
     a_root, b_root = sys.argv[1:]
     same = differ = missing = 0
+    added = set()
     for dirpath, _, files in sorted(os.walk(a_root)):
         if "result.json" not in files:
             continue
@@ -67,7 +73,9 @@ def main():
             missing += 1
             continue
         problems = []
-        d = first_difference(load(os.path.join(dirpath, "result.json")), load(os.path.join(other, "result.json")))
+        d = first_difference(
+            load(os.path.join(dirpath, "result.json")), load(os.path.join(other, "result.json")), "", added
+        )
         if d:
             problems.append(f"result.json {d}")
         bt = [os.path.join(p, "map.bt") for p in (dirpath, other)]
@@ -82,6 +90,8 @@ def main():
         else:
             same += 1
             print(f"same     {rel}")
+    if added:
+        print(f"settings only one side records (a newer program's, not compared): {', '.join(sorted(added))}")
     print(f"{same} identical, {differ} different, {missing} missing")
     sys.exit(0 if differ == 0 and missing == 0 and same > 0 else 1)
 

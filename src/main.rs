@@ -356,8 +356,8 @@ struct CampaignArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Episodes at once (default: cores / 2; an episode keeps two threads busy).
-    #[arg(long)]
-    jobs: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    jobs: Option<u64>,
     /// Replace the spec of an existing folder that holds another one.
     #[arg(long)]
     force: bool,
@@ -585,7 +585,9 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get() / 2).max(1));
+    let jobs = args
+        .jobs
+        .map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get() / 2).max(1), |j| j as usize);
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("campaign [{bar:30}] {pos}/{len} runs {msg} ({elapsed})")

@@ -131,3 +131,14 @@ fn scan_writes_a_readable_map_and_report() {
     let c = report["coverage"].as_f64().unwrap();
     assert!(c > 0.0 && c <= 1.0);
 }
+
+/// `--jobs 0` would run nothing: it is refused before anything starts.
+#[test]
+fn a_campaign_with_no_jobs_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c");
+    let (code, _, err) = focusnbv(&["campaign", "--preset", "table2", "--out", out.to_str().unwrap(), "--jobs", "0"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--jobs") && err.contains("0"), "{err}");
+    assert!(!out.exists(), "nothing written");
+}

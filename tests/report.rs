@@ -100,6 +100,15 @@ fn odd_folders_give_messages_not_panics() {
     let (code, out) = report(dir.path(), &[]);
     assert_eq!(code, 2);
     assert!(out.contains("no result.json"), "{out}");
+    // a folder whose only result.json is cut short: the file and the parse error are named
+    let cut = tempfile::tempdir().unwrap();
+    episode(cut.path(), "a", "focus", 0.9, 10.0, json!({"nbvs": 2, "map": {"resolution_m": 0.03}}));
+    let f = cut.path().join("a_focus/result.json");
+    let text = std::fs::read_to_string(&f).unwrap();
+    std::fs::write(&f, &text[..text.len() / 2]).unwrap();
+    let (code, out) = report(cut.path(), &[]);
+    assert_eq!(code, 2, "{out}");
+    assert!(out.contains("a_focus/result.json") && out.contains("EOF"), "{out}");
     let cfg = json!({"nbvs": 2, "map": {"resolution_m": 0.03}});
     // one method, one object, a NaN, mixed settings
     episode(dir.path(), "a", "focus", 0.9, 10.0, cfg.clone());

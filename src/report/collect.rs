@@ -115,6 +115,10 @@ pub fn collect(dir: &Path) -> Result<Collection> {
         }
     }
     if c.runs.is_empty() {
+        if !c.problems.is_empty() {
+            // say what is wrong with the files that are there
+            return Err(Error::input_file(dir, format!("no usable result.json under it: {}", c.problems.join("; "))));
+        }
         return Err(Error::input_file(dir, "no result.json under it: expected episodes or a campaign folder"));
     }
     Ok(c)

@@ -911,7 +911,8 @@ void Tree::fill_from_tree(StoreBlock &b, const int32_t base[3]) const {
 StoreBlock &Tree::store_block(const int32_t base[3]) {
   auto &slot = store_[store_key(base)];
   if (!slot) {
-    slot = std::make_unique<StoreBlock>();
+    // default-initialised (no zeroing of 16 KiB): every field is written below
+    slot = std::unique_ptr<StoreBlock>(new StoreBlock);
     std::fill(std::begin(slot->dirty), std::end(slot->dirty), 0);
     slot->any_dirty = false;
     fill_from_tree(*slot, base);
