@@ -355,7 +355,8 @@ struct CampaignArgs {
     /// The campaign folder.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Episodes at once (default: cores / 2; an episode keeps two threads busy).
+    /// Episodes at once (default: one per core, the fastest measured on 2
+    /// cores: 44, 74 and 76 runs an hour at 1, 2 and 3).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     jobs: Option<u64>,
     /// Replace the spec of an existing folder that holds another one.
@@ -585,9 +586,8 @@ fn campaign(args: CampaignArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    let jobs = args
-        .jobs
-        .map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get() / 2).max(1), |j| j as usize);
+    let jobs =
+        args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()).max(1), |j| j as usize);
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("campaign [{bar:30}] {pos}/{len} runs {msg} ({elapsed})")
