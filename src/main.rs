@@ -357,7 +357,7 @@ struct CampaignArgs {
     out: Option<PathBuf>,
     /// Episodes at once (default: one per core, the fastest measured on 2
     /// cores: 44, 74 and 76 runs an hour at 1, 2 and 3).
-    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
     jobs: Option<u64>,
     /// Replace the spec of an existing folder that holds another one.
     #[arg(long)]
