@@ -116,19 +116,20 @@ def find(group, method, against, metric):
 
 def claims(group):
     rows = {r["method"]: r["metrics"] for r in group["rows"]}
-    out = ["| the paper's claim | ours | holds here? |", "| --- | --- | --- |"]
+    out = ["| the paper's claim | ours | holds here? (direction; on the runs so far) |", "| --- | --- | --- |"]
     c = find(group, "focus", "sampling", "coverage")
     if c:
         r = c["result"]
+        holds = {"equivalent": "yes", "different": "no"}.get(r["verdict"], "not decided (the HDI overlaps the ROPE's edge)")
         out.append(f"| focus and sampling practically equivalent in coverage, P(ROPE) 52.3 % | P(ROPE) "
-                   f"{100 * r['p_rope']:.1f} %, median {r['median']:+.4f}, verdict {r['verdict']} | "
-                   f"{'yes' if r['verdict'] != 'different' else 'no'} |")
+                   f"{100 * r['p_rope']:.1f} %, median {r['median']:+.4f}, verdict {r['verdict']} | {holds} |")
     c = find(group, "focus", "sampling", "entropy")
     if c:
         r = c["result"]
-        inside = r["hdi"][0] <= 0 <= r["hdi"][1]
+        # BEST's reading: a difference is significant when the HDI lies outside the ROPE
         out.append(f"| no significant entropy difference, focus vs sampling | HDI [{r['hdi'][0] / 1e3:+.1f}, "
-                   f"{r['hdi'][1] / 1e3:+.1f}] × 10³, verdict {r['verdict']} | {'yes' if inside else 'no'} |")
+                   f"{r['hdi'][1] / 1e3:+.1f}] × 10³ (ROPE ±{r['rope']['half_width'] / 1e3:.1f}), verdict "
+                   f"{r['verdict']} | {'no' if r['verdict'] == 'different' else 'yes'} |")
     c = find(group, "focus", "sampling", "t_comp")
     if c:
         r = c["result"]
