@@ -68,6 +68,11 @@ demo: setup
 
 test: setup slurm-setup
 	FOCUSNBV_REQUIRE_PYTHON=1 $(CARGO) test --release --workspace -- --test-threads=2
+	@# the OctoMap bridge once more in a debug build, where the shim checks
+	@# every word the tracer writes against its grid (FOCUSNBV_CHECKED)
+	$(CARGO) test -p octomap-sys
+	@# the API docs: a broken intra-doc link fails the tests
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --workspace
 	$(MAKE) --no-print-directory test-slurm
 	$(MAKE) --no-print-directory soak
 

@@ -113,6 +113,21 @@ def main():
     rng = random.Random(a.seed)
     kills = {"episode -9": 0, "campaign -9": 0, "campaign -TERM": 0}
     restarts = 0
+    orphans = 0
+    # each complete run's result.json as first seen (inode, mtime): a run
+    # completed twice (rerun although complete) changes it
+    completed = {}
+
+    def note_completions():
+        for r in runs_under(soak):
+            d = os.path.join(soak, r)
+            if complete(d):
+                st = os.stat(os.path.join(d, "result.json"))
+                seen = completed.setdefault(r, (st.st_ino, st.st_mtime_ns))
+                if seen != (st.st_ino, st.st_mtime_ns):
+                    failures.append(f"{r}: completed more than once")
+                    completed[r] = (st.st_ino, st.st_mtime_ns)
+
     t1 = time.time()
     while True:
         if time.time() - t1 > a.max_s:
@@ -154,16 +169,19 @@ def main():
             p.send_signal(signal.SIGTERM)
             kills[kind] += 1
         p.wait()
+        note_completions()
         # the episodes die with their campaign, however it ended
         t = time.time()
         while focusnbv_processes(exe) and time.time() - t < 10:
             time.sleep(0.05)
         left = focusnbv_processes(exe)
         if left:
+            orphans += len(left)
             failures.append(f"after {kind}: focusnbv processes left: {left}")
             for pid in left:
                 kill_quietly(pid)
     soak_s = time.time() - t1
+    note_completions()
 
     # checks
     if focusnbv_processes(exe):
@@ -178,6 +196,9 @@ def main():
         for name in os.listdir(d):
             if name.endswith(".tmp") or name == "run.lock" or name == "failed.json":
                 failures.append(f"{r}: {name} left behind")
+    for name in os.listdir(soak):
+        if name.endswith(".tmp"):
+            failures.append(f"{name} left behind in the campaign folder")
     again = subprocess.run([exe, "campaign", spec, "--out", soak], env=env, capture_output=True, text=True)
     if again.returncode != 0 or f"{n_runs} runs, 0 to run" not in again.stdout + again.stderr:
         failures.append(f"a rerun of the complete campaign did not skip every run: {again.stdout}{again.stderr}")
@@ -190,8 +211,13 @@ def main():
     if rep.returncode != 0:
         failures.append(f"report failed: {rep.stderr[-2000:]}")
 
-    print(f"soak: {n_runs} runs; reference {ref_s:.0f} s at --jobs 1; soak {soak_s:.0f} s at --jobs 2")
-    print("soak: kills injected: " + ", ".join(f"{k} {v}" for k, v in kills.items()) + f"; campaign starts {restarts}")
+    print(f"soak: {n_runs} runs; reference {ref_s:.0f} s at --jobs 1; soak {soak_s:.0f} s at --jobs 2; "
+          f"{time.time() - t0:.0f} s in all")
+    print("soak: kills injected: " + ", ".join(f"{k} {v}" for k, v in kills.items())
+          + f"; campaign starts {restarts} ({restarts - 1} restarts)")
+    print(f"soak: runs complete {sum(complete(os.path.join(soak, r)) for r in runs)} of {n_runs}, "
+          f"each completed once: {'yes' if len(completed) == n_runs and not any('more than once' in f for f in failures) else 'NO'}; "
+          f"orphans found {orphans}")
     print(f"soak: results equal to the reference: {'yes' if same.returncode == 0 else 'NO'} "
           f"({same.stdout.strip().splitlines()[-1] if same.stdout.strip() else ''})")
     if failures:

@@ -96,42 +96,57 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
     out.insert(format!("integrate{suffix}_apply_ms"), median(&apply));
     out.insert(format!("integrate{suffix}_ray_steps"), median(&steps));
     if suffix.is_empty() {
-        // Episode-like: the camera moving along the view circle, 5 cm per
-        // frame (0.1 m/s at one frame per 0.5 s), on the map built above.
-        let mut moving = vec![];
-        let start = views[0].pose;
-        for i in 0..frames {
-            let a = 0.05 * i as f64 / 3.0;
-            let (s, c) = a.sin_cos();
-            let position = nalgebra::Point3::new(3.0 * c, 3.0 * s, start.position.z);
-            let rotation =
-                crate::geometry::look_rotation(&nalgebra::Vector3::new(-c, -s, 0.0), &nalgebra::Vector3::z());
-            rig.place(&crate::geometry::CameraPose { position, rotation });
-            rig.camera.render_into(&mut rig.scene, &mut img)?;
-            depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
-            moving.push(time_ms(|| map.integrate(&cloud).map(|_| ()))?);
-        }
-        out.insert("integrate_moving_ms".into(), median(&moving));
-        let gt = GroundTruth::surface(&object, map_cfg.resolution_m, map_cfg.gt_z_min_m);
-        let mut ent = vec![];
-        let mut cov = vec![];
-        let mut covered = metrics::Covered::new();
-        let map = map.map()?;
-        // the tree receiving the deferred updates, as at an episode's step
-        out.insert(
-            "tree_catch_up_ms".into(),
-            time_ms(|| {
-                map.tree.catch_up();
-                Ok(())
-            })?,
-        );
-        for _ in 0..5 {
-            ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt, &mut covered).map(|_| ()))?);
-            cov.push(time_ms(|| covered.update(&map.tree, &gt).map(|_| ()))?);
-        }
-        out.insert("metrics_ms".into(), median(&ent));
-        out.insert("coverage_ms".into(), median(&cov));
+        moving_and_metrics(&object, camera, frames, &mut rig, &mut map, out)?;
     }
+    Ok(())
+}
+
+/// Episode-like: the camera moving along the view circle, 5 cm per frame
+/// (0.1 m/s at one frame per 0.5 s), on the map `map` built so far; then
+/// the tree's catch-up and the metrics on it.
+fn moving_and_metrics(
+    object: &crate::sim::objects::Object,
+    camera: &CameraConfig,
+    frames: usize,
+    rig: &mut ScanRig,
+    map: &mut crate::map::pipeline::PipelinedMap,
+    out: &mut BenchResults,
+) -> Result<()> {
+    let map_cfg = MapConfig::default();
+    let mut img = rig.camera.render(&mut rig.scene)?;
+    let mut cloud = Cloud::default();
+    let mut moving = vec![];
+    let start = view_space::generate(&ViewSpaceConfig::default())[0].pose;
+    for i in 0..frames {
+        let a = 0.05 * i as f64 / 3.0;
+        let (s, c) = a.sin_cos();
+        let position = nalgebra::Point3::new(3.0 * c, 3.0 * s, start.position.z);
+        let rotation = crate::geometry::look_rotation(&nalgebra::Vector3::new(-c, -s, 0.0), &nalgebra::Vector3::z());
+        rig.place(&crate::geometry::CameraPose { position, rotation });
+        rig.camera.render_into(&mut rig.scene, &mut img)?;
+        depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
+        moving.push(time_ms(|| map.integrate(&cloud).map(|_| ()))?);
+    }
+    out.insert("integrate_moving_ms".into(), median(&moving));
+    let gt = GroundTruth::surface(object, map_cfg.resolution_m, map_cfg.gt_z_min_m);
+    let mut ent = vec![];
+    let mut cov = vec![];
+    let mut covered = metrics::Covered::new();
+    let map = map.map()?;
+    // the tree receiving the deferred updates, as at an episode's step
+    out.insert(
+        "tree_catch_up_ms".into(),
+        time_ms(|| {
+            map.tree.catch_up();
+            Ok(())
+        })?,
+    );
+    for _ in 0..5 {
+        ent.push(time_ms(|| metrics::compute(&map.tree, &map_cfg, &gt, &mut covered).map(|_| ()))?);
+        cov.push(time_ms(|| covered.update(&map.tree, &gt).map(|_| ()))?);
+    }
+    out.insert("metrics_ms".into(), median(&ent));
+    out.insert("coverage_ms".into(), median(&cov));
     Ok(())
 }
 

@@ -22,14 +22,15 @@
 //! - [`report`]: the paper's tables, curves and Bayesian comparison from a folder of episodes.
 //! - [`stats`]: Kruschke's BEST on a slice sampler, with R-hat and ESS.
 //! - [`goto`]: the `goto` command: drive the camera to one target.
-//! - [`scan`]: the `scan` command (teleported views, no robot) and `objects list`.
-//! - [`bench`]: the `bench` command: median timings of the hot paths, and reaching sweeps.
+//! - [`scan`]: the `scan` command (teleported views, no robot).
+//! - [`bench`](mod@bench): the `bench` command: median timings of the hot paths, and reaching sweeps.
 //! - [`config`]: camera, map and view-space parameters with the paper's defaults.
 //! - [`geometry`]: the camera-frame convention, poses, smooth min / max, distances.
 //! - [`robot`]: the robot descriptions and the kinematic state read from MuJoCo.
 //! - [`error`]: the library's [`Error`]: bad input or runtime failure.
 //! - [`provenance`]: the program's commit and results epoch, the machine, for every result.
 //! - [`stop`]: Ctrl-C, SIGTERM and SIGHUP as counted stop requests.
+//! - [`font`]: the text font of figures and previews.
 //! - [`video`]: JPEG overview images, `--video` GIF and MP4 files.
 //! - [`rng`]: the seeded random streams.
 //! - [`util`]: atomic file writes, medians, order-keeping vectors.
@@ -43,6 +44,7 @@ pub mod control;
 pub mod episode;
 pub mod error;
 pub mod evaluation;
+pub mod font;
 pub mod geometry;
 pub mod goto;
 pub mod log;

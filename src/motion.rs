@@ -80,12 +80,24 @@ impl Default for MotionLimits {
 }
 
 impl MotionLimits {
-    /// Checks that the period, tolerance, time limit and stall window are positive.
+    /// Checks that the period, tolerance, time limit and stall window are
+    /// positive and finite and the stall band not negative; an input error
+    /// naming the key otherwise.
     pub fn validate(&self) -> Result<()> {
-        if !(self.control_period_s > 0.0 && self.tolerance > 0.0 && self.time_limit_s > 0.0 && self.stall_steps > 0) {
-            return Err(Error::Input(
-                "motion limits: control_period_s, tolerance, time_limit_s and stall_steps must be > 0".into(),
-            ));
+        for (k, v) in [
+            ("motion.control_period_s", self.control_period_s),
+            ("motion.tolerance", self.tolerance),
+            ("motion.time_limit_s", self.time_limit_s),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::Input(format!("{k} = {v}: expected a positive number")));
+            }
+        }
+        if !(self.stall_delta.is_finite() && self.stall_delta >= 0.0) {
+            return Err(Error::Input(format!("motion.stall_delta = {}: expected a number >= 0", self.stall_delta)));
+        }
+        if self.stall_steps == 0 {
+            return Err(Error::Input("motion.stall_steps = 0: expected at least 1".into()));
         }
         Ok(())
     }

@@ -130,6 +130,64 @@ pub fn spread(n: usize, total: usize) -> Vec<usize> {
     (0..n.min(total)).map(|i| i * total / n.min(total)).collect()
 }
 
+/// The scan's ground truth: every observable voxel, from the reference scan
+/// at the view height and `gt_heights`.
+fn ground_truth(opts: &ScanOptions, object: &objects::Object) -> Result<GroundTruth> {
+    let refscan = ReferenceScan::new(&opts.view_space, opts.gt_heights[0], opts.gt_heights[1], &opts.camera, &opts.gt);
+    let gt_cfg = GtConfig { mode: GtMode::Observable, ..opts.gt };
+    GroundTruth::build(
+        object,
+        opts.map.resolution_m,
+        opts.map.gt_z_min_m,
+        &gt_cfg,
+        &refscan,
+        opts.cache_dir.as_deref(),
+        &mut |d, t| {
+            if d % 50 == 0 || d == t {
+                eprintln!("[scan] ground truth: reference view {d}/{t}");
+            }
+        },
+    )
+}
+
+impl ScanReport {
+    /// A report of no view yet.
+    fn new(opts: &ScanOptions, object: &str, gt: &GroundTruth, views_total: usize) -> Self {
+        ScanReport {
+            object: object.to_string(),
+            resolution_m: opts.map.resolution_m,
+            camera: opts.camera,
+            hfov_deg: opts.camera.hfov_deg(),
+            observable_voxels: gt.len(),
+            surface_voxels: gt.surface.len(),
+            views_total,
+            steps: vec![],
+            coverage: 0.0,
+            surface_coverage: 0.0,
+            entropy: 0.0,
+            covered_volume_m3: 0.0,
+            integrate_ms_median: f64::NAN,
+            render_ms_median: f64::NAN,
+            wall_s: 0.0,
+            complete: false,
+        }
+    }
+
+    /// Adds a view's step: the metrics are its, the medians and the wall time
+    /// (since `t0`) the scan's so far.
+    fn push(&mut self, step: ScanStep, t0: Instant) {
+        let m = step.metrics;
+        self.coverage = m.coverage;
+        self.surface_coverage = m.surface_coverage;
+        self.entropy = m.entropy;
+        self.covered_volume_m3 = m.covered_volume_m3;
+        self.steps.push(step);
+        self.integrate_ms_median = median(&self.steps.iter().map(|s| s.integrate_ms).collect::<Vec<_>>());
+        self.render_ms_median = median(&self.steps.iter().map(|s| s.render_ms).collect::<Vec<_>>());
+        self.wall_s = t0.elapsed().as_secs_f64();
+    }
+}
+
 /// Runs a scan and writes `out/map.bt` and `out/scan.json` (rewritten after
 /// every view, so an interrupted scan keeps its finished views).
 pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize, &ScanStep)) -> Result<ScanReport> {
@@ -150,44 +208,13 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let t0 = Instant::now();
-    let refscan = ReferenceScan::new(&opts.view_space, opts.gt_heights[0], opts.gt_heights[1], &opts.camera, &opts.gt);
-    let gt_cfg = GtConfig { mode: GtMode::Observable, ..opts.gt };
-    let gt = GroundTruth::build(
-        &object,
-        opts.map.resolution_m,
-        opts.map.gt_z_min_m,
-        &gt_cfg,
-        &refscan,
-        opts.cache_dir.as_deref(),
-        &mut |d, t| {
-            if d % 50 == 0 || d == t {
-                eprintln!("[scan] ground truth: reference view {d}/{t}");
-            }
-        },
-    )?;
+    let gt = ground_truth(opts, &object)?;
     let mut covered = Covered::new();
     let mut rig = ScanRig::new(&object, &opts.camera)?;
     let mut map = Map::new(&opts.map, &opts.camera)?;
     let mut img = rig.camera.render(&mut rig.scene)?;
     let mut cloud = Cloud::default();
-    let mut report = ScanReport {
-        object: object.name.clone(),
-        resolution_m: opts.map.resolution_m,
-        camera: opts.camera,
-        hfov_deg: opts.camera.hfov_deg(),
-        observable_voxels: gt.len(),
-        surface_voxels: gt.surface.len(),
-        views_total: all.len(),
-        steps: vec![],
-        coverage: 0.0,
-        surface_coverage: 0.0,
-        entropy: 0.0,
-        covered_volume_m3: 0.0,
-        integrate_ms_median: f64::NAN,
-        render_ms_median: f64::NAN,
-        wall_s: 0.0,
-        complete: false,
-    };
+    let mut report = ScanReport::new(opts, &object.name, &gt, all.len());
     let json_path: PathBuf = out.join("scan.json");
     let indices = spread(n, all.len());
     for (i, &vi) in indices.iter().enumerate() {
@@ -216,14 +243,7 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
             update_ms: stats.update_us / 1e3,
         };
         progress(i + 1, indices.len(), &step);
-        report.steps.push(step);
-        report.coverage = m.coverage;
-        report.surface_coverage = m.surface_coverage;
-        report.entropy = m.entropy;
-        report.covered_volume_m3 = m.covered_volume_m3;
-        report.integrate_ms_median = median(&report.steps.iter().map(|s| s.integrate_ms).collect::<Vec<_>>());
-        report.render_ms_median = median(&report.steps.iter().map(|s| s.render_ms).collect::<Vec<_>>());
-        report.wall_s = t0.elapsed().as_secs_f64();
+        report.push(step, t0);
         write_json_atomic(&json_path, &report)?;
     }
     map.tree.write_binary(&out.join("map.bt"))?;
@@ -231,72 +251,4 @@ pub fn run(opts: &ScanOptions, out: &Path, mut progress: impl FnMut(usize, usize
     report.wall_s = t0.elapsed().as_secs_f64();
     write_json_atomic(&json_path, &report)?;
     Ok(report)
-}
-
-/// One row of `objects list`.
-#[derive(Debug, Clone, Serialize)]
-pub struct ObjectRow {
-    /// The object's name.
-    pub name: String,
-    /// Its library category, or `builtin`.
-    pub category: String,
-    /// Bounding-box size in x, y, z as placed (m).
-    pub size_m: [f64; 3],
-    /// Number of solid parts.
-    pub parts: usize,
-    /// Triangles of its mesh (`objects export`).
-    pub triangles: usize,
-    /// Surface voxels on the map's grid.
-    pub surface_voxels: usize,
-    /// From the ground-truth cache (None: not cached for these settings).
-    pub observable_voxels: Option<usize>,
-}
-
-/// The built-ins and the library's names, in that order; with `category`,
-/// only that library category's (or `builtin`: the built-ins).
-pub fn library_names(category: Option<&str>) -> Result<Vec<String>> {
-    let builtin = objects::BUILTIN.iter().map(|s| s.to_string());
-    let library = crate::sim::procedural::library_names();
-    Ok(match category {
-        None => builtin.chain(library).collect(),
-        Some("builtin") => builtin.collect(),
-        Some(c) => {
-            let names: Vec<String> =
-                library.into_iter().filter(|n| crate::sim::procedural::category_of(n) == Some(c)).collect();
-            if names.is_empty() {
-                return Err(Error::Input(format!(
-                    "unknown category '{c}': expected builtin or one of {}",
-                    crate::sim::procedural::category_names().join(", ")
-                )));
-            }
-            names
-        }
-    })
-}
-
-/// The objects `names` as an episode of `cfg` places them.
-pub fn list_objects(
-    names: &[String],
-    cfg: &crate::episode::EpisodeConfig,
-    cache_dir: Option<&Path>,
-) -> Result<Vec<ObjectRow>> {
-    let mut rows = vec![];
-    for name in names {
-        let o = objects::resolve(name, &cfg.object, &cfg.fit())?;
-        let (lo, hi) = o.extent();
-        let r = cfg.map.resolution_m;
-        let surface = crate::evaluation::ground_truth::surface_keys(&o, r, cfg.map.gt_z_min_m).len();
-        let observable =
-            cache_dir.and_then(|d| GroundTruth::cached_observable(&o, r, cfg.map.gt_z_min_m, &cfg.reference_scan(), d));
-        rows.push(ObjectRow {
-            name: name.to_string(),
-            category: crate::sim::procedural::category_of(name).unwrap_or("builtin").to_string(),
-            size_m: [hi.x - lo.x, hi.y - lo.y, hi.z - lo.z],
-            parts: o.parts.len(),
-            triangles: o.to_mesh().triangles.len(),
-            surface_voxels: surface,
-            observable_voxels: observable,
-        });
-    }
-    Ok(rows)
 }

@@ -17,7 +17,7 @@ fn focusnbv(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn objects_list_prints_the_built_ins_and_a_library_category() {
-    let (code, out, err) = focusnbv(&["objects", "list", "--category", "builtin", "--json"]);
+    let (code, out, err) = focusnbv(&["objects", "list", "--category", "builtin", "--json", "--voxels"]);
     assert_eq!(code, 0, "{err}");
     let rows: serde_json::Value = serde_json::from_str(&out).unwrap();
     let names: Vec<&str> = rows.as_array().unwrap().iter().map(|r| r["name"].as_str().unwrap()).collect();
@@ -29,9 +29,18 @@ fn objects_list_prints_the_built_ins_and_a_library_category() {
         assert!(r["surface_voxels"].as_u64().unwrap() > 1000, "{r}");
         assert!(r["triangles"].as_u64().unwrap() >= 12 && r["category"] == "builtin", "{r}");
     }
-    let (code, table, err) = focusnbv(&["objects", "list", "--category", "lamp"]);
+    let (code, table, err) = focusnbv(&["objects", "list", "--category", "lamp", "--voxels"]);
     assert_eq!(code, 0, "{err}");
     assert!(table.lines().next().unwrap().contains("observable"), "{table}");
+    // without --voxels nothing is voxelized, and the listing says nothing of voxels
+    let (code, plain, err) = focusnbv(&["objects", "list", "--category", "builtin", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let plain: serde_json::Value = serde_json::from_str(&plain).unwrap();
+    assert!(plain
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|r| r.get("surface_voxels").is_none() && r["parts"].as_u64() > Some(0)));
     assert!(table.contains("lamp/0") && table.contains("lamp/1") && table.contains("2 objects"), "{table}");
     let (code, _, err) = focusnbv(&["objects", "list", "--category", "spaceship"]);
     assert_eq!(code, 2);
@@ -200,6 +209,80 @@ fn a_hangup_stops_an_episode_cleanly() {
     assert!((2..5).contains(&r["steps"].as_array().unwrap().len()), "{r}");
     octomap_sys::OcTree::read_binary(&out.join("map.bt")).expect("the map of the finished steps");
     assert!(std::fs::metadata(out.join("episode.mcap")).unwrap().len() > 0);
+}
+
+/// A second request (more than a second after the first) ends the process at
+/// once, even where the first waits: here the ground truth's reference scan
+/// at its full 640 x 480 with an empty cache, tens of seconds of set-up.
+#[test]
+fn a_second_termination_request_exits_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args = tiny_episode(&dir.path().join("ep"));
+    args.extend(["--set", "gt.scan_width=640", "--set", "gt.scan_height=480"].map(String::from));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .env("FOCUSNBV_CACHE_DIR", dir.path().join("empty-cache"))
+        .args(&args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let pid = child.id().to_string();
+    let term = || assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
+    term();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(child.try_wait().unwrap().is_none(), "the first request waits for the set-up");
+    term();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert!(t0.elapsed().as_secs_f64() < 5.0, "exited {:.1} s after the start", t0.elapsed().as_secs_f64());
+}
+
+/// `goto --video` with the camera following the robot writes a GIF of the
+/// motion; `scene` writes the MJCF and its meshes.
+#[test]
+fn goto_makes_a_video_following_the_robot_and_scene_writes_mjcf() {
+    let dir = tempfile::tempdir().unwrap();
+    let gif = dir.path().join("goto.gif");
+    let (code, out, err) = focusnbv(&[
+        "goto",
+        "--robot",
+        "wheeled",
+        "--target",
+        "1.2,0.4,1.0",
+        "--direction",
+        "-1,0,0",
+        "--time-limit",
+        "6",
+        "--set",
+        "log.overview=\"follow\"",
+        "--set",
+        "log.overview_width=96",
+        "--set",
+        "log.overview_height=72",
+        "--video",
+        gif.to_str().unwrap(),
+        "--out",
+        dir.path().join("goto").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("goto.gif") && out.contains("frames"), "{out}");
+    let mut d = gif::DecodeOptions::new().read_info(std::fs::File::open(&gif).unwrap()).unwrap();
+    assert_eq!((d.width(), d.height()), (96, 72));
+    let mut frames = 0;
+    while d.read_next_frame().unwrap().is_some() {
+        frames += 1;
+    }
+    assert!(frames >= 2, "{frames} frames");
+    let scene = dir.path().join("scene");
+    let (code, out, err) =
+        focusnbv(&["scene", "--robot", "legged", "--object", "lamp/0", "--out", scene.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("scene.xml"), "{out}");
+    let xml = std::fs::read_to_string(scene.join("scene.xml")).unwrap();
+    assert!(xml.contains("<key name=\"start\""), "{}", &xml[..200.min(xml.len())]);
+    mujoco_rs::prelude::MjModel::from_xml(scene.join("scene.xml")).expect("MuJoCo loads the exported scene");
 }
 
 /// Unmounts its filesystem when dropped (also when the test fails).

@@ -135,7 +135,7 @@ fn mutate(rng: &mut Rng, seed: &[u8]) -> Vec<u8> {
     b
 }
 
-/// Runs `parse` on `CASES` mutations of the seeds written to `dir/name`;
+/// Runs `parse` on `CASES` mutations of each seed written to `dir/name`;
 /// `check` sees each value (Ok) and each error's message (Err). Returns (ok, err).
 fn fuzz(
     name: &str,
@@ -151,7 +151,8 @@ fn fuzz(
         std::fs::write(&path, s).unwrap();
         assert_eq!(parse(&path), Ok(()), "{name}: a seed is valid");
     }
-    for case in 0..CASES {
+    let cases = CASES * seeds.len();
+    for case in 0..cases {
         let bytes = mutate(&mut rng, &seeds[case % seeds.len()]);
         std::fs::write(&path, &bytes).unwrap();
         match catch_unwind(AssertUnwindSafe(|| parse(&path))) {
@@ -163,7 +164,7 @@ fn fuzz(
             Err(_) => panic!("{name}: case {case} panicked on {:?}", String::from_utf8_lossy(&bytes)),
         }
     }
-    eprintln!("{name}: {CASES} cases, {ok} parsed, {err} refused");
+    eprintln!("{name}: {cases} cases ({} seeds), {ok} parsed, {err} refused", seeds.len());
     (ok, err)
 }
 
@@ -287,8 +288,8 @@ fn configuration_files_and_set_values_parse_or_say_what_is_wrong() {
     let (ok, err) = fuzz("case.toml", &[seed.as_bytes().to_vec()], 5, |p| {
         match LoadedConfig::load(Some(p), &[]).and_then(|c| c.for_robot(spec)) {
             Ok(_) => Ok(()),
-            // a value out of range is named by its key, a file that does not parse by its name
-            Err(e) => Err(e.to_string()),
+            // every value the file gives is the file's: named by the file (and the key)
+            Err(e) => Err(names_file(e, p)),
         }
     });
     assert!(ok > 0 && err > 0);
@@ -316,14 +317,11 @@ fn configuration_files_and_set_values_parse_or_say_what_is_wrong() {
 fn campaign_specs_parse_or_name_the_file() {
     let seed = "robots = [\"wheeled\"]\nobjects = [\"builtin:table,barrier\"]\nmethods = [\"focus\", \"no_path\"]\n\
                 scenes = [\"free\"]\nseeds = [0, 1]\nsets = [\"nbvs=2\", \"camera.width=96\"]\nlog = \"light\"\n";
-    let (ok, err) = fuzz("case.toml", &[seed.as_bytes().to_vec()], 7, |p| match CampaignSpec::load(p) {
-        Ok(spec) => match spec.resolve() {
-            Ok(r) => {
-                let _ = r.runs();
-                Ok(())
-            }
-            Err(e) => Err(e.to_string()),
-        },
+    let (ok, err) = fuzz("case.toml", &[seed.as_bytes().to_vec()], 7, |p| match CampaignSpec::load_resolved(p) {
+        Ok((r, _)) => {
+            let _ = r.runs();
+            Ok(())
+        }
         Err(e) => Err(names_file(e, p)),
     });
     assert!(ok > 0 && err > 0);

@@ -222,8 +222,9 @@ fn an_exported_scene_loads_and_steps_in_mujocos_python_package() {
         opts.config = LoadedConfig::load(None, &[]).unwrap().for_robot(robot.spec()).unwrap().config;
         let out = dir.path().join(format!("{}-{}", robot.name(), object.replace('/', "-")));
         let path = episode::export_scene(&opts, &out).unwrap();
-        // what this program's own MuJoCo makes of the file
-        let model = mujoco_rs::prelude::MjModel::from_xml(&path).unwrap();
+        // the scene the episode itself runs in, the robot at home
+        let own = episode::EpisodeScene::build(&opts).unwrap();
+        let model = &own.scene.model;
         let names = |kind, n: usize| -> Vec<String> {
             (0..n).map(|i| model.id_to_name(kind, i).unwrap_or_default().to_string()).collect()
         };
@@ -240,7 +241,8 @@ for _ in range(200):
 names = lambda kind, n: [mujoco.mj_id2name(m, kind, i) or "" for i in range(n)]
 print(json.dumps({"bodies": names(mujoco.mjtObj.mjOBJ_BODY, m.nbody), "geoms": names(mujoco.mjtObj.mjOBJ_GEOM, m.ngeom),
                   "cameras": names(mujoco.mjtObj.mjOBJ_CAMERA, m.ncam), "meshes": m.nmesh, "time": d.time,
-                  "finite": bool(np.isfinite(d.qpos).all()), "start_moved": float(np.abs(q0).max())}))
+                  "finite": bool(np.isfinite(d.qpos).all()), "start_moved": float(np.abs(q0).max()),
+                  "start": q0.tolist(), "geom_size": m.geom_size.flatten().tolist(), "body_mass": m.body_mass.tolist()}))
 "#;
         let o = Command::new(&python).args(["-c", script]).arg(&path).output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -250,6 +252,21 @@ print(json.dumps({"bodies": names(mujoco.mjtObj.mjOBJ_BODY, m.nbody), "geoms": n
         };
         assert_eq!(strings("bodies"), bodies, "{object}");
         assert_eq!(strings("geoms"), geoms, "{object}");
+        let floats = |k: &str| -> Vec<f64> { v[k].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+        let close =
+            |a: &[f64], b: &[f64], tol: f64| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol);
+        // the keyframe is the episode's start; geoms and masses are the episode's
+        assert!(close(&floats("start"), own.scene.data.qpos(), 1e-12), "{object}: start qpos");
+        // SAFETY: the model's arrays have ngeom x 3 and nbody entries
+        let (sizes, masses) = unsafe {
+            let f = model.ffi();
+            (
+                std::slice::from_raw_parts(f.geom_size, 3 * f.ngeom as usize).to_vec(),
+                std::slice::from_raw_parts(f.body_mass, f.nbody as usize).to_vec(),
+            )
+        };
+        assert!(close(&floats("geom_size"), &sizes, 1e-9), "{object}: geom sizes");
+        assert!(close(&floats("body_mass"), &masses, 1e-9 * masses.iter().sum::<f64>()), "{object}: body masses");
         assert!(strings("cameras").contains(&"depth_camera".to_string()));
         assert!(v["finite"].as_bool().unwrap() && (v["time"].as_f64().unwrap() - 1.0).abs() < 1e-6, "{v}");
         // the keyframe holds the robot at home, not at the model's zero

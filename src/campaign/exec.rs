@@ -99,6 +99,7 @@ impl Campaign {
                 )));
             }
         }
+        remove_dead_writers_temporaries(root)?;
         crate::util::write_atomic(&path, spec.to_toml()?.as_bytes())?;
         Ok(Self { root: root.to_path_buf(), runs: spec.runs(), spec: spec.clone() })
     }
@@ -399,11 +400,32 @@ fn remove_temporaries(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Removes the temporaries a killed campaign left in its folder (a
+/// `campaign.toml` being replaced: `.campaign.toml.PID.N.tmp`) whose writer
+/// is gone; a live campaign's are its own business.
+fn remove_dead_writers_temporaries(root: &Path) -> Result<()> {
+    let prefix = format!(".{SPEC_FILE}.");
+    for e in std::fs::read_dir(root).map_err(|e| Error::io(root, e))? {
+        let p = e.map_err(|e| Error::io(root, e))?.path();
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let Some(pid) = name.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".tmp")) else { continue };
+        let pid = pid.split('.').next().and_then(|p| p.parse::<i32>().ok());
+        // SAFETY: kill(2) with signal 0 only asks whether the process exists.
+        let alive = pid.is_some_and(|pid| pid > 0 && unsafe { libc::kill(pid, 0) } == 0);
+        if !alive {
+            std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
+        }
+    }
+    Ok(())
+}
+
 fn outcome(r: &Running, status: ExitStatus, stopping: bool) -> Result<Outcome> {
     use std::os::unix::process::ExitStatusExt;
     let _ = std::fs::remove_file(r.dir.join(LOCK));
     let wall_s = r.started.elapsed().as_secs_f64();
-    if let Some(res) = read_result(&r.dir).filter(|res| res.complete && status.success()) {
+    // a complete result.json is written last, after map.bt and the log: an
+    // episode killed after it (a second Ctrl-C, a kill in the soak) is done
+    if let Some(res) = read_result(&r.dir).filter(|res| res.complete) {
         return Ok(Outcome::Complete { wall_s, coverage: res.coverage });
     }
     if stopping {
@@ -515,29 +537,43 @@ pub fn execute(
         }
         if last_update.elapsed() >= Duration::from_secs(1) {
             last_update = Instant::now();
-            let mut p = Progress {
-                total: todo.len(),
-                done: outcomes.iter().filter(|o| matches!(o.1, Outcome::Complete { .. })).count(),
-                failed: outcomes.iter().filter(|o| matches!(o.1, Outcome::Failed(_))).count(),
-                ..Default::default()
-            };
-            let mut left_s = 0.0;
-            let mean = (!walls.is_empty()).then(|| crate::util::median(&walls));
-            for r in &running {
-                let head = read_result(&r.dir);
-                let nbvs = head.as_ref().and_then(|h| h.config.as_ref()).map_or(0, |c| c.nbvs);
-                let steps = head.as_ref().map_or(0, |h| h.steps.len().saturating_sub(1));
-                p.running.push((r.run.short(), steps, nbvs));
-                if let Some(m) = mean {
-                    left_s += (m - r.started.elapsed().as_secs_f64()).max(0.0);
-                }
-            }
-            p.eta_s = mean.map(|m| (left_s + m * queue.len() as f64) / jobs as f64);
-            monitor.update(&p);
+            monitor.update(&progress(todo.len(), &outcomes, &walls, &running, queue.len(), jobs));
         }
         std::thread::sleep(Duration::from_millis(100));
     }
     Ok(outcomes)
+}
+
+/// Where a campaign of `total` runs stands: the runs done and failed, the
+/// running ones' steps, and the time left from the median wall time of the
+/// complete runs (`walls`) with `queued` runs still to start.
+fn progress(
+    total: usize,
+    outcomes: &[(usize, Outcome)],
+    walls: &[f64],
+    running: &[Running],
+    queued: usize,
+    jobs: usize,
+) -> Progress {
+    let mut p = Progress {
+        total,
+        done: outcomes.iter().filter(|o| matches!(o.1, Outcome::Complete { .. })).count(),
+        failed: outcomes.iter().filter(|o| matches!(o.1, Outcome::Failed(_))).count(),
+        ..Default::default()
+    };
+    let mut left_s = 0.0;
+    let median = (!walls.is_empty()).then(|| crate::util::median(walls));
+    for r in running {
+        let head = read_result(&r.dir);
+        let nbvs = head.as_ref().and_then(|h| h.config.as_ref()).map_or(0, |c| c.nbvs);
+        let steps = head.as_ref().map_or(0, |h| h.steps.len().saturating_sub(1));
+        p.running.push((r.run.short(), steps, nbvs));
+        if let Some(m) = median {
+            left_s += (m - r.started.elapsed().as_secs_f64()).max(0.0);
+        }
+    }
+    p.eta_s = median.map(|m| (left_s + m * queued as f64) / jobs as f64);
+    p
 }
 
 /// Runs one run (Slurm's array task): skipped when complete, otherwise run

@@ -124,6 +124,18 @@ impl CampaignSpec {
         toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid campaign spec: {e}")))
     }
 
+    /// [`CampaignSpec::load`], then [`CampaignSpec::resolve_with_notes`]: a
+    /// name or value the spec file holds that is wrong is an error of the file.
+    pub fn load_resolved(path: &Path) -> Result<(Self, Vec<String>)> {
+        Self::load(path)?.resolve_with_notes().map_err(|e| {
+            if e.is_input() {
+                Error::input_file(path, e.to_string())
+            } else {
+                e
+            }
+        })
+    }
+
     /// The spec as TOML.
     pub fn to_toml(&self) -> Result<String> {
         toml::to_string_pretty(self).map_err(|e| Error::Runtime(format!("serialising the spec: {e}")))
@@ -206,7 +218,7 @@ impl CampaignSpec {
         // every --set must parse and validate, with the profile and for each robot
         let profile = crate::episode::config::Profile::parse(&r.profile)?;
         for sets in r.variants.values() {
-            let all = [r.sets.clone(), sets.clone(), self.log_sets()].concat();
+            let all = [self.log_sets(), r.sets.clone(), sets.clone()].concat();
             for robot in &r.robots {
                 let kind = RobotKind::parse(robot)?;
                 crate::episode::LoadedConfig::load_profile(profile, None, &all)?.for_robot(kind.spec())?;
@@ -215,7 +227,7 @@ impl CampaignSpec {
         Ok((r, notes))
     }
 
-    /// The `--set` values of the log level.
+    /// The `--set` values of the log level (before the spec's and variant's own).
     pub fn log_sets(&self) -> Vec<String> {
         match self.log.as_str() {
             "light" => vec!["log.depth_images=false".into(), "log.clouds=false".into(), "log.overview=\"off\"".into()],
@@ -337,7 +349,9 @@ impl Run {
         .collect();
         a.extend(["--seed".to_string(), self.seed.to_string()]);
         let variant = spec.variants.get(&self.variant).cloned().unwrap_or_default();
-        for s in spec.sets.iter().chain(&variant).chain(&spec.log_sets()) {
+        // the log level first: a spec's or variant's own `log.` sets win
+        // (a light campaign that asks for the overview camera gets it)
+        for s in spec.log_sets().iter().chain(&spec.sets).chain(&variant) {
             a.extend(["--set".to_string(), s.clone()]);
         }
         a.extend(["--out".to_string(), out.to_string_lossy().into_owned()]);
@@ -350,34 +364,14 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
     if src == "builtin" {
         return Ok(BUILTIN.iter().map(|s| s.to_string()).collect());
     }
-    if let Some(list) = src.strip_prefix("builtin:") {
-        let names: Vec<String> = list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
-        for n in &names {
-            if !BUILTIN.contains(&n.as_str()) {
-                return Err(Error::Input(format!(
-                    "objects '{src}': '{n}' is not a built-in (expected {})",
-                    BUILTIN.join(", ")
-                )));
-            }
-        }
-        return Ok(names);
+    if let Some(names) = src.strip_prefix("builtin:") {
+        return builtins(src, names);
     }
     if src == "library" {
         return Ok(crate::sim::procedural::library_names());
     }
-    if let Some(list) = src.strip_prefix("library:") {
-        let mut names = vec![];
-        for c in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            if c == "builtin" {
-                return Err(Error::Input(format!(
-                    "objects '{src}': library: takes library categories; the built-ins are the source builtin"
-                )));
-            }
-            names.extend(
-                crate::scan::library_names(Some(c)).map_err(|e| Error::Input(format!("objects '{src}': {e}")))?,
-            );
-        }
-        return Ok(names);
+    if let Some(categories) = src.strip_prefix("library:") {
+        return library_categories(src, categories);
     }
     // a library name unless it is a mesh file or an existing path (`chair/model.obj`)
     let p = Path::new(src);
@@ -385,40 +379,10 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
         return Ok(vec![src.to_string()]);
     }
     if let Some(dir) = src.strip_prefix("dir:") {
-        let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
-        let mut found = vec![];
-        let is_mesh = |p: &Path| crate::sim::mesh_io::is_mesh_file(p);
-        crate::util::files_under(&root, &is_mesh, &mut found)?;
-        if found.is_empty() {
-            return Err(Error::input_file(
-                &root,
-                format!("no mesh files ({}) under it", crate::sim::mesh_io::FORMATS.join(", ")),
-            ));
-        }
-        found.sort();
-        return Ok(found.into_iter().map(|p| p.to_string_lossy().into_owned()).collect());
+        return meshes_under(dir);
     }
     if let Some(dir) = src.strip_prefix("shapenet:") {
-        let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
-        let models = if list == "authors" {
-            let (found, missing) = crate::sim::shapenet::authors(&root)?;
-            if !missing.is_empty() {
-                notes.push(format!(
-                    "{} of the authors' {} objects are not in {}: {}",
-                    missing.len(),
-                    missing.len() + found.len(),
-                    root.display(),
-                    missing.join(", ")
-                ));
-            }
-            if found.is_empty() {
-                return Err(Error::input_file(&root, "none of the authors' objects is in it"));
-            }
-            found
-        } else {
-            crate::sim::shapenet::scan(&root)?
-        };
-        return Ok(models.into_iter().map(|(_, p)| p.to_string_lossy().into_owned()).collect());
+        return shapenet_models(dir, list, notes);
     }
     if BUILTIN.contains(&src) {
         return Ok(vec![src.to_string()]);
@@ -431,6 +395,75 @@ fn expand_objects(src: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<
         "objects '{src}': expected builtin, builtin:NAME,..., library, library:CATEGORY,..., CATEGORY/N, dir:PATH, \
          shapenet:PATH, a built-in name or a mesh file"
     )))
+}
+
+/// `builtin:chair,table`: those built-ins.
+fn builtins(src: &str, list: &str) -> Result<Vec<String>> {
+    let names: Vec<String> = list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+    for n in &names {
+        if !BUILTIN.contains(&n.as_str()) {
+            return Err(Error::Input(format!(
+                "objects '{src}': '{n}' is not a built-in (expected {})",
+                BUILTIN.join(", ")
+            )));
+        }
+    }
+    Ok(names)
+}
+
+/// `library:chair,car`: those categories' objects.
+fn library_categories(src: &str, list: &str) -> Result<Vec<String>> {
+    let mut names = vec![];
+    for c in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        if c == "builtin" {
+            return Err(Error::Input(format!(
+                "objects '{src}': library: takes library categories; the built-ins are the source builtin"
+            )));
+        }
+        names.extend(crate::sim::objects::names(Some(c)).map_err(|e| Error::Input(format!("objects '{src}': {e}")))?);
+    }
+    Ok(names)
+}
+
+/// `dir:PATH`: every mesh file under it, sorted, as absolute paths.
+fn meshes_under(dir: &str) -> Result<Vec<String>> {
+    let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
+    let mut found = vec![];
+    let is_mesh = |p: &Path| crate::sim::mesh_io::is_mesh_file(p);
+    crate::util::files_under(&root, &is_mesh, &mut found)?;
+    if found.is_empty() {
+        return Err(Error::input_file(
+            &root,
+            format!("no mesh files ({}) under it", crate::sim::mesh_io::FORMATS.join(", ")),
+        ));
+    }
+    found.sort();
+    Ok(found.into_iter().map(|p| p.to_string_lossy().into_owned()).collect())
+}
+
+/// `shapenet:PATH`: its models (`list = "authors"`: the paper's, the
+/// missing ones in `notes`).
+fn shapenet_models(dir: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec<String>> {
+    let root = std::path::absolute(dir).map_err(|e| Error::io(dir, e))?;
+    let models = if list == "authors" {
+        let (found, missing) = crate::sim::shapenet::authors(&root)?;
+        if !missing.is_empty() {
+            notes.push(format!(
+                "{} of the authors' {} objects are not in {}: {}",
+                missing.len(),
+                missing.len() + found.len(),
+                root.display(),
+                missing.join(", ")
+            ));
+        }
+        if found.is_empty() {
+            return Err(Error::input_file(&root, "none of the authors' objects is in it"));
+        }
+        found
+    } else {
+        crate::sim::shapenet::scan(&root)?
+    };
+    Ok(models.into_iter().map(|(_, p)| p.to_string_lossy().into_owned()).collect())
 }
 
 #[cfg(test)]
@@ -496,6 +529,21 @@ mod tests {
         ] {
             assert!(bad.resolve().unwrap_err().is_input());
         }
+    }
+
+    /// A light log turns the overview camera off unless the spec asks for it.
+    #[test]
+    fn a_light_campaign_gets_the_overview_camera_when_its_sets_ask() {
+        let overview = |sets: Vec<String>| {
+            let spec = CampaignSpec { sets, log: "light".into(), ..CampaignSpec::default() }.resolve().unwrap();
+            let args = spec.runs()[0].episode_args(&spec, Path::new("/tmp/x"));
+            let sets: Vec<String> = args.windows(2).filter(|w| w[0] == "--set").map(|w| w[1].clone()).collect();
+            let c = crate::episode::LoadedConfig::load(None, &sets).unwrap().config;
+            (c.log.overview, c.log.depth_images)
+        };
+        use crate::sim::overview::OverviewMode;
+        assert_eq!(overview(vec![]), (OverviewMode::Off, false));
+        assert_eq!(overview(vec!["log.overview=\"follow\"".into()]), (OverviewMode::Follow, false));
     }
 
     #[test]

@@ -3,11 +3,12 @@
 //! of it.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Subcommand;
 use focusnbv::campaign::{exec, slurm, Campaign, CampaignSpec, RunState};
+use focusnbv::stop::StopRequests;
 
 use super::common::{hms, stop_requests};
 
@@ -161,16 +162,7 @@ pub fn run(args: CampaignArgs) -> anyhow::Result<()> {
     // them exit at once, a third exits the campaign
     let stop = stop_requests(3);
     match args.action {
-        Some(CampaignAction::Status { dir, json }) => {
-            let c = Campaign::open(&dir)?;
-            let st = c.status();
-            if json {
-                println!("{}", serde_json::to_string_pretty(&st).context("serialising the status")?);
-            } else {
-                print_status(&dir, &st);
-            }
-            return Ok(());
-        }
+        Some(CampaignAction::Status { dir, json }) => return status(&dir, json),
         Some(CampaignAction::Run { dir, index, pending, chunk, chunks }) => {
             let c = Campaign::open(&dir)?;
             let indices = match (index, pending, chunk, chunks) {
@@ -183,35 +175,15 @@ pub fn run(args: CampaignArgs) -> anyhow::Result<()> {
                     .into())
                 }
             };
-            let mut failed = 0;
-            for i in indices {
-                if stop.count() > 0 {
-                    anyhow::bail!("stopped before run {i}");
-                }
-                match exec::run_one(&c, i, &exe, &stop)? {
-                    None => println!("run {i} ({}) is complete", c.run(i)?.short()),
-                    Some(focusnbv::campaign::Outcome::Complete { coverage, .. }) => {
-                        println!("run {i} ({}) complete: coverage {coverage:.4}", c.run(i)?.short())
-                    }
-                    Some(o) => {
-                        failed += 1;
-                        eprintln!("run {i} ({}) did not complete: {o:?}", c.run(i)?.short());
-                    }
-                }
-            }
-            if failed > 0 {
-                anyhow::bail!("{failed} run(s) did not complete");
-            }
-            return Ok(());
+            return run_some(&c, &indices, &exe, &stop);
         }
         None => {}
     }
-    let spec = match (&args.spec, &args.preset) {
-        (Some(p), None) => CampaignSpec::load(p)?,
-        (None, Some(name)) => CampaignSpec::preset(name)?,
+    let (spec, notes) = match (&args.spec, &args.preset) {
+        (Some(p), None) => CampaignSpec::load_resolved(p)?,
+        (None, Some(name)) => CampaignSpec::preset(name)?.resolve_with_notes()?,
         _ => return Err(focusnbv::Error::Input("campaign: give a SPEC.toml or --preset NAME (not both)".into()).into()),
     };
-    let (spec, notes) = spec.resolve_with_notes()?;
     for n in &notes {
         eprintln!("note: {n}");
     }
@@ -219,7 +191,7 @@ pub fn run(args: CampaignArgs) -> anyhow::Result<()> {
         print!("{}", spec.to_toml()?);
         return Ok(());
     }
-    let Some(out) = args.out else {
+    let Some(out) = args.out.clone() else {
         return Err(focusnbv::Error::Input("campaign: --out DIR is required".into()).into());
     };
     let c = Campaign::create(&out, &spec, args.force)?;
@@ -237,25 +209,69 @@ pub fn run(args: CampaignArgs) -> anyhow::Result<()> {
         }
     );
     if args.slurm {
-        let opts = slurm::SlurmOptions {
-            partition: args.partition,
-            time: args.time,
-            cpus_per_task: args.cpus_per_task,
-            max_parallel: args.max_parallel,
-            dry_run: args.dry_run,
-            ..Default::default()
-        };
-        let s = slurm::submit(&c, &todo, &exe, &opts)?;
-        match &s.job_id {
-            Some(id) => {
-                println!("submitted job {id}: {} array tasks for {} runs ({})", s.tasks, s.runs, s.script.display())
-            }
-            None => println!("wrote {} ({} tasks for {} runs; not submitted)", s.script.display(), s.tasks, s.runs),
-        }
-        return Ok(());
+        return submit(&c, &todo, &exe, args);
     }
-    let jobs =
-        args.jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()).max(1), |j| j as usize);
+    run_here(&c, &todo, &exe, args.jobs, &stop)
+}
+
+/// `campaign status DIR`.
+fn status(dir: &Path, json: bool) -> anyhow::Result<()> {
+    let st = Campaign::open(dir)?.status();
+    if json {
+        println!("{}", serde_json::to_string_pretty(&st).context("serialising the status")?);
+    } else {
+        print_status(dir, &st);
+    }
+    Ok(())
+}
+
+/// `campaign run`: the runs `indices` one after another (a Slurm array task).
+fn run_some(c: &Campaign, indices: &[usize], exe: &Path, stop: &StopRequests) -> anyhow::Result<()> {
+    let mut failed = 0;
+    for &i in indices {
+        if stop.count() > 0 {
+            anyhow::bail!("stopped before run {i}");
+        }
+        match exec::run_one(c, i, exe, stop)? {
+            None => println!("run {i} ({}) is complete", c.run(i)?.short()),
+            Some(focusnbv::campaign::Outcome::Complete { coverage, .. }) => {
+                println!("run {i} ({}) complete: coverage {coverage:.4}", c.run(i)?.short())
+            }
+            Some(o) => {
+                failed += 1;
+                eprintln!("run {i} ({}) did not complete: {o:?}", c.run(i)?.short());
+            }
+        }
+    }
+    if failed > 0 {
+        anyhow::bail!("{failed} run(s) did not complete");
+    }
+    Ok(())
+}
+
+/// `campaign --slurm`: the runs `todo` as a job array.
+fn submit(c: &Campaign, todo: &[usize], exe: &Path, args: CampaignArgs) -> anyhow::Result<()> {
+    let opts = slurm::SlurmOptions {
+        partition: args.partition,
+        time: args.time,
+        cpus_per_task: args.cpus_per_task,
+        max_parallel: args.max_parallel,
+        dry_run: args.dry_run,
+        ..Default::default()
+    };
+    let s = slurm::submit(c, todo, exe, &opts)?;
+    match &s.job_id {
+        Some(id) => {
+            println!("submitted job {id}: {} array tasks for {} runs ({})", s.tasks, s.runs, s.script.display())
+        }
+        None => println!("wrote {} ({} tasks for {} runs; not submitted)", s.script.display(), s.tasks, s.runs),
+    }
+    Ok(())
+}
+
+/// The runs `todo` on this machine, `jobs` episodes at once, with a progress bar.
+fn run_here(c: &Campaign, todo: &[usize], exe: &Path, jobs: Option<u64>, stop: &StopRequests) -> anyhow::Result<()> {
+    let jobs = jobs.map_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()).max(1), |j| j as usize);
     let bar = indicatif::ProgressBar::new(todo.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("campaign [{bar:30}] {pos}/{len} runs {msg} ({elapsed})")
@@ -263,10 +279,9 @@ pub fn run(args: CampaignArgs) -> anyhow::Result<()> {
             .progress_chars("=> "),
     );
     let mut monitor = CampaignBar(bar);
-    let outcomes = exec::execute(&c, &exe, &todo, jobs, &stop, &mut monitor)?;
+    let outcomes = exec::execute(c, exe, todo, jobs, stop, &mut monitor)?;
     monitor.0.finish_and_clear();
-    let st = c.status();
-    print_status(&out, &st);
+    print_status(&c.root, &c.status());
     let failed = outcomes.iter().filter(|o| matches!(o.1, focusnbv::campaign::Outcome::Failed(_))).count();
     if stop.count() > 0 {
         anyhow::bail!("campaign stopped; rerun the same command to go on");

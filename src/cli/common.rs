@@ -93,7 +93,10 @@ pub fn stop_requests(exit_at: usize) -> Arc<StopRequests> {
     let s = stop.clone();
     let _ = ctrlc::set_handler(move || {
         if s.request() >= exit_at {
-            std::process::exit(130);
+            // _exit, not exit: the other threads are still running, and exit's
+            // C++ static destructors (MuJoCo, OctoMap) could crash under them
+            // SAFETY: _exit(2) ends the process; it touches no Rust state.
+            unsafe { libc::_exit(130) };
         }
     });
     stop

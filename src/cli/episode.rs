@@ -1,11 +1,11 @@
 //! `focusnbv episode`: reconstructs one object with one robot and one method
 //! (NBVs by RSV, motion by the method) and prints its steps.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use focusnbv::episode::config::Profile;
-use focusnbv::episode::{self, EpisodeOptions, LoadedConfig, Method};
+use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method};
 use focusnbv::sim::scene::RobotKind;
 
 use super::common::{print_video, stop_requests, Bar, ObjectArgs};
@@ -104,6 +104,12 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     let r = episode::run(&opts, &mut bar, stop.flag());
     bar.finish();
     let r = r.with_context(|| format!("episode stopped; what was done is in {}", out.display()))?;
+    print_result(&r, &out);
+    Ok(())
+}
+
+/// The steps' table, the totals and what was written.
+fn print_result(r: &EpisodeResult, out: &Path) {
     println!();
     println!(
         "{:>4} {:>6} {:>9} {:>9} {:>12} {:>9} {:>9} {:>9}  termination",
@@ -138,5 +144,4 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     if let Some(v) = &r.video {
         print_video(v);
     }
-    Ok(())
 }

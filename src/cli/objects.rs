@@ -1,13 +1,15 @@
 //! `focusnbv objects`: the object library (list it, export a mesh, render
 //! previews).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use clap::Subcommand;
 use focusnbv::episode::{EpisodeConfig, LoadedConfig};
+use focusnbv::evaluation::ground_truth::{surface_keys, GroundTruth};
 use focusnbv::sim::scene::RobotKind;
-use focusnbv::sim::{mesh_io, objects, preview};
+use focusnbv::sim::{mesh_io, objects, preview, procedural};
+use serde::Serialize;
 
 use super::common::{ObjectArgs, ShapeArgs};
 
@@ -21,14 +23,18 @@ pub struct ObjectsArgs {
 enum ObjectsCommand {
     /// The built-in objects and the library (category/0 and category/1 of
     /// each of the 57 categories): category, size after placement, parts,
-    /// triangles, ground-truth voxels (observable from the cache when a scan
-    /// or episode made it).
+    /// triangles; with --voxels, ground-truth voxels too.
     List {
         /// Only this category (a library category, or `builtin`).
         #[arg(long)]
         category: Option<String>,
         #[arg(long)]
         json: bool,
+        /// Also the surface voxels on the map's grid (each object voxelized:
+        /// about 0.2 s an object) and the observable ones (from the
+        /// ground-truth cache when a scan or episode made it).
+        #[arg(long)]
+        voxels: bool,
         #[command(flatten)]
         object_args: ObjectArgs,
     },
@@ -78,33 +84,19 @@ fn object_cfg(sets: Vec<String>) -> anyhow::Result<EpisodeConfig> {
 
 pub fn run(args: ObjectsArgs) -> anyhow::Result<()> {
     match args.what {
-        ObjectsCommand::List { category, json, object_args } => {
+        ObjectsCommand::List { category, json, voxels, object_args } => {
             let cfg = object_cfg(object_args.sets())?;
-            let names = focusnbv::scan::library_names(category.as_deref())?;
-            let rows = focusnbv::scan::list_objects(&names, &cfg, object_args.cache_dir().as_deref())?;
+            let names = objects::names(category.as_deref())?;
+            let cache_dir = object_args.cache_dir();
+            let mut rows = Vec::with_capacity(names.len());
+            for name in &names {
+                rows.push(ObjectRow::new(name, &cfg, voxels, cache_dir.as_deref())?);
+            }
             if json {
                 println!("{}", serde_json::to_string_pretty(&rows).context("serialising the list")?);
                 return Ok(());
             }
-            println!(
-                "{:<20} {:<15} {:>20} {:>6} {:>9} {:>9} {:>11}",
-                "name", "category", "size x y z (m)", "parts", "triangles", "surface", "observable"
-            );
-            for r in &rows {
-                println!(
-                    "{:<20} {:<15} {:>6.2} {:>6.2} {:>6.2} {:>6} {:>9} {:>9} {:>11}",
-                    r.name,
-                    r.category,
-                    r.size_m[0],
-                    r.size_m[1],
-                    r.size_m[2],
-                    r.parts,
-                    r.triangles,
-                    r.surface_voxels,
-                    r.observable_voxels.map(|v| v.to_string()).unwrap_or_else(|| "not cached".into())
-                );
-            }
-            println!("{} objects", rows.len());
+            print_rows(&rows, voxels);
         }
         ObjectsCommand::Export { name, out, shape_args } => {
             let cfg = object_cfg(shape_args.sets())?;
@@ -119,7 +111,7 @@ pub fn run(args: ObjectsArgs) -> anyhow::Result<()> {
             }
             let cfg = object_cfg(shape_args.sets())?;
             let view = preview::View { azimuth_deg: azimuth, elevation_deg: elevation };
-            let names = if all { focusnbv::sim::procedural::library_names() } else { name.into_iter().collect() };
+            let names = if all { procedural::library_names() } else { name.into_iter().collect() };
             let size = size.unwrap_or(if all { 160 } else { 640 });
             let mut tiles = Vec::with_capacity(names.len());
             for (k, n) in names.iter().enumerate() {
@@ -139,4 +131,74 @@ pub fn run(args: ObjectsArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// One row of `objects list`.
+#[derive(Debug, Clone, Serialize)]
+struct ObjectRow {
+    /// The object's name.
+    name: String,
+    /// Its library category, or `builtin`.
+    category: String,
+    /// Bounding-box size in x, y, z as placed (m).
+    size_m: [f64; 3],
+    /// Number of solid parts.
+    parts: usize,
+    /// Triangles of its mesh (`objects export`).
+    triangles: usize,
+    /// Surface voxels on the map's grid (with --voxels).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    surface_voxels: Option<usize>,
+    /// Observable surface voxels, from the ground-truth cache (with --voxels;
+    /// null: not cached for these settings).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    observable_voxels: Option<Option<usize>>,
+}
+
+impl ObjectRow {
+    /// Object `name` as an episode of `cfg` places it; voxelized when `voxels`.
+    fn new(name: &str, cfg: &EpisodeConfig, voxels: bool, cache_dir: Option<&Path>) -> anyhow::Result<Self> {
+        let o = objects::resolve(name, &cfg.object, &cfg.fit())?;
+        let (lo, hi) = o.extent();
+        let (r, z_min) = (cfg.map.resolution_m, cfg.map.gt_z_min_m);
+        let (surface_voxels, observable_voxels) = if voxels {
+            let observable =
+                cache_dir.and_then(|d| GroundTruth::cached_observable(&o, r, z_min, &cfg.reference_scan(), d));
+            (Some(surface_keys(&o, r, z_min).len()), Some(observable))
+        } else {
+            (None, None)
+        };
+        Ok(ObjectRow {
+            name: name.to_string(),
+            category: procedural::category_of(name).unwrap_or("builtin").to_string(),
+            size_m: [hi.x - lo.x, hi.y - lo.y, hi.z - lo.z],
+            parts: o.parts.len(),
+            triangles: o.to_mesh().triangles.len(),
+            surface_voxels,
+            observable_voxels,
+        })
+    }
+}
+
+/// The rows as a table; the voxel columns with --voxels.
+fn print_rows(rows: &[ObjectRow], voxels: bool) {
+    let head = format!("{:<20} {:<15} {:>20} {:>6} {:>9}", "name", "category", "size x y z (m)", "parts", "triangles");
+    if voxels {
+        println!("{head} {:>9} {:>11}", "surface", "observable");
+    } else {
+        println!("{head}");
+    }
+    for r in rows {
+        let line = format!(
+            "{:<20} {:<15} {:>6.2} {:>6.2} {:>6.2} {:>6} {:>9}",
+            r.name, r.category, r.size_m[0], r.size_m[1], r.size_m[2], r.parts, r.triangles
+        );
+        match (r.surface_voxels, r.observable_voxels) {
+            (Some(s), Some(o)) => {
+                println!("{line} {s:>9} {:>11}", o.map(|v| v.to_string()).unwrap_or_else(|| "not cached".into()))
+            }
+            _ => println!("{line}"),
+        }
+    }
+    println!("{} objects", rows.len());
 }

@@ -3,7 +3,7 @@
 //! Unknown keys and out-of-range values are errors naming the key.
 
 use std::collections::BTreeSet;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -276,6 +276,9 @@ pub struct LoadedConfig {
     /// Dotted keys the profile, the file or `--set` gave (`views.height_m`, ...):
     /// these keep their value in [`LoadedConfig::for_robot`].
     pub user_keys: BTreeSet<String>,
+    /// The configuration file and the keys whose value is its (no later
+    /// `--set` replaced them): a value of these out of range names the file.
+    file: Option<(PathBuf, BTreeSet<String>)>,
 }
 
 impl LoadedConfig {
@@ -291,25 +294,34 @@ impl LoadedConfig {
         for s in profile.sets() {
             apply_set(&mut table, &s, &mut user)?;
         }
+        let mut from_file = None;
         if let Some(path) = file {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| Error::input_file(path, format!("cannot read the configuration: {e}")))?;
             let over: toml::Table =
                 toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid TOML: {e}")))?;
-            merge(&mut table, over, "", &mut user, &path.display().to_string())?;
+            let mut keys = BTreeSet::new();
+            merge(&mut table, over, "", &mut keys, &path.display().to_string())?;
+            user.extend(keys.iter().cloned());
+            from_file = Some((path.to_path_buf(), keys));
             // types and ranges of the file's values, with line and column
             if let Err(e) = toml::from_str::<EpisodeConfig>(&text) {
                 return Err(Error::input_file(path, e.to_string()));
             }
         }
         for s in sets {
-            apply_set(&mut table, s, &mut user)?;
+            let mut keys = BTreeSet::new();
+            apply_set(&mut table, s, &mut keys)?;
+            if let Some((_, file_keys)) = from_file.as_mut() {
+                file_keys.retain(|k| !keys.contains(k));
+            }
+            user.extend(keys);
         }
         let config: EpisodeConfig = toml::Value::Table(table)
             .try_into()
             .map_err(|e: toml::de::Error| bad(format!("configuration: {}", e.message())))?;
         // validated with the robot's defaults in: see `for_robot` (and `episode::run`)
-        Ok(Self { config, user_keys: user })
+        Ok(Self { config, user_keys: user, file: from_file })
     }
 
     /// Robot-specific defaults for what the user did not set: view height,
@@ -342,8 +354,31 @@ impl LoadedConfig {
         if !self.user_keys.contains("rrt.clearance_m") {
             c.rrt.clearance_m = spec.ee_sphere.radius;
         }
-        c.validate()?;
+        if let Err(e) = c.validate() {
+            return Err(self.name_the_file(e));
+        }
         Ok(self)
+    }
+
+    /// A validation error about a key (`camera.width = ...`, or
+    /// `camera.width/height = ...` for two) the file gave, as an error of
+    /// that file.
+    fn name_the_file(&self, e: Error) -> Error {
+        let (Some((path, keys)), Error::Input(msg)) = (&self.file, &e) else { return e };
+        // the message names its keys in full (`map.box_size_xy_m and
+        // map.box_height_m`), or its section first and then their last parts
+        // (`camera.width/height`, `rrt: step_m, ...`)
+        let section = msg.split(['.', ' ', ':', '=']).next().unwrap_or("");
+        let words: BTreeSet<&str> = msg.split(|c: char| !(c.is_alphanumeric() || c == '_')).collect();
+        let named = |k: &String| {
+            msg.contains(k.as_str())
+                || k.split_once('.').is_some_and(|(sect, rest)| sect == section && words.contains(rest))
+        };
+        if keys.iter().any(named) {
+            Error::input_file(path, msg.clone())
+        } else {
+            e
+        }
     }
 }
 
@@ -500,6 +535,30 @@ mod tests {
             let e = c.validate().unwrap_err();
             assert!(e.is_input() && e.to_string().contains(key), "{s}: {e}");
         }
+    }
+
+    /// A value out of range that the file gave names the file; the same key
+    /// replaced by `--set` names only the key.
+    #[test]
+    fn out_of_range_values_from_a_file_name_the_file() {
+        let spec = crate::sim::scene::RobotKind::Wheeled.spec();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("lab.toml");
+        std::fs::write(&path, "[camera]\nheight = 4\n\n[map]\nresolution_m = 0.05\n").unwrap();
+        let e = LoadedConfig::load(Some(&path), &[]).unwrap().for_robot(spec).unwrap_err();
+        assert!(e.to_string().contains("lab.toml") && e.to_string().contains("camera.width/height"), "{e}");
+        let fine = LoadedConfig::load(Some(&path), &sets(&["camera.height=240"])).unwrap().for_robot(spec);
+        assert!(fine.is_ok());
+        let e = LoadedConfig::load(Some(&path), &sets(&["camera.height=240", "nbvs=0"]))
+            .unwrap()
+            .for_robot(spec)
+            .unwrap_err();
+        assert!(!e.to_string().contains("lab.toml") && e.to_string().contains("nbvs"), "{e}");
+        let e = LoadedConfig::load(Some(&path), &sets(&["map.resolution_m=-1", "camera.height=240"]))
+            .unwrap()
+            .for_robot(spec)
+            .unwrap_err();
+        assert!(!e.to_string().contains("lab.toml") && e.to_string().contains("map.resolution_m"), "{e}");
     }
 
     #[test]

@@ -34,8 +34,8 @@ pub use methods::{Method, Strategy};
 use record::Segment;
 pub use record::{auc, EpisodeResult, StepRecord};
 use segment::check_stop;
-pub use setup::export_scene;
 use setup::Episode;
+pub use setup::{export_scene, EpisodeScene};
 use timing::{Stage, WallBreakdown};
 
 /// What to run: robot, object, method, scene, settings, and where results go.
@@ -150,12 +150,19 @@ impl Episode {
         let result = &mut self.recorder.result;
         result.wall_s = wall_s;
         result.wall_breakdown = WallBreakdown::new(&self.timer, wall_s, send_wait, waits);
-        result.complete = outcome.is_ok() && result.steps.len() == self.cfg.nbvs + 1;
         let map_written =
             self.map.map().and_then(|mut m| Ok(m.tree.write_binary(&self.recorder.dir().join("map.bt"))?));
         // the overview's last images go into the log before it closes
         let video = self.overview.take().map(|o| o.finish()).transpose().map(Option::flatten);
         let log_closed = self.log.as_mut().map_or(Ok(()), |l| l.close());
+        // result.json comes last: complete means every other output is whole,
+        // so a campaign may count it complete even if the process dies after
+        let result = &mut self.recorder.result;
+        result.complete = outcome.is_ok()
+            && result.steps.len() == self.cfg.nbvs + 1
+            && map_written.is_ok()
+            && video.is_ok()
+            && log_closed.is_ok();
         self.recorder.write()?;
         outcome?;
         map_written?;

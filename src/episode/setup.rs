@@ -25,8 +25,8 @@ use crate::planning::rays::{Fov, RsvGain};
 use crate::planning::view_space;
 use crate::robot::Robot;
 use crate::sim::camera::DepthCamera;
-use crate::sim::objects;
-use crate::sim::scene::{load_obstacles, Scene, SceneSpec};
+use crate::sim::objects::{self, Object};
+use crate::sim::scene::{load_obstacles, Obstacle, Scene, SceneSpec};
 
 use super::config::{Compression, EpisodeConfig};
 
@@ -82,19 +82,8 @@ pub fn setup(
     cfg.validate()?;
     let out = &opts.out;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let object = objects::resolve(&opts.object, &cfg.object, &cfg.fit())?;
-    let obstacles = load_obstacles(&opts.scene)?;
+    let EpisodeScene { object, obstacles, scene, robot } = EpisodeScene::build(opts)?;
     let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
-    let spec = SceneSpec {
-        object: &object,
-        robot: Some(opts.robot),
-        obstacles: obstacles.clone(),
-        camera: cfg.camera,
-        scan_rig: false,
-    };
-    let mut scene = Scene::build(&spec)?;
-    let robot = Robot::resolve(&scene, opts.robot)?;
-    robot.set_home(&mut scene);
     let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
     let mut map = PipelinedMap::new(Map::new(&cfg.map, &cfg.camera)?, cfg.threaded_integration)?;
     map.set_trace_threads(opts.threads)?;
@@ -157,18 +146,49 @@ pub fn setup(
     })
 }
 
+/// The world an episode of `opts` starts in: its object, its obstacles and
+/// the MuJoCo scene of both with the robot at home.
+pub struct EpisodeScene {
+    /// The object, placed.
+    pub object: Object,
+    /// The scene's obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// The MuJoCo scene, the robot at home.
+    pub scene: Scene,
+    /// The robot, resolved in the scene.
+    pub robot: Robot,
+}
+
+impl EpisodeScene {
+    /// Builds the scene of `opts` (settings not validated here).
+    pub fn build(opts: &EpisodeOptions) -> Result<Self> {
+        let cfg = &opts.config;
+        let object = objects::resolve(&opts.object, &cfg.object, &cfg.fit())?;
+        let obstacles = load_obstacles(&opts.scene)?;
+        let mut scene = Scene::build(&Self::spec(opts, &object, &obstacles))?;
+        let robot = Robot::resolve(&scene, opts.robot)?;
+        robot.set_home(&mut scene);
+        Ok(Self { object, obstacles, scene, robot })
+    }
+
+    fn spec<'a>(opts: &EpisodeOptions, object: &'a Object, obstacles: &[Obstacle]) -> SceneSpec<'a> {
+        SceneSpec {
+            object,
+            robot: Some(opts.robot),
+            obstacles: obstacles.to_vec(),
+            camera: opts.config.camera,
+            scan_rig: false,
+        }
+    }
+}
+
 /// Writes the scene of `opts` (the robot at home, the object, the
 /// obstacles, the camera) for MuJoCo's own tools, without running the
 /// episode: `dir/scene.xml` and its meshes ([`crate::sim::scene::export`]).
 pub fn export_scene(opts: &EpisodeOptions, dir: &std::path::Path) -> Result<std::path::PathBuf> {
-    let cfg = &opts.config;
-    cfg.validate()?;
-    let object = objects::resolve(&opts.object, &cfg.object, &cfg.fit())?;
-    let obstacles = load_obstacles(&opts.scene)?;
-    let spec = SceneSpec { object: &object, robot: Some(opts.robot), obstacles, camera: cfg.camera, scan_rig: false };
-    let mut scene = Scene::build(&spec)?;
-    Robot::resolve(&scene, opts.robot)?.set_home(&mut scene);
-    crate::sim::scene::export(&spec, &scene, dir)
+    opts.config.validate()?;
+    let e = EpisodeScene::build(opts)?;
+    crate::sim::scene::export(&EpisodeScene::spec(opts, &e.object, &e.obstacles), &e.scene, dir)
 }
 
 /// What the fixed overview camera frames: the object's centre, and the view

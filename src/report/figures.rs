@@ -4,32 +4,12 @@
 //! coverage of each method against the baseline.
 
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::analysis::{GroupReport, Metric};
 use crate::error::{Error, Result};
-
-/// Where the text font is looked for (DejaVu Sans, Debian's fonts-dejavu-core);
-/// `FOCUSNBV_FONT` names another TrueType file.
-pub const FONT: &str = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-
-/// Registers the text font with plotters (once; later calls return the first result).
-pub(crate) fn font() -> Result<()> {
-    static LOADED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
-    LOADED
-        .get_or_init(|| {
-            let path = std::env::var("FOCUSNBV_FONT").unwrap_or_else(|_| FONT.to_string());
-            let bytes = std::fs::read(&path)
-                .map_err(|e| format!("{path}: {e} (the figures need a TrueType font: make setup installs fonts-dejavu-core, or set FOCUSNBV_FONT)"))?;
-            plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(bytes.into_boxed_slice()))
-                .map_err(|_| format!("{path}: not a TrueType font"))
-        })
-        .clone()
-        .map_err(Error::Runtime)
-}
 
 fn fig_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Runtime(format!("drawing a figure: {e:?}"))
@@ -42,7 +22,7 @@ trait Draw {
 
 /// Draws `fig` into `stem.svg` and `stem.png` of `size` pixels; returns the SVG's path.
 fn both(stem: &Path, size: (u32, u32), fig: &impl Draw) -> Result<PathBuf> {
-    font()?;
+    crate::font::register()?;
     let svg = stem.with_extension("svg");
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();

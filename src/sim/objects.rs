@@ -231,6 +231,28 @@ pub fn resolve(spec: &str, cfg: &ObjectConfig, fit: &Fit) -> Result<Object> {
     place(raw, cfg, fit)
 }
 
+/// The built-ins and the library's names, in that order; with `category`,
+/// only that library category's (or `builtin`: the built-ins).
+pub fn names(category: Option<&str>) -> Result<Vec<String>> {
+    let builtin = BUILTIN.iter().map(|s| s.to_string());
+    let library = crate::sim::procedural::library_names();
+    Ok(match category {
+        None => builtin.chain(library).collect(),
+        Some("builtin") => builtin.collect(),
+        Some(c) => {
+            let names: Vec<String> =
+                library.into_iter().filter(|n| crate::sim::procedural::category_of(n) == Some(c)).collect();
+            if names.is_empty() {
+                return Err(Error::Input(format!(
+                    "unknown category '{c}': expected builtin or one of {}",
+                    crate::sim::procedural::category_names().join(", ")
+                )));
+            }
+            names
+        }
+    })
+}
+
 /// Scales the object by `cfg.scale` (diagonal and longest shrunk where needed
 /// to fit `fit`), centres its bounding box on the z axis, stands it on the
 /// floor and, with `cfg.grid_offset`, shifts it by the sub-voxel offset that

@@ -99,7 +99,7 @@ pub fn write_contact_sheet(path: &Path, tiles: &[(String, Rgb)], columns: usize)
     let size = (w * columns as u32, (h + label_h) * rows as u32);
     let root = BitMapBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| Error::Render(format!("drawing: {e}")))?;
-    crate::report::figures::font()?;
+    crate::font::register()?;
     let font = ("sans-serif", label_h as f64 * 0.8).into_font();
     for (k, (name, img)) in tiles.iter().enumerate() {
         let (c, r) = ((k % columns) as i32, (k / columns) as i32);

@@ -339,7 +339,7 @@ fn meridian(c: V3, radii: V3, off: f64, az: f64, el: (f64, f64)) -> Vec<V3> {
 /// A flat ring round the z axis at `c`: inner and outer edges given as
 /// (x, y) radii at each azimuth by `edge(azimuth, outer)`, from `z.0` to `z.1`
 /// above `c` at the inner edge, the outer edge lowered by `droop`.
-fn ring_plate(b: &mut Builder, c: V3, edge: impl Fn(f64, bool) -> [f64; 2], z: (f64, f64), droop: f64) {
+fn brim_plate(b: &mut Builder, c: V3, edge: impl Fn(f64, bool) -> [f64; 2], z: (f64, f64), droop: f64) {
     let row = |outer: bool, dz: f64| -> Vec<Point3<f64>> {
         (0..RING_SEGMENTS)
             .map(|i| {
@@ -368,7 +368,7 @@ fn helmet(b: &mut Builder) {
             let full = b.chance(0.4);
             let (bw, peak) = (b.r(0.03, 0.05), b.r(0.04, 0.06));
             let brim = move |a: f64| if full { bw } else { 0.012 + peak * a.cos().max(0.0).powi(2) };
-            ring_plate(
+            brim_plate(
                 b,
                 c,
                 |a, outer| if outer { [r[0] + brim(a), r[1] + brim(a)] } else { [r[0] - t / 2.0, r[1] - t / 2.0] },
@@ -379,7 +379,7 @@ fn helmet(b: &mut Builder) {
             for s in [1.0, -1.0] {
                 tube(b, &meridian(c, r, 0.002, s * 0.35, (0.3, PI - 0.6)), 0.005);
             }
-            ring_plate(
+            brim_plate(
                 b,
                 [0.0, 0.0, zr + 0.01],
                 |_, outer| if outer { [r[0] - 0.02, r[1] - 0.02] } else { [r[0] - 0.026, r[1] - 0.026] },
@@ -469,7 +469,7 @@ fn cap(b: &mut Builder) {
         let from = if snap && k == 3 { 0.45 } else { 0.03 };
         tube(b, &meridian(c, r, 0.0, az, (from, FRAC_PI_2 - 0.08)), 0.0016);
     }
-    ring_plate(
+    brim_plate(
         b,
         c,
         |_, outer| if outer { [r[0] - t, r[1] - t] } else { [r[0] - t - 0.004, r[1] - t - 0.004] },

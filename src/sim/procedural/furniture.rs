@@ -95,7 +95,7 @@ impl Frame {
 
 /// A carcass open at its front (+x): sides, top, bottom and (when `back`) a
 /// back panel of board thickness `t`, filling the box at `c` of `size`.
-fn open_box(b: &mut Builder, c: [f64; 3], size: [f64; 3], t: f64, back: bool) {
+fn front_open_carcass(b: &mut Builder, c: [f64; 3], size: [f64; 3], t: f64, back: bool) {
     let [x, y, z] = c;
     let [dx, dy, dz] = size;
     if back {
@@ -188,7 +188,7 @@ fn dome_profile(r: f64, h: f64, t: f64) -> Vec<(f64, f64)> {
 /// (squareness 2: an ellipse; larger: a squarer rounded rectangle); a ring of
 /// zero size is one point on the axis. The rings run like a lathe profile:
 /// outside going up, inside coming down for a vessel.
-fn loft(b: &mut Builder, c: [f64; 3], rings: &[[f64; 4]]) {
+fn ring_stack(b: &mut Builder, c: [f64; 3], rings: &[[f64; 4]]) {
     const N: usize = 48;
     let mut vertices = Vec::new();
     let mut starts = Vec::new();
@@ -263,7 +263,7 @@ fn pillow_mesh(b: &mut Builder, pose: Isometry3<f64>, size: [f64; 3], edge: f64,
 /// A plate with a round hole (a washer's front, a top loader's deck): the
 /// rectangle of half sizes `half` (local u, v) less the circle `hole` =
 /// [u, v, radius], `thickness` along local w, placed by `pose`.
-fn ring_plate(b: &mut Builder, pose: Isometry3<f64>, half: [f64; 2], hole: [f64; 3], thickness: f64) {
+fn holed_plate(b: &mut Builder, pose: Isometry3<f64>, half: [f64; 2], hole: [f64; 3], thickness: f64) {
     const N: usize = 32; // a multiple of 8, so the rectangle's corners are ring points
     let mut vertices = Vec::new();
     for w in [-thickness / 2.0, thickness / 2.0] {
@@ -323,7 +323,7 @@ fn bathtub(b: &mut Builder) {
         let slope = b.r(0.05, 0.12); // the inside narrows towards the floor
         let (ia, iw) = (a - wall, w - wall);
         let fl = [ia - slope, iw - 0.6 * slope];
-        loft(
+        ring_stack(
             b,
             [0.0; 3],
             &[
@@ -342,7 +342,7 @@ fn bathtub(b: &mut Builder) {
         let t = b.r(0.03, 0.05);
         let (ba, bw) = (a * b.r(0.72, 0.85), w * b.r(0.7, 0.85));
         let ft = 1.5 * t;
-        loft(
+        ring_stack(
             b,
             [0.0, 0.0, lift],
             &[
@@ -364,7 +364,7 @@ fn bathtub(b: &mut Builder) {
             }
         } else {
             let (pa, pw) = (ba * 0.85, bw * 0.8);
-            loft(
+            ring_stack(
                 b,
                 [0.0; 3],
                 &[[0.0, 0.0, 0.0, e], [pa, pw, 0.0, e], [pa, pw, lift + 0.01, e], [0.0, 0.0, lift + 0.01, e]],
@@ -774,7 +774,7 @@ fn bookshelf(b: &mut Builder) {
     }
     let back = b.chance(0.75);
     let body_h = h - base;
-    open_box(b, [0.0, 0.0, base + body_h / 2.0], [d, w, body_h], t, back);
+    front_open_carcass(b, [0.0, 0.0, base + body_h / 2.0], [d, w, body_h], t, back);
     let x_back = -d / 2.0 + if back { t } else { 0.0 };
     let bays = if w > 0.8 && b.chance(0.5) { 2 } else { 1 };
     if bays == 2 {
@@ -824,7 +824,7 @@ fn cabinet(b: &mut Builder) {
         b.cuboid([-0.02, 0.0, z0 / 2.0], [d - 0.04, w - 0.02, z0]);
     }
     let body_h = h - z0;
-    open_box(b, [0.0, 0.0, z0 + body_h / 2.0], [d, w, body_h], t, true);
+    front_open_carcass(b, [0.0, 0.0, z0 + body_h / 2.0], [d, w, body_h], t, true);
     if b.chance(0.4) {
         let tt = 0.025_f64.max(th);
         b.cuboid([0.015, 0.0, h + tt / 2.0], [d + 0.03, w + 0.04, tt]);
@@ -901,7 +901,7 @@ fn dishwasher(b: &mut Builder) {
     let dt = b.r(0.05, 0.07);
     let body_d = d - dt;
     let bx = -dt / 2.0; // the body's centre x
-    open_box(b, [bx, 0.0, (kick + h) / 2.0], [body_d, w, h - kick], t, true);
+    front_open_carcass(b, [bx, 0.0, (kick + h) / 2.0], [body_d, w, h - kick], t, true);
     for s in [-1.0, 1.0] {
         b.cuboid([bx, s * (w - t) / 2.0, kick / 2.0], [body_d, t, kick]);
     }
@@ -984,7 +984,7 @@ fn file_cabinet(b: &mut Builder) {
     let out = d * b.r(0.5, 0.8);
     let th = thin_limit([d + if pulled < n { out } else { 0.0 }, w, h]);
     let t = 0.012_f64.max(th);
-    open_box(b, [0.0, 0.0, (base + h) / 2.0], [d, w, h - base], t, true);
+    front_open_carcass(b, [0.0, 0.0, (base + h) / 2.0], [d, w, h - base], t, true);
     if castors {
         for (sx, sy) in CORNERS {
             let (x, y) = (sx * (d / 2.0 - 0.06), sy * (w / 2.0 - 0.05));
@@ -1311,7 +1311,7 @@ fn microwave(b: &mut Builder) {
     let t = 0.01_f64.max(th);
     let foot = b.r(0.008, 0.018);
     let zc = foot + h / 2.0;
-    open_box(b, [0.0, 0.0, zc], [d, w, h], t, true);
+    front_open_carcass(b, [0.0, 0.0, zc], [d, w, h], t, true);
     // the control column (+y, the viewer's right) is solid behind its panel
     b.cuboid([0.0, w / 2.0 - panel / 2.0, zc], [d, panel, h]);
     // turntable on a roller ring and hub
@@ -1656,7 +1656,7 @@ fn stove(b: &mut Builder) {
     let th = thin_limit([d + 0.8, w, h + backguard]);
     let t = b.r(0.015, 0.025).max(th);
     let foot = b.r(0.015, 0.04);
-    open_box(b, [0.0, 0.0, (foot + h) / 2.0], [d, w, h - foot], t, true);
+    front_open_carcass(b, [0.0, 0.0, (foot + h) / 2.0], [d, w, h - foot], t, true);
     for (sx, sy) in CORNERS {
         b.post(sx * (d / 2.0 - 0.05), sy * (w / 2.0 - 0.05), 0.02_f64.max(th / 2.0), 0.0, foot + 0.005);
     }
@@ -1775,7 +1775,7 @@ fn table(b: &mut Builder) {
         _ => {
             let e = b.r(2.0, 5.0);
             let (a, c) = (len / 2.0, wid / 2.0);
-            loft(b, [0.0, 0.0, under], &[[0.0, 0.0, 0.0, e], [a, c, 0.0, e], [a, c, tt, e], [0.0, 0.0, tt, e]]);
+            ring_stack(b, [0.0, 0.0, under], &[[0.0, 0.0, 0.0, e], [a, c, 0.0, e], [a, c, tt, e], [0.0, 0.0, tt, e]]);
         }
     }
     let support = if shape == 1 { b.int(0, 1) } else { b.int(0, 2) };
@@ -1991,7 +1991,7 @@ fn front_loader(b: &mut Builder) {
     let t = b.r(0.015, 0.025).max(th);
     let foot = b.r(0.015, 0.03);
     let panel_h = b.r(0.1, 0.14);
-    open_box(b, [0.0, 0.0, (foot + h) / 2.0], [d, w, h - foot], t, true);
+    front_open_carcass(b, [0.0, 0.0, (foot + h) / 2.0], [d, w, h - foot], t, true);
     for (sx, sy) in CORNERS {
         b.post(sx * (d / 2.0 - 0.05), sy * (w / 2.0 - 0.05), 0.02, 0.0, foot + 0.005);
     }
@@ -2000,7 +2000,7 @@ fn front_loader(b: &mut Builder) {
     let zc = (fz0 + fz1) / 2.0;
     let dr = ((fz1 - fz0) / 2.0 - t - 0.01).min(w / 2.0 - t - 0.01);
     let hole_r = (dr - 0.03).min(b.r(0.15, 0.2));
-    ring_plate(
+    holed_plate(
         b,
         yz_plane(d / 2.0 - t / 2.0) * Isometry3::translation(0.0, zc, 0.0),
         [w / 2.0, (fz1 - fz0) / 2.0],
@@ -2053,7 +2053,7 @@ fn top_loader(b: &mut Builder) {
     let t = b.r(0.015, 0.025).max(th);
     let foot = b.r(0.015, 0.03);
     let zc = (foot + h - t) / 2.0;
-    open_box(b, [0.0, 0.0, zc], [d, w, h - t - foot], t, true);
+    front_open_carcass(b, [0.0, 0.0, zc], [d, w, h - t - foot], t, true);
     b.cuboid([(d - t) / 2.0, 0.0, zc], [t, w - 2.0 * t, h - t - foot]);
     for (sx, sy) in CORNERS {
         b.post(sx * (d / 2.0 - 0.05), sy * (w / 2.0 - 0.05), 0.02, 0.0, foot + 0.005);
@@ -2062,7 +2062,7 @@ fn top_loader(b: &mut Builder) {
     let cd = b.r(0.08, 0.12);
     let hole_r = ((d - cd) / 2.0 - 0.06).min(w / 2.0 - 0.06);
     let hx = cd / 2.0;
-    ring_plate(b, Isometry3::translation(0.0, 0.0, h - t / 2.0), [d / 2.0, w / 2.0], [hx, 0.0, hole_r], t);
+    holed_plate(b, Isometry3::translation(0.0, 0.0, h - t / 2.0), [d / 2.0, w / 2.0], [hx, 0.0, hole_r], t);
     b.cuboid([-d / 2.0 + cd / 2.0, 0.0, h + ch / 2.0], [cd, w, ch]);
     knob(b, &WORLD, [-d / 2.0 + cd, -w * 0.3, h + ch / 2.0], (ch * 0.25).max(th));
     knob(b, &WORLD, [-d / 2.0 + cd, w * 0.3, h + ch / 2.0], (ch * 0.2).max(th));
@@ -2210,7 +2210,7 @@ fn grandfather_clock(b: &mut Builder) {
     b.cuboid([0.0, 0.0, feet + base_h / 2.0], [d, w, base_h]);
     // trunk: an open-fronted box with a door frame, the pendulum and weights inside
     let (z1, z2) = (feet + base_h, h - hood_h);
-    open_box(b, [-(d - td) / 2.0, 0.0, (z1 + z2) / 2.0], [td, tw, z2 - z1], t, true);
+    front_open_carcass(b, [-(d - td) / 2.0, 0.0, (z1 + z2) / 2.0], [td, tw, z2 - z1], t, true);
     let front = td / 2.0 - (d - td) / 2.0;
     let door = Frame { o: [front, 0.0, 0.0], rpy: [0.0; 3] };
     frame_strips(b, &door, [-tw / 2.0, tw / 2.0], [z1 + 0.03, z2 - 0.03], t, 0.05);

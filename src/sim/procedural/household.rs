@@ -4,7 +4,8 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use super::{signed_volume, Builder, Generator};
+use super::shells::{centre_capped_tube, ellipse_arc, push_outward};
+use super::{Builder, Generator};
 
 /// The categories of this file.
 pub(super) const CATEGORIES: &[(&str, Generator)] = &[
@@ -71,15 +72,16 @@ fn round_bin(b: &mut Builder, pedal: bool) {
         let z = h - 0.07;
         let r = radius_at(&outer, z) - 0.004;
         for s in [-1.0, 1.0] {
-            let grip = arc([0.0, s * r, z], [0.0, s, 0.0], [0.0, 0.0, 1.0], [0.03, 0.03], [-FRAC_PI_2, FRAC_PI_2], 10);
-            tube(b, &grip, 0.007);
+            let grip =
+                ellipse_arc([0.0, s * r, z], [0.0, s, 0.0], [0.0, 0.0, 1.0], [0.03, 0.03], [-FRAC_PI_2, FRAC_PI_2], 10);
+            centre_capped_tube(b, &grip, 0.007);
         }
     }
 }
 
 fn square_bin(b: &mut Builder) {
     let (l, w, h) = (b.r(0.25, 0.4), b.r(0.2, 0.3), b.r(0.3, 0.65));
-    open_box(b, [0.0, 0.0], 0.0, [l, w, h], 0.01);
+    open_top_box(b, [0.0, 0.0], 0.0, [l, w, h], 0.01);
     for s in [-1.0, 1.0] {
         b.cuboid([s * (l / 2.0 + 0.004), 0.0, h - 0.01], [0.018, w + 0.026, 0.02]);
         b.cuboid([0.0, s * (w / 2.0 + 0.004), h - 0.01], [l + 0.026, 0.018, 0.02]);
@@ -100,7 +102,7 @@ fn square_bin(b: &mut Builder) {
 fn wheelie_bin(b: &mut Builder) {
     let (l, w, h) = (b.r(0.55, 0.75), b.r(0.48, 0.6), b.r(0.85, 1.05));
     let (wr, z0) = (b.r(0.09, 0.11), 0.06);
-    open_box(b, [0.0, 0.0], z0, [l, w, h - z0], 0.015);
+    open_top_box(b, [0.0, 0.0], z0, [l, w, h - z0], 0.015);
     b.cuboid([l / 2.0 - 0.05, 0.0, z0 / 2.0 + 0.005], [0.06, w * 0.8, z0 + 0.01]);
     let ax = -l / 2.0 - 0.02;
     b.cylinder([ax, -w / 2.0 - 0.06, wr], [ax, w / 2.0 + 0.06, wr], 0.015);
@@ -328,8 +330,8 @@ fn can(b: &mut Builder) {
             for side in [-1.0, 1.0] {
                 b.cuboid([0.0, side * (r + 0.003), ez], [0.02, 0.008, 0.025]);
             }
-            let wire = arc([0.0, 0.0, ez], [0.0, 1.0, 0.0], [s, 0.0, c], [r + 0.008, r * 0.9], [0.0, PI], 16);
-            tube(b, &wire, 0.0022);
+            let wire = ellipse_arc([0.0, 0.0, ez], [0.0, 1.0, 0.0], [s, 0.0, c], [r + 0.008, r * 0.9], [0.0, PI], 16);
+            centre_capped_tube(b, &wire, 0.0022);
             let g = [r * 0.9 * s, 0.0, ez + r * 0.9 * c];
             b.cylinder([g[0], -0.03, g[2]], [g[0], 0.03, g[2]], 0.008);
         }
@@ -458,9 +460,9 @@ fn flowerpot(b: &mut Builder) {
     let (soil_z, soil_r) = if square {
         let s = 2.0 * rt;
         if saucer {
-            open_box(b, [0.0, 0.0], 0.0, [s + 0.04, s + 0.04, 0.025], 0.005);
+            open_top_box(b, [0.0, 0.0], 0.0, [s + 0.04, s + 0.04, 0.025], 0.005);
         }
-        open_box(b, [0.0, 0.0], z0, [s, s, h], 0.012);
+        open_top_box(b, [0.0, 0.0], z0, [s, s, h], 0.012);
         for k in [-1.0, 1.0] {
             b.cuboid([k * (s / 2.0 + 0.004), 0.0, z0 + h - 0.012], [0.02, s + 0.028, 0.024]);
             b.cuboid([0.0, k * (s / 2.0 + 0.004), z0 + h - 0.012], [s + 0.028, 0.02, 0.024]);
@@ -916,20 +918,20 @@ fn earphone(b: &mut Builder) {
         );
         b.torus([0.0, s * (half + cush), zc], [0.0, 1.0, 0.0], rc - cush, cush);
         b.cylinder([0.0, y_out - s * 0.002, zc], [0.0, y_out + s * 0.004, zc], rc * 0.45);
-        let yoke = arc([0.0, s * y_yoke, zc], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [ry, ry], [0.0, PI], 14);
-        tube(b, &yoke, 0.0045);
+        let yoke = ellipse_arc([0.0, s * y_yoke, zc], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [ry, ry], [0.0, PI], 14);
+        centre_capped_tube(b, &yoke, 0.0045);
         for x in [1.0, -1.0] {
             b.cylinder([x * (ry + 0.004), s * y_yoke, zc], [x * (rc - 0.006), s * y_yoke, zc], 0.005);
         }
         b.cuboid([0.0, s * y_yoke, (zc + ry + band_z) / 2.0 + 0.004], [0.022, 0.008, band_z - zc - ry + 0.016]);
     }
-    let band = arc([0.0, 0.0, band_z], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [y_yoke, band_h], [0.0, PI], 12);
+    let band = ellipse_arc([0.0, 0.0, band_z], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [y_yoke, band_h], [0.0, PI], 12);
     if style == 2 {
         for x in [-0.012, 0.012] {
             let rail: Vec<[f64; 3]> = band.iter().map(|p| [x, p[1], p[2]]).collect();
-            tube(b, &rail, 0.0025);
+            centre_capped_tube(b, &rail, 0.0025);
         }
-        let strap = arc(
+        let strap = ellipse_arc(
             [0.0, 0.0, band_z],
             [0.0, 1.0, 0.0],
             [0.0, 0.0, 1.0],
@@ -945,7 +947,7 @@ fn earphone(b: &mut Builder) {
         beams(b, &band, 0.026, 0.006);
     }
     if style == 0 {
-        let pad = arc(
+        let pad = ellipse_arc(
             [0.0, 0.0, band_z],
             [0.0, 1.0, 0.0],
             [0.0, 0.0, 1.0],
@@ -963,7 +965,7 @@ fn earphone(b: &mut Builder) {
             [rc + 0.05, -half - 0.01, zc - rc * 0.45],
             [rc + 0.09, -half * 0.5, zc - rc * 0.3],
         ];
-        tube(b, &boom, 0.003);
+        centre_capped_tube(b, &boom, 0.003);
         b.ellipsoid([rc + 0.095, -half * 0.45, zc - rc * 0.29], [0.011, 0.008, 0.008]);
     }
     if b.chance(0.4) {
@@ -976,7 +978,7 @@ fn earphone(b: &mut Builder) {
             [-rc - 0.12, -0.02, 0.003],
             [-rc - 0.14, -0.07, 0.003],
         ];
-        tube(b, &cable, 0.0022);
+        centre_capped_tube(b, &cable, 0.0022);
         b.cylinder([-rc - 0.14, -0.068, 0.004], [-rc - 0.14, -0.1, 0.004], 0.004);
     }
 }
@@ -1005,7 +1007,7 @@ fn faucet(b: &mut Builder) {
             let (sr, reach) = (b.r(0.01, 0.013), b.r(0.09, 0.14));
             b.post(0.0, 0.0, sr + 0.004, hb - 0.005, hb + 0.025);
             let zs = hb + 0.02;
-            let mut spout = arc(
+            let mut spout = ellipse_arc(
                 [reach / 2.0, 0.0, zs],
                 [1.0, 0.0, 0.0],
                 [0.0, 0.0, 1.0],
@@ -1014,7 +1016,7 @@ fn faucet(b: &mut Builder) {
                 12,
             );
             spout.push([reach, 0.0, zs - 0.012]);
-            tube(b, &spout, sr);
+            centre_capped_tube(b, &spout, sr);
             aerator(b, [reach, 0.0, zs - 0.012], sr);
             let style = b.int(0, 2);
             for s in [-1.0, 1.0] {
@@ -1053,8 +1055,8 @@ fn faucet(b: &mut Builder) {
             let hc = if kind == 0 { b.r(0.12, 0.2) } else { b.r(0.2, 0.3) };
             b.post(0.0, 0.0, rcol, 0.0, hc);
             let (sr, reach, rise) = (b.r(0.009, 0.013), b.r(0.07, 0.12), b.r(0.08, 0.16));
-            let spout = arc([reach, 0.0, hc], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [reach, rise], [PI, 0.0], 18);
-            tube(b, &spout, sr);
+            let spout = ellipse_arc([reach, 0.0, hc], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [reach, rise], [PI, 0.0], 18);
+            centre_capped_tube(b, &spout, sr);
             let end = [2.0 * reach, 0.0, hc];
             if kind == 3 {
                 b.cylinder([end[0], 0.0, hc + 0.01], [end[0], 0.0, hc - 0.06], sr + 0.008);
@@ -1143,7 +1145,7 @@ fn keyboard(b: &mut Builder) {
             [0.03, d / 2.0 + 0.07, 0.003],
             [0.12, d / 2.0 + 0.09, 0.003],
         ];
-        tube(b, &cable, 0.0025);
+        centre_capped_tube(b, &cable, 0.0025);
     }
 }
 
@@ -1395,7 +1397,7 @@ fn microphone(b: &mut Builder) {
                 let tail = back - dir * 0.01;
                 let cable =
                     [arr(tail), arr(tail - dir * 0.04), [tail.x - 0.06, 0.02, 0.003], [tail.x - 0.1, 0.07, 0.003]];
-                tube(b, &cable, 0.003);
+                centre_capped_tube(b, &cable, 0.003);
             }
         }
         2 => {
@@ -1431,7 +1433,7 @@ fn microphone(b: &mut Builder) {
             let x0 = -bl * 0.3;
             let mut neck = vec![[x0, 0.0, bh - 0.005], [x0, 0.0, bh + rise * 0.4]];
             neck.extend(
-                arc(
+                ellipse_arc(
                     [x0 + reach, 0.0, bh + rise * 0.4],
                     [1.0, 0.0, 0.0],
                     [0.0, 0.0, 1.0],
@@ -1442,7 +1444,7 @@ fn microphone(b: &mut Builder) {
                 .into_iter()
                 .skip(1),
             );
-            tube(b, &neck, 0.005);
+            centre_capped_tube(b, &neck, 0.005);
             let (p, q) = (neck[neck.len() - 2], neck[neck.len() - 1]);
             let dir = (v3(q) - v3(p)).normalize();
             let tip = v3(q) + dir * 0.04;
@@ -1836,7 +1838,7 @@ fn ring(b: &mut Builder, a: [f64; 3], axis: [f64; 3], radii: [f64; 2], len: f64)
 
 /// An open-topped box of four walls `t` thick on a floor: outer `size`,
 /// centred over `c`, standing on `z0`.
-fn open_box(b: &mut Builder, c: [f64; 2], z0: f64, size: [f64; 3], t: f64) {
+fn open_top_box(b: &mut Builder, c: [f64; 2], z0: f64, size: [f64; 3], t: f64) {
     let [l, w, h] = size;
     b.cuboid([c[0], c[1], z0 + t / 2.0], [l, w, t]);
     for s in [-1.0, 1.0] {
@@ -1868,19 +1870,7 @@ fn handle_loop(b: &mut Builder, top: [f64; 2], bottom: [f64; 2], reach: f64, squ
         path.push([x, 0.0, z]);
     }
     path.push([bottom[0], 0.0, bottom[1]]);
-    tube(b, &path, r);
-}
-
-/// `n + 1` points on an elliptical arc about `c` in the plane of the unit
-/// vectors `u`, `v`: c + ru cos(a) u + rv sin(a) v, a from `a[0]` to `a[1]`.
-fn arc(c: [f64; 3], u: [f64; 3], v: [f64; 3], radii: [f64; 2], a: [f64; 2], n: usize) -> Vec<[f64; 3]> {
-    (0..=n)
-        .map(|k| {
-            let t = a[0] + (a[1] - a[0]) * k as f64 / n as f64;
-            let (s, co) = t.sin_cos();
-            [0, 1, 2].map(|i| c[i] + radii[0] * co * u[i] + radii[1] * s * v[i])
-        })
-        .collect()
+    centre_capped_tube(b, &path, r);
 }
 
 /// Flat beams (`width` across, `height` thick) between consecutive points.
@@ -1888,53 +1878,6 @@ fn beams(b: &mut Builder, path: &[[f64; 3]], width: f64, height: f64) {
     for s in path.windows(2) {
         b.beam(s[0], s[1], width, height);
     }
-}
-
-/// A tube of `radius` swept along the polyline `path` (bends gentle next to
-/// the radius), its ends capped.
-fn tube(b: &mut Builder, path: &[[f64; 3]], radius: f64) {
-    const SIDES: usize = 12;
-    let mut p: Vec<Vector3<f64>> = Vec::new();
-    for q in path.iter().map(|q| v3(*q)) {
-        if p.last().is_none_or(|l: &Vector3<f64>| (q - l).norm() > 1e-6) {
-            p.push(q);
-        }
-    }
-    let n = p.len();
-    if n < 2 {
-        return;
-    }
-    let tangent = |k: usize| (p[(k + 1).min(n - 1)] - p[k.saturating_sub(1)]).normalize();
-    let t0 = tangent(0);
-    let helper = if t0.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-    let mut normal = t0.cross(&helper).normalize();
-    let mut vertices = Vec::new();
-    for (k, pk) in p.iter().enumerate() {
-        // carry the normal along (parallel transport), so the tube does not twist
-        let t = tangent(k);
-        normal = (normal - t * normal.dot(&t)).normalize();
-        let binormal = t.cross(&normal);
-        for j in 0..SIDES {
-            let a = TAU * j as f64 / SIDES as f64;
-            vertices.push(Point3::from(pk + radius * (a.cos() * normal + a.sin() * binormal)));
-        }
-    }
-    vertices.push(Point3::from(p[0]));
-    vertices.push(Point3::from(p[n - 1]));
-    let id = |k: usize, j: usize| (k * SIDES + j % SIDES) as u32;
-    let (c0, c1) = ((n * SIDES) as u32, (n * SIDES + 1) as u32);
-    let mut triangles = Vec::new();
-    for k in 0..n - 1 {
-        for j in 0..SIDES {
-            triangles.push([id(k, j), id(k + 1, j), id(k + 1, j + 1)]);
-            triangles.push([id(k, j), id(k + 1, j + 1), id(k, j + 1)]);
-        }
-    }
-    for j in 0..SIDES {
-        triangles.push([c0, id(0, j), id(0, j + 1)]);
-        triangles.push([c1, id(n - 1, j + 1), id(n - 1, j)]);
-    }
-    closed_mesh(b, vertices, triangles);
 }
 
 /// A coiled cord: a helix of `turns` about the segment `p0`-`p1`, coil
@@ -1952,7 +1895,7 @@ fn coil(b: &mut Builder, p0: [f64; 3], p1: [f64; 3], turns: f64, rc: f64, rw: f6
             arr(a + (c - a) * s + rc * (cs * side + sn * up))
         })
         .collect();
-    tube(b, &path, rw);
+    centre_capped_tube(b, &path, rw);
 }
 
 /// A closed hexahedron from one face's corners `a` (in order round it) and
@@ -1964,17 +1907,7 @@ fn hexa(b: &mut Builder, a: [[f64; 3]; 4], c: [[f64; 3]; 4]) {
         let j = (i + 1) % 4;
         triangles.extend([[i, j, j + 4], [i, j + 4, i + 4]]);
     }
-    closed_mesh(b, vertices, triangles);
-}
-
-/// Adds a closed mesh, its winding turned outward if it came out inward.
-fn closed_mesh(b: &mut Builder, vertices: Vec<Point3<f64>>, mut triangles: Vec<[u32; 3]>) {
-    if signed_volume(&vertices, &triangles) < 0.0 {
-        for t in &mut triangles {
-            t.swap(1, 2);
-        }
-    }
-    b.mesh(vertices, triangles);
+    push_outward(b, vertices, triangles);
 }
 
 /// Outline of an `l` x `w` rectangle centred on the origin, its corners

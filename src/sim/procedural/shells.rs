@@ -194,14 +194,70 @@ pub(super) fn tube(b: &mut Builder, path: &[V3], r: f64) {
     loft(b, &rings, &fan(TUBE_SEGMENTS));
 }
 
+/// A tube of `radius` swept along the polyline `path` (bends gentle next to
+/// the radius; repeated points skipped), its ends closed by fans round their
+/// centre points. [`tube`]'s rings start from another normal and its ends
+/// are flat fans of the rings: the household objects were made with this one.
+pub(super) fn centre_capped_tube(b: &mut Builder, path: &[V3], radius: f64) {
+    const SIDES: usize = 12;
+    let mut p: Vec<Vector3<f64>> = Vec::new();
+    for q in path.iter().map(|q| Vector3::from(*q)) {
+        if p.last().is_none_or(|l: &Vector3<f64>| (q - l).norm() > 1e-6) {
+            p.push(q);
+        }
+    }
+    let n = p.len();
+    if n < 2 {
+        return;
+    }
+    let tangent = |k: usize| (p[(k + 1).min(n - 1)] - p[k.saturating_sub(1)]).normalize();
+    let t0 = tangent(0);
+    let helper = if t0.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let mut normal = t0.cross(&helper).normalize();
+    let mut vertices = Vec::new();
+    for (k, pk) in p.iter().enumerate() {
+        // carry the normal along (parallel transport), so the tube does not twist
+        let t = tangent(k);
+        normal = (normal - t * normal.dot(&t)).normalize();
+        let binormal = t.cross(&normal);
+        for j in 0..SIDES {
+            let a = TAU * j as f64 / SIDES as f64;
+            vertices.push(Point3::from(pk + radius * (a.cos() * normal + a.sin() * binormal)));
+        }
+    }
+    vertices.push(Point3::from(p[0]));
+    vertices.push(Point3::from(p[n - 1]));
+    let id = |k: usize, j: usize| (k * SIDES + j % SIDES) as u32;
+    let (c0, c1) = ((n * SIDES) as u32, (n * SIDES + 1) as u32);
+    let mut triangles = Vec::new();
+    for k in 0..n - 1 {
+        for j in 0..SIDES {
+            triangles.push([id(k, j), id(k + 1, j), id(k + 1, j + 1)]);
+            triangles.push([id(k, j), id(k + 1, j + 1), id(k, j + 1)]);
+        }
+    }
+    for j in 0..SIDES {
+        triangles.push([c0, id(0, j), id(0, j + 1)]);
+        triangles.push([c1, id(n - 1, j + 1), id(n - 1, j)]);
+    }
+    push_outward(b, vertices, triangles);
+}
+
 /// `n + 1` points on the arc about `c` in the plane of unit vectors `u`, `v`,
 /// radius `radius`, from angle `a.0` to `a.1` (rad, from `u` towards `v`).
 pub(super) fn arc(c: V3, u: V3, v: V3, radius: f64, a: (f64, f64), n: usize) -> Vec<V3> {
+    ellipse_arc(c, u, v, [radius, radius], [a.0, a.1], n)
+}
+
+/// `n + 1` points on the elliptic arc about `c` with semi-axes `radii[0]`
+/// along the unit vector `u` and `radii[1]` along `v`, from angle `a[0]` to
+/// `a[1]` (rad, from `u` towards `v`).
+pub(super) fn ellipse_arc(c: V3, u: V3, v: V3, radii: [f64; 2], a: [f64; 2], n: usize) -> Vec<V3> {
     (0..=n)
         .map(|k| {
-            let t = a.0 + (a.1 - a.0) * k as f64 / n as f64;
-            let (cs, sn) = (radius * t.cos(), radius * t.sin());
-            [c[0] + cs * u[0] + sn * v[0], c[1] + cs * u[1] + sn * v[1], c[2] + cs * u[2] + sn * v[2]]
+            let t = a[0] + (a[1] - a[0]) * k as f64 / n as f64;
+            let (s, co) = t.sin_cos();
+            [0, 1, 2].map(|i| c[i] + radii[0] * co * u[i] + radii[1] * s * v[i])
         })
         .collect()
 }

@@ -27,6 +27,15 @@ fn a_ray_longer_than_octomaps_key_ray_is_an_error_not_an_overrun() {
         t.insert_point_cloud(&far, origin, 5.0, false, discretize).unwrap();
     }
     assert!(t.insert_point_cloud(&far, origin, f64::NAN, false, false).is_err());
+    // a huge or infinite max range clips nothing: the same long ray, the same error
+    for huge in [1e30, f64::MAX, f64::INFINITY] {
+        for discretize in [false, true] {
+            let e = t.insert_point_cloud(&far, origin, huge, false, discretize).unwrap_err();
+            assert!(e.to_string().contains("KeyRay"), "{huge}: {e}");
+        }
+        // and a short ray under it is inserted
+        t.insert_point_cloud(&[1.0, 0.0, 0.0], [0.0; 3], huge, false, true).unwrap();
+    }
     // discretized, a point beyond the tree's range would wrap round (OctoMap keys it unchecked)
     let e = t.insert_point_cloud(&[400.0, 0.0, 0.0], [0.0; 3], -1.0, false, true).unwrap_err();
     assert!(e.to_string().contains("outside the tree's range"), "{e}");
