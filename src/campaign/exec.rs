@@ -390,14 +390,7 @@ fn spawn(c: &Campaign, run: &Run, exe: &Path, threads: usize) -> Result<Running>
 /// Removes what [`crate::util::write_atomic`] leaves when killed mid-write
 /// (`.NAME.PID.N.tmp`) in a run folder no process is writing.
 fn remove_temporaries(dir: &Path) -> Result<()> {
-    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
-        let p = e.map_err(|e| Error::io(dir, e))?.path();
-        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        if name.starts_with('.') && name.ends_with(".tmp") {
-            std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
-        }
-    }
-    Ok(())
+    remove_temporaries_where(dir, |_| true)
 }
 
 /// Removes the temporaries a killed campaign left in its folder (a
@@ -405,14 +398,20 @@ fn remove_temporaries(dir: &Path) -> Result<()> {
 /// is gone; a live campaign's are its own business.
 fn remove_dead_writers_temporaries(root: &Path) -> Result<()> {
     let prefix = format!(".{SPEC_FILE}.");
-    for e in std::fs::read_dir(root).map_err(|e| Error::io(root, e))? {
-        let p = e.map_err(|e| Error::io(root, e))?.path();
-        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let Some(pid) = name.strip_prefix(&prefix).and_then(|r| r.strip_suffix(".tmp")) else { continue };
-        let pid = pid.split('.').next().and_then(|p| p.parse::<i32>().ok());
+    remove_temporaries_where(root, |name| {
+        let Some(rest) = name.strip_prefix(&prefix) else { return false };
+        let pid = rest.split('.').next().and_then(|p| p.parse::<i32>().ok());
         // SAFETY: kill(2) with signal 0 only asks whether the process exists.
-        let alive = pid.is_some_and(|pid| pid > 0 && unsafe { libc::kill(pid, 0) } == 0);
-        if !alive {
+        !pid.is_some_and(|pid| pid > 0 && unsafe { libc::kill(pid, 0) } == 0)
+    })
+}
+
+/// Removes the temporaries `.NAME.PID.N.tmp` in `dir` whose name `remove` accepts.
+fn remove_temporaries_where(dir: &Path, remove: impl Fn(&str) -> bool) -> Result<()> {
+    for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
+        let p = e.map_err(|e| Error::io(dir, e))?.path();
+        let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        if name.starts_with('.') && name.ends_with(".tmp") && remove(&name) {
             std::fs::remove_file(&p).map_err(|e| Error::io(&p, e))?;
         }
     }
