@@ -242,7 +242,7 @@ pub fn planning() -> Result<BenchResults> {
     let mut t = vec![];
     for _ in 0..3 {
         t.push(time_ms(|| {
-            set.best(&map.mirror, &kb, r, Fov { h: hfov, v: vfov }, &rays, &mut c);
+            set.best(&map.mirror, &kb, r, Fov { h: hfov, v: vfov }, &rays, &mut c)?;
             Ok(())
         })?);
     }

@@ -387,7 +387,7 @@ fn the_authors_profile_switches_what_their_code_does_and_user_values_win() {
     use focusnbv::episode::config::Profile;
     use focusnbv::planning::rays::{AngleRange, RsvGain};
     let a = LoadedConfig::load_profile(Profile::Authors, None, &[]).unwrap().config;
-    assert_eq!(a.rays.rsv_gain, RsvGain::AnyOccupied);
+    assert_eq!(a.rays.rsv_gain, RsvGain::PastTheEnd);
     assert_eq!(a.rays.rsv_h_deg, AngleRange::Deg([-37.0, 33.0]));
     assert_eq!(a.rays.rsv_v_deg, AngleRange::Deg([-30.0, 25.0]));
     assert_eq!(a.focus.h_deg, AngleRange::Deg([-45.0, 40.0]));

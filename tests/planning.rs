@@ -101,13 +101,13 @@ fn rear_side_voxels_are_counted_and_never_past_the_ray_end() {
     let view = View { id: 0, pose };
     let mut c = RayCounters::default();
     // a 0-degree FoV: only the optical axis (row 1): not rear side
-    assert_eq!(rsv_gain(&t, &b, R, &view, Fov { h: 0.0, v: 0.0 }, &cfg, &mut c), 0);
+    assert_eq!(rsv_gain(&t, &b, R, &view, Fov { h: 0.0, v: 0.0 }, &cfg, &mut c).unwrap(), 0);
     let view0 = View { id: 1, pose: CameraPose { position: Point3::new(0.05, 0.05, 0.05), ..pose } };
-    assert_eq!(rsv_gain(&t, &b, R, &view0, Fov { h: 0.0, v: 0.0 }, &cfg, &mut c), 1);
+    assert_eq!(rsv_gain(&t, &b, R, &view0, Fov { h: 0.0, v: 0.0 }, &cfg, &mut c).unwrap(), 1);
     assert_eq!(c.rays_cast, 2);
     // NBV: highest gain, ties to the lowest id
     let set = ViewSet::new(vec![view, view0, View { id: 2, ..view0 }]);
-    let best = set.best(&t, &b, R, Fov { h: 0.0, v: 0.0 }, &cfg, &mut c).unwrap();
+    let best = set.best(&t, &b, R, Fov { h: 0.0, v: 0.0 }, &cfg, &mut c).unwrap().unwrap();
     assert_eq!((best.view, best.gain), (1, 1));
 }
 
@@ -206,8 +206,8 @@ fn the_mirror_answers_every_query_as_octomap_does() {
     for v in views.iter().step_by(17) {
         let (mut c1, mut c2) = (RayCounters::default(), RayCounters::default());
         assert_eq!(
-            rsv_gain(&map.mirror, &kb, 0.05, v, Fov { h: hfov, v: vfov }, &cfg, &mut c1),
-            rsv_gain(&map.tree, &kb, 0.05, v, Fov { h: hfov, v: vfov }, &cfg, &mut c2)
+            rsv_gain(&map.mirror, &kb, 0.05, v, Fov { h: hfov, v: vfov }, &cfg, &mut c1).unwrap(),
+            rsv_gain(&map.tree, &kb, 0.05, v, Fov { h: hfov, v: vfov }, &cfg, &mut c2).unwrap()
         );
         assert_eq!(c1, c2);
         let fc = FocusConfig::default();
@@ -343,11 +343,11 @@ fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_include
     let (mut floor_raised, mut some_front) = (false, false);
     for v in all.iter().step_by(23) {
         let mut c = RayCounters::default();
-        let any = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &authors, &mut c);
+        let any = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &authors, &mut c).unwrap();
         assert_eq!(c.rays_cast, 180);
-        let rear = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &rear_side_grid, &mut c);
+        let rear = rsv_gain(&map.mirror, &with_floor, 0.05, v, fov, &rear_side_grid, &mut c).unwrap();
         assert_eq!((any, rear), oracle(v, &with_floor), "view {}: any-occupied, rear-side", v.id);
-        let no_floor = rsv_gain(&map.mirror, &kb, 0.05, v, fov, &authors, &mut c);
+        let no_floor = rsv_gain(&map.mirror, &kb, 0.05, v, fov, &authors, &mut c).unwrap();
         assert_eq!(no_floor, oracle(v, &kb).0, "view {}: without the floor layer", v.id);
         floor_raised |= any > no_floor;
         some_front |= any > rear;
@@ -355,4 +355,94 @@ fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_include
     assert!(floor_raised, "floor voxels count for some view");
     assert!(some_front, "rays that meet a voxel seen from the front count for some view");
     let _ = paper;
+}
+
+/// Builds `tools/authors_rsv.cc` (the authors' RSV loop against Debian's
+/// OctoMap) as their catkin package builds it: no optimisation flags.
+fn authors_harness() -> std::path::PathBuf {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let bin = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("authors_rsv");
+    let out = std::process::Command::new("g++")
+        .args(["-std=c++17", "-O0"])
+        .arg(root.join("tools/authors_rsv.cc"))
+        .args(["-loctomap", "-loctomath", "-o"])
+        .arg(&bin)
+        .output()
+        .expect("g++ (make setup installs it)");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    bin
+}
+
+#[test]
+fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
+    use focusnbv::planning::authors_rsv::authors_rays;
+    use focusnbv::planning::rays::{AngleRange, RsvGain};
+    use std::fmt::Write;
+    // the chair with the floor mapped occupied, a few frames in (their setting)
+    let object = objects::builtin("chair").unwrap();
+    let cam = CameraConfig { width: 160, height: 120, floor_z_m: -1000.0, ..CameraConfig::default() };
+    let mcfg = MapConfig { resolution_m: 0.05, ..MapConfig::default() };
+    let all = view_space::generate(&ViewSpaceConfig::default());
+    let mut rig = ScanRig::new(&object, &cam).unwrap();
+    let mut map = Map::new(&mcfg, &cam).unwrap();
+    let mut cloud = Cloud::default();
+    for i in [0, 37, 81] {
+        rig.place(&all[i].pose);
+        let img = rig.camera.render(&mut rig.scene).unwrap();
+        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
+        map.integrate(&cloud).unwrap();
+    }
+    let dir = tempfile::tempdir().unwrap();
+    map.tree.write_binary(&dir.path().join("map.bt")).unwrap();
+    let fov = Fov { h: cam.hfov_deg().to_radians(), v: cam.vfov_deg.to_radians() };
+    let cfg = RayConfig {
+        rsv_gain: RsvGain::PastTheEnd,
+        rsv_h_deg: AngleRange::Deg([-37.0, 33.0]),
+        rsv_v_deg: AngleRange::Deg([-30.0, 25.0]),
+        ..RayConfig::default()
+    };
+    // every view in one call, in id order, as their node evaluates them
+    let mut rays = format!("views {}\n", all.len());
+    for v in &all {
+        let rs = authors_rays(v, fov, &cfg);
+        writeln!(rays, "view {} {} {}", v.id, rs.len(), cfg.max_range_m).unwrap();
+        for r in rs {
+            let [o, d] = [r.origin, r.direction];
+            writeln!(rays, "{:e} {:e} {:e} {:e} {:e} {:e}", o[0], o[1], o[2], d[0], d[1], d[2]).unwrap();
+        }
+    }
+    std::fs::write(dir.path().join("rays.txt"), rays).unwrap();
+    let out = std::process::Command::new(authors_harness())
+        .arg(dir.path().join("map.bt"))
+        .arg(dir.path().join("rays.txt"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows: Vec<[u32; 5]> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(' ').map(|w| w.parse().unwrap()).collect::<Vec<u32>>().try_into().unwrap())
+        .collect();
+    assert_eq!(rows.len(), all.len());
+    let kb = KeyBox::from_config(&mcfg).with_floor(0.05);
+    let mut c = RayCounters::default();
+    let ours = ViewSet::new(all.clone()).best(&map.tree, &kb, 0.05, fov, &cfg, &mut c).unwrap().unwrap();
+    assert_eq!(c.rays_cast, 200 * 180);
+    let (mut below_any, mut not_rear) = (0, 0);
+    for (row, (id, gain)) in rows.iter().zip(&ours.gains) {
+        let [hid, as_compiled, model, any_hit, rear_side] = *row;
+        assert_eq!(hid as usize, *id);
+        assert_eq!(as_compiled, model, "view {id}: glibc hands each KeyRay the previous one's block");
+        assert_eq!(*gain, as_compiled, "view {id}: ours and their loop");
+        assert!(as_compiled <= any_hit);
+        below_any += u32::from(as_compiled < any_hit);
+        not_rear += u32::from(as_compiled != rear_side);
+    }
+    let total = |i: usize| rows.iter().map(|r| r[i]).sum::<u32>();
+    eprintln!("200 views: as compiled {}, any hit {}, rear side {}", total(1), total(3), total(4));
+    // the stale slot is neither "any occupied" nor the rear-side test
+    assert!(below_any > 20 && not_rear > 20, "{below_any} views below any-hit, {not_rear} off rear-side");
+    // a mirror cannot answer it
+    let err = rsv_gain(&map.mirror, &kb, 0.05, &all[0], fov, &cfg, &mut c).unwrap_err();
+    assert!(err.to_string().contains("past_the_end"), "{err}");
 }

@@ -230,7 +230,7 @@ impl Profile {
                 "camera.vfov_deg=58.9534",
                 // their ground filter filters nothing: the floor is mapped occupied
                 "camera.floor_z_m=-1000.0",
-                "rays.rsv_gain=\"any_occupied\"",
+                "rays.rsv_gain=\"past_the_end\"",
                 "rays.rsv_h_deg=[-37.0, 33.0]",
                 "rays.rsv_v_deg=[-30.0, 25.0]",
                 "rays.include_end_voxel=true",

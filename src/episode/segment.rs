@@ -13,6 +13,7 @@ use crate::control::Task;
 use crate::error::{Error, Result};
 use crate::geometry::CameraPose;
 use crate::motion;
+use crate::planning::rays::RsvGain;
 use crate::planning::view_space::View;
 
 /// The NBV of a step: the view, its RSV gain and the time it took to choose (s).
@@ -49,16 +50,15 @@ impl Episode {
     pub fn select_nbv(&mut self, seg: &mut Segment) -> Result<Option<Nbv>> {
         let m = self.map.map()?;
         let (choice, t_nbv_s) = self.timer.timed(Stage::Nbv, || {
-            self.views.best(
-                &m.mirror,
-                &self.rsv_bounds,
-                self.cfg.map.resolution_m,
-                self.fov,
-                &self.cfg.rays,
-                &mut seg.cost.rays,
-            )
+            let (r, fov, rays, counters) = (self.cfg.map.resolution_m, self.fov, &self.cfg.rays, &mut seg.cost.rays);
+            match rays.rsv_gain {
+                // the authors' code reads the OctoMap itself, with no box
+                RsvGain::PastTheEnd => self.views.best(&m.tree, &self.rsv_bounds, r, fov, rays, counters),
+                _ => self.views.best(&m.mirror, &self.rsv_bounds, r, fov, rays, counters),
+            }
         });
         drop(m);
+        let choice = choice?;
         let Some(choice) = choice else { return Ok(None) };
         let view = self.views.remove(choice.view).ok_or_else(|| Error::Runtime("chosen view vanished".into()))?;
         if let Some(log) = &self.log {

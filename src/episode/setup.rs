@@ -100,7 +100,7 @@ pub fn setup(
     // the authors' RSV test sees the floor layer too
     let rsv_bounds = match cfg.rays.rsv_gain {
         RsvGain::RearSide => bounds,
-        RsvGain::AnyOccupied => bounds.with_floor(cfg.map.resolution_m),
+        RsvGain::AnyOccupied | RsvGain::PastTheEnd => bounds.with_floor(cfg.map.resolution_m),
     };
     let fov = Fov { h: cfg.camera.hfov_deg().to_radians(), v: cfg.camera.vfov_deg.to_radians() };
     let mut ccfg = cfg.controller;

@@ -9,6 +9,12 @@ use crate::map::{Key, OcTree, KEY_OFFSET};
 pub trait VoxelQuery {
     /// The log-odds of the voxel at `key` (finest depth), or None when it is unknown.
     fn log_odds(&self, key: Key) -> Option<f32>;
+
+    /// The OctoMap itself, where this query is one (the authors' RSV gain
+    /// calls OctoMap's own `castRay` and `computeRayKeys`).
+    fn octree(&self) -> Option<&OcTree> {
+        None
+    }
 }
 
 /// The plain OctoMap query (`search` at the finest depth): the reference.
@@ -18,6 +24,10 @@ impl VoxelQuery for OcTree {
             Ok(n) if n.known => Some(n.log_odds),
             _ => None,
         }
+    }
+
+    fn octree(&self) -> Option<&OcTree> {
+        Some(self)
     }
 }
 

@@ -5,15 +5,20 @@
 
 use serde::Serialize;
 
+use crate::error::{Error, Result};
 use crate::map::grid::KeyBox;
 use crate::map::raycast::VoxelQuery;
+use crate::planning::authors_rsv::{past_the_end_gain, KeyRaySlots};
 use crate::planning::rays::{cast_all, grid_rays, Fov, RayConfig, RayCounters, RsvGain};
 use crate::planning::view_space::View;
 
 /// The rear-side-voxel gain of a view with a camera of FoV hfov x vfov
 /// (radians), over the rays of `cfg.rsv_h_deg` x `cfg.rsv_v_deg`. With
 /// `RsvGain::AnyOccupied` every ray that reaches an occupied voxel in
-/// `bounds` scores (pass the box with the floor layer, as the authors' code sees it).
+/// `bounds` scores (pass the box with the floor layer, as the authors' code
+/// sees it). `RsvGain::PastTheEnd` needs the OctoMap itself as `map` (no
+/// box: the authors' `castRay` has none) and evaluates the view alone, as the
+/// first of a call ([`ViewSet::best`] carries the storage across views).
 pub fn rsv_gain(
     map: &impl VoxelQuery,
     bounds: &KeyBox,
@@ -22,15 +27,35 @@ pub fn rsv_gain(
     fov: Fov,
     cfg: &RayConfig,
     counters: &mut RayCounters,
-) -> u32 {
+) -> Result<u32> {
+    rsv_gain_with(map, bounds, resolution, view, fov, cfg, counters, &mut KeyRaySlots::new())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn rsv_gain_with(
+    map: &impl VoxelQuery,
+    bounds: &KeyBox,
+    resolution: f64,
+    view: &View,
+    fov: Fov,
+    cfg: &RayConfig,
+    counters: &mut RayCounters,
+    slots: &mut KeyRaySlots,
+) -> Result<u32> {
+    if cfg.rsv_gain == RsvGain::PastTheEnd {
+        let tree = map.octree().ok_or_else(|| {
+            Error::Input("rays.rsv_gain = \"past_the_end\" reads the OctoMap itself, not a mirror of it".into())
+        })?;
+        return past_the_end_gain(tree, view, fov, cfg, slots, counters);
+    }
     let step = cfg.angular_step_deg.to_radians();
     let dirs =
         grid_rays(&view.pose.rotation, &cfg.rsv_h_deg.angles(fov.h, step), &cfg.rsv_v_deg.angles(fov.v, step), 0.0);
     let res = cast_all(map, bounds, resolution, &view.pose.position, &dirs, cfg, counters);
-    match cfg.rsv_gain {
+    Ok(match cfg.rsv_gain {
         RsvGain::RearSide => res.iter().filter(|r| r.rear_side).count() as u32,
-        RsvGain::AnyOccupied => res.iter().filter(|r| r.hit.is_some()).count() as u32,
-    }
+        RsvGain::AnyOccupied | RsvGain::PastTheEnd => res.iter().filter(|r| r.hit.is_some()).count() as u32,
+    })
 }
 
 /// The candidate views still to visit.
@@ -67,7 +92,9 @@ impl ViewSet {
         self.views.is_empty()
     }
 
-    /// Evaluates every remaining view; the NBV is the highest gain, ties to the lowest id.
+    /// Evaluates every remaining view in id order (one call of the authors'
+    /// view evaluation for `RsvGain::PastTheEnd`); the NBV is the highest
+    /// gain, ties to the lowest id.
     pub fn best(
         &self,
         map: &impl VoxelQuery,
@@ -76,11 +103,17 @@ impl ViewSet {
         fov: Fov,
         cfg: &RayConfig,
         counters: &mut RayCounters,
-    ) -> Option<NbvChoice> {
-        let gains: Vec<(usize, u32)> =
-            self.views.iter().map(|v| (v.id, rsv_gain(map, bounds, resolution, v, fov, cfg, counters))).collect();
-        let (view, gain) = gains.iter().cloned().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))?;
-        Some(NbvChoice { view, gain, gains })
+    ) -> Result<Option<NbvChoice>> {
+        let mut slots = KeyRaySlots::new();
+        let gains = self
+            .views
+            .iter()
+            .map(|v| Ok((v.id, rsv_gain_with(map, bounds, resolution, v, fov, cfg, counters, &mut slots)?)))
+            .collect::<Result<Vec<(usize, u32)>>>()?;
+        let Some((view, gain)) = gains.iter().cloned().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0))) else {
+            return Ok(None);
+        };
+        Ok(Some(NbvChoice { view, gain, gains }))
     }
 
     /// Removes a chosen view.

@@ -47,9 +47,14 @@ impl Default for RayConfig {
 pub enum RsvGain {
     /// The paper (Isler et al.): the first occupied voxel is directly behind an unknown one.
     RearSide,
-    /// The authors' code (its past-the-end read): the ray reaches any occupied
-    /// voxel, the floor layer included.
+    /// The upper bound of the authors' code: the ray reaches any occupied
+    /// voxel, the floor layer included (their past-the-end read when it finds
+    /// a zero key).
     AnyOccupied,
+    /// The authors' code as it runs (`planning::authors`): OctoMap's
+    /// `castRay`, then the voxel one past the end of `computeRayKeys`' keys,
+    /// read from the storage an earlier, longer ray left, must be unknown.
+    PastTheEnd,
 }
 
 /// A range of ray angles.
