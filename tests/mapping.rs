@@ -245,6 +245,16 @@ fn the_observable_ground_truth_is_the_surface_the_reference_scan_sees() {
     )
     .unwrap();
     assert_eq!(s.len(), surface.len());
+    // one ring: the view height only; what it sees the three rings see too
+    let one = GtConfig { scan_width: 160, scan_height: 120, rings: 1, ..GtConfig::default() };
+    let scan1 = ReferenceScan::new(&scan.views, 0.25, 0.70, &CameraConfig::default(), &one);
+    assert_eq!(scan1.heights, vec![0.45]);
+    let mut rendered = 0;
+    let g1 = GroundTruth::build(&o, res, 0.01, &one, &scan1, Some(dir.path()), &mut |_, _| rendered += 1).unwrap();
+    assert_eq!(rendered, 100);
+    let n1 = g1.observable_len.unwrap();
+    assert!((0..surface.len()).all(|i| !g1.counts(i) || gt.counts(i)));
+    assert!(n1 < n, "one ring sees less: {n1} of {n}");
 }
 
 fn small_scan(views: usize) -> focusnbv::scan::ScanReport {

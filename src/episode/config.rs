@@ -409,6 +409,9 @@ impl EpisodeConfig {
                 g.scan_width, g.scan_height
             )));
         }
+        if ![1, 3].contains(&g.rings) {
+            return Err(bad(format!("gt.rings = {}: expected 1 or 3", g.rings)));
+        }
         if self.nbvs == 0 || self.nbvs > 1000 {
             return Err(bad(format!("nbvs = {}: expected 1..1000", self.nbvs)));
         }
@@ -529,6 +532,7 @@ mod tests {
             ("rays.angular_step_deg=0.01", "rays.angular_step_deg"),
             ("focus.focus_distance_m=-1", "focus.focus_distance_m"),
             ("gt.scan_width=4", "gt.scan_width"),
+            ("gt.rings=2", "gt.rings"),
             ("map.resolution_m=-1", "map.resolution_m"),
         ] {
             let c = LoadedConfig::load(None, &sets(&[s])).unwrap().config;

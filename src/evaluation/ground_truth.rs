@@ -42,11 +42,16 @@ pub struct GtConfig {
     pub scan_width: u32,
     /// Image height of the reference scan, pixels.
     pub scan_height: u32,
+    /// Rings of the reference scan: 3 (the view space's height and the
+    /// lowest and highest camera heights the robot reaches) or 1 (the view
+    /// space's height only). The paper does not say; its sensitivity is in
+    /// `docs/sensitivity.md`.
+    pub rings: u32,
 }
 
 impl Default for GtConfig {
     fn default() -> Self {
-        Self { mode: GtMode::Observable, scan_width: 640, scan_height: 480 }
+        Self { mode: GtMode::Observable, scan_width: 640, scan_height: 480, rings: 3 }
     }
 }
 
@@ -66,7 +71,8 @@ impl ReferenceScan {
     /// highest camera heights), with the camera's FoV and range at the GT's image size.
     pub fn new(views: &ViewSpaceConfig, z_min: f64, z_max: f64, camera: &CameraConfig, gt: &GtConfig) -> Self {
         let mut heights = vec![views.height_m];
-        for z in [z_min, z_max] {
+        let others = if gt.rings > 1 { vec![z_min, z_max] } else { vec![] };
+        for z in others {
             if !heights.iter().any(|h| (h - z).abs() < 1e-9) {
                 heights.push(z);
             }

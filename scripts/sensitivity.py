@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""Where our focus - no_path coverage gap comes from, and how it moves with the
+protocol choices the paper leaves open: the tables of docs/sensitivity.md.
+
+    scripts/sensitivity.py [RESULTS_DIR]
+
+Reads results/table2 (Table II's runs) and, when it is there,
+results/sensitivity (scripts/sensitivity.toml's campaign). Only complete
+runs count; an object counts where both methods are complete."""
+import collections
+import glob
+import json
+import os
+import statistics as st
+import sys
+
+ROOT = sys.argv[1] if len(sys.argv) > 1 else "results"
+# the paper's Table II, NBV 10: focus and no_path coverage
+PAPER = {"focus": 0.833, "no_path": 0.794}
+
+
+def runs(campaign):
+    """{variant: {object: {method: result}}} of the complete runs."""
+    out = collections.defaultdict(lambda: collections.defaultdict(dict))
+    for p in glob.glob(os.path.join(ROOT, campaign, "runs", "*", "*", "*", "*", "*", "*", "result.json")):
+        try:
+            d = json.load(open(p))
+        except (OSError, ValueError) as e:
+            sys.exit(f"{p}: {e}")
+        if d.get("complete"):
+            variant = os.path.relpath(p, os.path.join(ROOT, campaign, "runs")).split(os.sep)[0]
+            out[variant][d["object"]][d["method"]] = d
+    return out
+
+
+def paired(by_object):
+    return sorted(o for o, m in by_object.items() if "focus" in m and "no_path" in m)
+
+
+def at(d, key, nbv=-1):
+    return d["steps"][nbv][key]
+
+
+def gap_table(t2, objs):
+    print("| NBV | focus - no_path, coverage | focus - no_path, surface coverage |")
+    print("| --- | --- | --- |")
+    for k in range(len(t2[objs[0]]["focus"]["steps"])):
+        g = [at(t2[o]["focus"], "coverage", k) - at(t2[o]["no_path"], "coverage", k) for o in objs]
+        s = [at(t2[o]["focus"], "surface_coverage", k) - at(t2[o]["no_path"], "surface_coverage", k) for o in objs]
+        print(f"| {k} | {st.mean(g):+.3f} | {st.mean(s):+.3f} |")
+
+
+def concentration(t2, objs):
+    g = sorted(((t2[o]["focus"]["coverage"] - t2[o]["no_path"]["coverage"]), o) for o in objs)
+    total = sum(x for x, _ in g)
+    top = len(objs) // 5
+    print(f"- {len(objs)} objects; mean gap {total / len(objs):+.3f}, median {st.median(x for x, _ in g):+.3f}")
+    print(f"- the 10 largest gaps carry {sum(x for x, _ in g[-10:]) / total:.0%} of the total,"
+          f" the largest {top} ({top / len(objs):.0%} of the objects) {sum(x for x, _ in g[-top:]) / total:.0%}")
+    print(f"- gap above 0.05 on {sum(x > 0.05 for x, _ in g)} objects, below 0 on {sum(x < 0 for x, _ in g)}"
+          f" (the lowest {g[0][0]:+.3f}, {g[0][1]})")
+    print("- the 10 largest: " + ", ".join(f"{o} {x:+.3f}" for x, o in reversed(g[-10:])))
+
+
+def levels(t2, objs):
+    print("| ground truth | focus | no_path | gap | gap / paper's |")
+    print("| --- | --- | --- | --- | --- |")
+    pg = PAPER["focus"] - PAPER["no_path"]
+    print(f"| the paper's Table II | {PAPER['focus']:.3f} | {PAPER['no_path']:.3f} | {pg:+.3f} | 1.00 |")
+    for key, name in [("coverage", "observable (ours, the default)"), ("surface_coverage", "surface (`gt.mode = \"surface\"`)")]:
+        f = st.mean(at(t2[o]["focus"], key) for o in objs)
+        n = st.mean(at(t2[o]["no_path"], key) for o in objs)
+        print(f"| {name} | {f:.3f} | {n:.3f} | {f - n:+.3f} | {(f - n) / pg:.2f} |")
+
+
+def variants(sens, t2):
+    print("| variant | objects | focus | no_path | gap (large-gap four) | gap (median four) |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    big = ["mailbox/1", "bottle/1", "flowerpot/0", "can/1"]
+    for v in sorted(sens, key=lambda v: (v != "default", v)):
+        objs = paired(sens[v])
+        f = [at(sens[v][o]["focus"], "coverage") for o in objs]
+        n = [at(sens[v][o]["no_path"], "coverage") for o in objs]
+
+        def gap(group):
+            g = [at(sens[v][o]["focus"], "coverage") - at(sens[v][o]["no_path"], "coverage") for o in group]
+            return f"{st.mean(g):+.3f} ({len(g)})" if g else "-"
+
+        print(f"| {v} | {len(objs)} | {st.mean(f):.3f} | {st.mean(n):.3f} | "
+              f"{gap([o for o in objs if o in big])} | {gap([o for o in objs if o not in big])} |")
+    same = [o for o in paired(sens.get("default", {})) if o in t2]
+    if same:
+        eq = sum(all(at(sens["default"][o][m], "coverage") == at(t2[o][m], "coverage") for m in ("focus", "no_path"))
+                 for o in same)
+        print(f"\n`default` against Table II's runs of the same objects: coverage equal on {eq} of {len(same)}.")
+
+
+def main():
+    t2 = runs("table2").get("default", {})
+    objs = paired(t2)
+    if not objs:
+        sys.exit(f"no complete Table II pairs under {ROOT}/table2")
+    print("## The gap by NBV (Table II, mean over objects)\n")
+    gap_table(t2, objs)
+    print("\n## Which objects carry it (NBV 10)\n")
+    concentration(t2, objs)
+    print("\n## The ground truth's mode (NBV 10)\n")
+    levels(t2, objs)
+    sens = runs("sensitivity")
+    if sens:
+        print("\n## Protocol variants (scripts/sensitivity.toml, NBV 10)\n")
+        variants(sens, t2)
+
+
+if __name__ == "__main__":
+    main()
