@@ -89,30 +89,40 @@ soak: build
 bench: setup
 	$(CARGO) run --release -- bench all
 
-# The paper's campaigns, kept in results/ (result.json and run.json per run).
-RESULTS := table2 table4 table5 table3 legged
+# The paper's campaigns, kept in results/ (result.json and run.json per run):
+# presets, and spec files for Table III's stated subset and the sensitivity
+# variants (docs/sensitivity.md).
+RESULTS_PRESETS := table2 table4 table5
+RESULTS_SPECS   := table3:scripts/table3_subset.toml legged:--preset\ legged sensitivity:scripts/sensitivity.toml
 
 # Every report regenerated from the committed data (no episode is run), and
 # results/README.md (the paper's numbers beside ours). Table IV reads Table
-# II's focus and no_path runs beside its own only_visibility runs.
+# II's focus and no_path runs beside its own only_visibility runs, Table III
+# Table II's runs as its default variant.
 results: build
-	@for c in table2 table5 table3 legged; do \
+	@for c in table2 table5 legged sensitivity; do \
 	  if [ -f results/$$c/campaign.toml ]; then \
 	    echo "results: $$c"; ./target/release/focusnbv report results/$$c --out results/$$c/report || exit 1; \
 	  fi; \
 	done
-	@if [ -f results/table4/campaign.toml ] && [ -f results/table2/campaign.toml ]; then \
-	  echo "results: table4"; \
-	  ./target/release/focusnbv report results/table2 results/table4 --methods focus,only_visibility,no_path \
-	    --out results/table4/report || exit 1; \
-	fi
+	@for t in table4:focus,only_visibility,no_path table3:focus,no_path,sampling; do \
+	  c=$${t%%:*}; \
+	  if [ -f results/$$c/campaign.toml ] && [ -f results/table2/campaign.toml ]; then \
+	    echo "results: $$c"; \
+	    ./target/release/focusnbv report results/table2 results/$$c --methods $${t#*:} \
+	      --out results/$$c/report || exit 1; \
+	  fi; \
+	done
 	$(PYTHON) scripts/results_readme.py results
 
 # Runs (or resumes: complete runs are skipped) the campaigns themselves:
 # many hours on 2 cores; Ctrl-C stops cleanly, the same command goes on.
 results-run: build
-	@for c in $(RESULTS); do \
+	@for c in $(RESULTS_PRESETS); do \
 	  ./target/release/focusnbv campaign --preset $$c --out results/$$c || exit 1; \
+	done
+	@for t in $(RESULTS_SPECS); do \
+	  ./target/release/focusnbv campaign $${t#*:} --out results/$${t%%:*} || exit 1; \
 	done
 
 clean-mujoco:

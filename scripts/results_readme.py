@@ -161,8 +161,9 @@ def main():
          "the paper; ours: the same protocol on the 114-object library (see [docs/episode.md](../docs/episode.md#coverage-and-its-ground-truth) for "
          "what our coverage counts). Each report lists the commits that computed its episodes.", ""]
     status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
-    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 456, "legged": 80}
-    for c in ["table2", "table4", "table5", "table3", "legged"]:
+    # table3: its stated subset (scripts/table3_subset.toml), its default variant Table II's
+    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "sensitivity": 80}
+    for c in ["table2", "table4", "table5", "table3", "legged", "sensitivity"]:
         n = counts(c)
         status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
     s += ["## Status", ""] + status + [""]
