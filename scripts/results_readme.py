@@ -201,6 +201,31 @@ def main():
         s += ["## Table V", "", "Not run yet.", ""]
     open(os.path.join(ROOT, "README.md"), "w").write("\n".join(s) + "\n")
     print(f"wrote {os.path.join(ROOT, 'README.md')}")
+    if t2 and t2["groups"]:
+        front_page(t2["groups"][0], counts("table2"))
+
+
+BEGIN, END = "<!-- results: scripts/results_readme.py writes this block -->", "<!-- /results -->"
+
+
+def front_page(group, n):
+    """Table II, the curves and the claims in the repository's README, between its markers."""
+    readme = os.path.join(ROOT, "..", "README.md")
+    if not os.path.exists(readme):
+        return
+    text = open(readme).read()
+    if BEGIN not in text or END not in text:
+        sys.exit(f"{readme}: the markers of the results block are missing ({BEGIN} ... {END})")
+    block = [BEGIN, "",
+             f"Table II (wheeled robot, free scene, NBV 10; {n[0] if n else 0} of 342 runs), ours beside the paper's:", "",
+             side_by_side(group, PAPER_T2, ["focus", "sampling", "no_path"], METRICS),
+             "The paper's claims (abstract and conclusion) and ours:", "", claims(group),
+             "![coverage, entropy and time by NBV](results/table2/report/figures/curves_default_wheeled_free.png)", "",
+             END]
+    head, rest = text.split(BEGIN, 1)
+    tail = rest.split(END, 1)[1]
+    open(readme, "w").write(head + "\n".join(block) + tail)
+    print(f"wrote {readme}")
 
 
 if __name__ == "__main__":

@@ -95,6 +95,21 @@ def variants(sens, t2):
         print(f"\n`default` against Table II's runs of the same objects: coverage equal on {eq} of {len(same)}.")
 
 
+def entropy_against_sampling(t2):
+    objs = sorted(o for o, m in t2.items() if "focus" in m and "sampling" in m)
+    print(f"focus - sampling, mean over {len(objs)} objects:\n")
+    print("| NBV | entropy (10³) | unknown voxels | free voxels |")
+    print("| --- | --- | --- | --- |")
+    for k in range(len(t2[objs[0]]["focus"]["steps"])):
+        d = {key: st.mean(at(t2[o]["focus"], key, k) - at(t2[o]["sampling"], key, k) for o in objs)
+             for key in ("entropy", "unknown", "free")}
+        print(f"| {k} | {d['entropy'] / 1e3:+.1f} | {d['unknown']:+.0f} | {d['free']:+.0f} |")
+    less = sum(at(t2[o]["focus"], "unknown") < at(t2[o]["sampling"], "unknown") for o in objs)
+    frames = {m: st.mean(sum(s["frames"] for s in t2[o][m]["steps"]) for o in objs) for m in ("focus", "sampling")}
+    print(f"\nAt NBV 10 focus leaves fewer unknown voxels than sampling on {less} of {len(objs)} objects,"
+          f" with fewer frames ({frames['focus']:.0f} against {frames['sampling']:.0f} per episode).")
+
+
 def main():
     t2 = runs("table2").get("default", {})
     objs = paired(t2)
@@ -106,6 +121,8 @@ def main():
     concentration(t2, objs)
     print("\n## The ground truth's mode (NBV 10)\n")
     levels(t2, objs)
+    print("\n## Entropy, focus against sampling\n")
+    entropy_against_sampling(t2)
     sens = runs("sensitivity")
     if sens:
         print("\n## Protocol variants (scripts/sensitivity.toml, NBV 10)\n")
