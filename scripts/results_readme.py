@@ -60,8 +60,8 @@ def fmt(metric, ms, digits):
     if ms is None:
         return "—"
     m, s = ms
-    if metric == "entropy":
-        m, s = m, s
+    if s is None:  # one run: no spread
+        return f"{m:.{digits}f}"
     return f"{m:.{digits}f} ({s:.{digits}f})"
 
 
@@ -71,7 +71,7 @@ def ours(row, metric):
         return None
     m, s = v
     if metric == "entropy":
-        m, s = m / 1000.0, s / 1000.0
+        m, s = m / 1000.0, None if s is None else s / 1000.0
     if metric == "t_comp" and m == 0:
         return None
     return (m, s)
