@@ -270,6 +270,26 @@ fn rrt_star_finds_a_free_connected_path_and_samples_valid_views() {
     }
 }
 
+/// The chair's map at 0.05 m from 160 x 120 frames at `views` of the view
+/// space, with floor returns mapped occupied (the authors' ground filter
+/// filters nothing); its camera, map settings and the view space.
+fn chair_with_occupied_floor(views: &[usize]) -> (Map, CameraConfig, MapConfig, Vec<View>) {
+    let object = objects::builtin("chair").unwrap();
+    let cam = CameraConfig { width: 160, height: 120, floor_z_m: -1000.0, ..CameraConfig::default() };
+    let mcfg = MapConfig { resolution_m: 0.05, ..MapConfig::default() };
+    let all = view_space::generate(&ViewSpaceConfig::default());
+    let mut rig = ScanRig::new(&object, &cam).unwrap();
+    let mut map = Map::new(&mcfg, &cam).unwrap();
+    let mut cloud = Cloud::default();
+    for &i in views {
+        rig.place(&all[i].pose);
+        let img = rig.camera.render(&mut rig.scene).unwrap();
+        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
+        map.integrate(&cloud).unwrap();
+    }
+    (map, cam, mcfg, all)
+}
+
 #[test]
 fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_included() {
     use focusnbv::planning::rays::{AngleRange, RsvGain};
@@ -279,19 +299,7 @@ fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_include
     assert_eq!(AngleRange::Deg([-30.0, 25.0]).angles(0.0, step).len(), 12);
     assert_eq!(AngleRange::Fov.angles(75f64.to_radians(), step).len(), 15, "-35..35");
     // a map of the chair with the floor mapped occupied, as their ground filter leaves it
-    let object = objects::builtin("chair").unwrap();
-    let cam = CameraConfig { width: 160, height: 120, floor_z_m: -1000.0, ..CameraConfig::default() };
-    let mcfg = MapConfig { resolution_m: 0.05, ..MapConfig::default() };
-    let all = view_space::generate(&ViewSpaceConfig::default());
-    let mut rig = ScanRig::new(&object, &cam).unwrap();
-    let mut map = Map::new(&mcfg, &cam).unwrap();
-    let mut cloud = Cloud::default();
-    for i in 0..4 {
-        rig.place(&all[i * 50].pose);
-        let img = rig.camera.render(&mut rig.scene).unwrap();
-        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
-        map.integrate(&cloud).unwrap();
-    }
+    let (map, cam, mcfg, all) = chair_with_occupied_floor(&[0, 50, 100, 150]);
     let kb = KeyBox::from_config(&mcfg);
     let with_floor = kb.with_floor(0.05);
     let fov = Fov { h: cam.hfov_deg().to_radians(), v: cam.vfov_deg.to_radians() };
@@ -379,19 +387,7 @@ fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
     use focusnbv::planning::rays::{AngleRange, RsvGain};
     use std::fmt::Write;
     // the chair with the floor mapped occupied, a few frames in (their setting)
-    let object = objects::builtin("chair").unwrap();
-    let cam = CameraConfig { width: 160, height: 120, floor_z_m: -1000.0, ..CameraConfig::default() };
-    let mcfg = MapConfig { resolution_m: 0.05, ..MapConfig::default() };
-    let all = view_space::generate(&ViewSpaceConfig::default());
-    let mut rig = ScanRig::new(&object, &cam).unwrap();
-    let mut map = Map::new(&mcfg, &cam).unwrap();
-    let mut cloud = Cloud::default();
-    for i in [0, 37, 81] {
-        rig.place(&all[i].pose);
-        let img = rig.camera.render(&mut rig.scene).unwrap();
-        depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
-        map.integrate(&cloud).unwrap();
-    }
+    let (mut map, cam, mcfg, all) = chair_with_occupied_floor(&[0, 37, 81]);
     let dir = tempfile::tempdir().unwrap();
     map.tree.write_binary(&dir.path().join("map.bt")).unwrap();
     let fov = Fov { h: cam.hfov_deg().to_radians(), v: cam.vfov_deg.to_radians() };
