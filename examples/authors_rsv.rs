@@ -11,7 +11,6 @@
 //! views and each gain's NBV: ours (`rays.rsv_gain = "past_the_end"`), their
 //! loop as compiled, its explicit storage model, any-occupied and rear-side.
 
-use std::fmt::Write;
 use std::path::Path;
 use std::process::Command;
 
@@ -20,10 +19,13 @@ use focusnbv::episode::config::Profile;
 use focusnbv::episode::LoadedConfig;
 use focusnbv::map::grid::KeyBox;
 use focusnbv::map::OcTree;
-use focusnbv::planning::authors_rsv::authors_rays;
+use focusnbv::planning::authors_rsv::{harness_input, parse_harness_output, HarnessRow};
 use focusnbv::planning::nbv::ViewSet;
 use focusnbv::planning::rays::{Fov, RayCounters, RsvGain};
 use focusnbv::planning::view_space;
+
+/// One of the harness's gains of a view.
+type Gain = fn(&HarnessRow) -> u32;
 
 fn main() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -32,15 +34,7 @@ fn main() -> Result<()> {
     let tree = OcTree::read_binary(Path::new(map))?;
     let views = view_space::generate(&cfg.views);
     let fov = Fov { h: cfg.camera.hfov_deg().to_radians(), v: cfg.camera.vfov_deg.to_radians() };
-    let mut rays = format!("views {}\n", views.len());
-    for v in &views {
-        let rs = authors_rays(v, fov, &cfg.rays);
-        writeln!(rays, "view {} {} {}", v.id, rs.len(), cfg.rays.max_range_m)?;
-        for r in rs {
-            let [o, d] = [r.origin, r.direction];
-            writeln!(rays, "{:e} {:e} {:e} {:e} {:e} {:e}", o[0], o[1], o[2], d[0], d[1], d[2])?;
-        }
-    }
+    let rays = harness_input(&views, fov, &cfg.rays);
     let dir = tempfile::tempdir()?;
     let rays_file = dir.path().join("rays.txt");
     std::fs::write(&rays_file, rays)?;
@@ -48,24 +42,24 @@ fn main() -> Result<()> {
     if !out.status.success() {
         bail!("{harness}: {}", String::from_utf8_lossy(&out.stderr));
     }
-    let rows = String::from_utf8(out.stdout)?
-        .lines()
-        .map(|l| l.split(' ').map(|w| w.parse::<u32>()).collect::<Result<Vec<u32>, _>>())
-        .collect::<Result<Vec<Vec<u32>>, _>>()?;
+    let rows = parse_harness_output(&String::from_utf8(out.stdout)?)?;
     let kb = KeyBox::from_config(&cfg.map).with_floor(cfg.map.resolution_m);
     let r = cfg.map.resolution_m;
     let mut c = RayCounters::default();
     let set = ViewSet::new(views.clone());
     let ours = set.best(&tree, &kb, r, fov, &cfg.rays, &mut c)?.context("no view")?;
-    let equal = rows.iter().zip(&ours.gains).filter(|(row, (_, g))| row[1] == *g).count();
-    let model = rows.iter().filter(|row| row[1] == row[2]).count();
+    let equal = rows.iter().zip(&ours.gains).filter(|(row, (_, g))| row.as_compiled == *g).count();
+    let model = rows.iter().filter(|row| row.as_compiled == row.model).count();
     println!("views {}: ours = their loop on {equal}, their loop = storage model on {model}", rows.len());
-    let argmax = |i: usize| {
-        let best = rows.iter().max_by(|a, b| a[i].cmp(&b[i]).then(b[0].cmp(&a[0]))).map_or(0, |row| row[0]);
-        (rows.iter().map(|row| row[i]).sum::<u32>(), best)
+    // a gain's total over the views and its NBV (ties to the lowest id)
+    let total_and_nbv = |gain: Gain| {
+        let best = rows.iter().max_by(|a, b| gain(a).cmp(&gain(b)).then(b.view.cmp(&a.view))).map_or(0, |r| r.view);
+        (rows.iter().map(gain).sum::<u32>(), best)
     };
-    for (name, i) in [("their loop", 1), ("any hit", 3), ("rear side", 4)] {
-        let (total, best) = argmax(i);
+    let columns: [(&str, Gain); 3] =
+        [("their loop", |r| r.as_compiled), ("any hit", |r| r.any_hit), ("rear side", |r| r.rear_side)];
+    for (name, gain) in columns {
+        let (total, best) = total_and_nbv(gain);
         println!("{name:>12}: total over views {total:>6}, NBV view {best}");
     }
     println!("{:>12}: NBV view {} (gain {})", "ours", ours.view, ours.gain);

@@ -383,9 +383,8 @@ fn authors_harness() -> std::path::PathBuf {
 
 #[test]
 fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
-    use focusnbv::planning::authors_rsv::authors_rays;
+    use focusnbv::planning::authors_rsv::{harness_input, parse_harness_output, HarnessRow};
     use focusnbv::planning::rays::{AngleRange, RsvGain};
-    use std::fmt::Write;
     // the chair with the floor mapped occupied, a few frames in (their setting)
     let (mut map, cam, mcfg, all) = chair_with_occupied_floor(&[0, 37, 81]);
     let dir = tempfile::tempdir().unwrap();
@@ -398,15 +397,7 @@ fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
         ..RayConfig::default()
     };
     // every view in one call, in id order, as their node evaluates them
-    let mut rays = format!("views {}\n", all.len());
-    for v in &all {
-        let rs = authors_rays(v, fov, &cfg);
-        writeln!(rays, "view {} {} {}", v.id, rs.len(), cfg.max_range_m).unwrap();
-        for r in rs {
-            let [o, d] = [r.origin, r.direction];
-            writeln!(rays, "{:e} {:e} {:e} {:e} {:e} {:e}", o[0], o[1], o[2], d[0], d[1], d[2]).unwrap();
-        }
-    }
+    let rays = harness_input(&all, fov, &cfg);
     std::fs::write(dir.path().join("rays.txt"), rays).unwrap();
     let out = std::process::Command::new(authors_harness())
         .arg(dir.path().join("map.bt"))
@@ -414,11 +405,7 @@ fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let rows: Vec<[u32; 5]> = String::from_utf8(out.stdout)
-        .unwrap()
-        .lines()
-        .map(|l| l.split(' ').map(|w| w.parse().unwrap()).collect::<Vec<u32>>().try_into().unwrap())
-        .collect();
+    let rows = parse_harness_output(&String::from_utf8(out.stdout).unwrap()).unwrap();
     assert_eq!(rows.len(), all.len());
     let kb = KeyBox::from_config(&mcfg).with_floor(0.05);
     let mut c = RayCounters::default();
@@ -426,16 +413,21 @@ fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
     assert_eq!(c.rays_cast, 200 * 180);
     let (mut below_any, mut not_rear) = (0, 0);
     for (row, (id, gain)) in rows.iter().zip(&ours.gains) {
-        let [hid, as_compiled, model, any_hit, rear_side] = *row;
-        assert_eq!(hid as usize, *id);
+        let HarnessRow { view: hid, as_compiled, model, any_hit, rear_side } = *row;
+        assert_eq!(hid, *id);
         assert_eq!(as_compiled, model, "view {id}: glibc hands each KeyRay the previous one's block");
         assert_eq!(*gain, as_compiled, "view {id}: ours and their loop");
         assert!(as_compiled <= any_hit);
         below_any += u32::from(as_compiled < any_hit);
         not_rear += u32::from(as_compiled != rear_side);
     }
-    let total = |i: usize| rows.iter().map(|r| r[i]).sum::<u32>();
-    eprintln!("200 views: as compiled {}, any hit {}, rear side {}", total(1), total(3), total(4));
+    let total = |f: fn(&HarnessRow) -> u32| rows.iter().map(f).sum::<u32>();
+    eprintln!(
+        "200 views: as compiled {}, any hit {}, rear side {}",
+        total(|r| r.as_compiled),
+        total(|r| r.any_hit),
+        total(|r| r.rear_side)
+    );
     // the stale slot is neither "any occupied" nor the rear-side test
     assert!(below_any > 20 && not_rear > 20, "{below_any} views below any-hit, {not_rear} off rear-side");
     // a mirror cannot answer it

@@ -132,3 +132,55 @@ pub fn past_the_end_gain(
     }
     Ok(gain)
 }
+
+/// The input of `tools/authors_rsv.cc` for `views`, in one call and in id
+/// order: `views N`, then per view `view ID RAYS MAX_RANGE` and its rays
+/// (`authors_rays`) as lines `ox oy oz dx dy dz`.
+pub fn harness_input(views: &[View], fov: Fov, cfg: &RayConfig) -> String {
+    use std::fmt::Write;
+    let mut out = format!("views {}\n", views.len());
+    for v in views {
+        let rays = authors_rays(v, fov, cfg);
+        // writing to a String cannot fail
+        let _ = writeln!(out, "view {} {} {}", v.id, rays.len(), cfg.max_range_m);
+        for r in rays {
+            let [o, d] = [r.origin, r.direction];
+            let _ = writeln!(out, "{:e} {:e} {:e} {:e} {:e} {:e}", o[0], o[1], o[2], d[0], d[1], d[2]);
+        }
+    }
+    out
+}
+
+/// One view's line of the harness's output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct HarnessRow {
+    /// The view's id.
+    pub view: usize,
+    /// Their loop's gain, as compiled.
+    pub as_compiled: u32,
+    /// The same with the storage made explicit (`KeyRaySlots`' model).
+    pub model: u32,
+    /// Rays that reach an occupied voxel.
+    pub any_hit: u32,
+    /// Rays whose last key before the hit is unknown (OctoMap's, no box).
+    pub rear_side: u32,
+}
+
+/// Parses the harness's output: a line `ID as_compiled model any_hit rear_side` per view.
+pub fn parse_harness_output(text: &str) -> Result<Vec<HarnessRow>> {
+    text.lines()
+        .map(|l| {
+            let w: Vec<u32> = l
+                .split(' ')
+                .map(str::parse)
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|e| crate::Error::Runtime(format!("authors_rsv output line '{l}': {e}")))?;
+            match w[..] {
+                [view, as_compiled, model, any_hit, rear_side] => {
+                    Ok(HarnessRow { view: view as usize, as_compiled, model, any_hit, rear_side })
+                }
+                _ => Err(crate::Error::Runtime(format!("authors_rsv output line '{l}': expected 5 numbers"))),
+            }
+        })
+        .collect()
+}

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::map::grid::KeyBox;
 use crate::map::raycast::VoxelQuery;
 use crate::planning::authors_rsv::{past_the_end_gain, KeyRaySlots};
-use crate::planning::rays::{cast_all, grid_rays, Fov, RayConfig, RayCounters, RsvGain};
+use crate::planning::rays::{cast_all, grid_rays, Fov, RayConfig, RayCounters, RayResult, RsvGain};
 use crate::planning::view_space::View;
 
 /// The rear-side-voxel gain of a view with a camera of FoV hfov x vfov
@@ -42,20 +42,21 @@ fn rsv_gain_with(
     counters: &mut RayCounters,
     slots: &mut KeyRaySlots,
 ) -> Result<u32> {
-    if cfg.rsv_gain == RsvGain::PastTheEnd {
-        let tree = map.octree().ok_or_else(|| {
-            Error::Input("rays.rsv_gain = \"past_the_end\" reads the OctoMap itself, not a mirror of it".into())
-        })?;
-        return past_the_end_gain(tree, view, fov, cfg, slots, counters);
-    }
+    let scores: fn(&RayResult) -> bool = match cfg.rsv_gain {
+        RsvGain::RearSide => |r| r.rear_side,
+        RsvGain::AnyOccupied => |r| r.hit.is_some(),
+        RsvGain::PastTheEnd => {
+            let tree = map.octree().ok_or_else(|| {
+                Error::Input("rays.rsv_gain = \"past_the_end\" reads the OctoMap itself, not a mirror of it".into())
+            })?;
+            return past_the_end_gain(tree, view, fov, cfg, slots, counters);
+        }
+    };
     let step = cfg.angular_step_deg.to_radians();
     let dirs =
         grid_rays(&view.pose.rotation, &cfg.rsv_h_deg.angles(fov.h, step), &cfg.rsv_v_deg.angles(fov.v, step), 0.0);
     let res = cast_all(map, bounds, resolution, &view.pose.position, &dirs, cfg, counters);
-    Ok(match cfg.rsv_gain {
-        RsvGain::RearSide => res.iter().filter(|r| r.rear_side).count() as u32,
-        RsvGain::AnyOccupied | RsvGain::PastTheEnd => res.iter().filter(|r| r.hit.is_some()).count() as u32,
-    })
+    Ok(res.iter().filter(|r| scores(r)).count() as u32)
 }
 
 /// The candidate views still to visit.
