@@ -65,9 +65,11 @@ impl StageTimer {
 pub struct WallBreakdown {
     /// Rendering depth images (s).
     pub render_s: f64,
-    /// Tracing frames on the simulation thread (waits for the map thread excluded).
+    /// Making frames' clouds and handing them to the map thread (waits for it
+    /// excluded); without the map thread, tracing and applying them too.
     pub integrate_s: f64,
-    /// Waiting for the map thread (it applies frames to the OctoMap meanwhile).
+    /// Waiting for the map thread (it traces frames and applies them to the
+    /// OctoMap meanwhile).
     pub map_wait_s: f64,
     /// The methods' planning, T_comp (s).
     pub plan_s: f64,

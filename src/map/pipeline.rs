@@ -1,7 +1,8 @@
-//! Integration on two cores: the caller's thread traces a frame into its
-//! voxel updates (`Tracer`) while a worker thread applies the previous one to
-//! the OctoMap and its mirror. Queries wait until every submitted frame is in
-//! the map, so results do not depend on timing.
+//! Integration beside the simulation: a map thread traces each frame into its
+//! voxel updates (`Tracer`) and applies them to the OctoMap and its mirror,
+//! while the caller's thread steps the physics and renders the next frames.
+//! Queries wait until every submitted frame is in the map, so results do not
+//! depend on timing: the frames go in one at a time, in their order.
 
 use std::sync::mpsc::{channel, sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
@@ -19,57 +20,127 @@ struct Traced {
     coarse: Option<UpdateBatch>,
 }
 
+/// The tracers of the map and of the planning map, with the map's ray settings.
+struct Tracers {
+    fine: Tracer,
+    coarse: Option<Tracer>,
+    hit_miss: (f32, f32),
+    max_range: f64,
+    discretize: bool,
+}
+
+impl Tracers {
+    fn new(map: &Map) -> Result<Self> {
+        Ok(Self {
+            fine: Tracer::new(map.resolution())?,
+            coarse: map.planning_resolution().map(Tracer::new).transpose()?,
+            hit_miss: map.tree.hit_miss_log_odds(),
+            max_range: map.max_range_m,
+            discretize: map.discretize,
+        })
+    }
+
+    fn trace(&mut self, cloud: &Cloud) -> Result<(FrameStats, Traced)> {
+        let (c, r, d, hm) = (cloud, self.max_range, self.discretize, self.hit_miss);
+        let (st, fine) = self.fine.trace(&c.hits, &c.free_ends, c.origin, r, d, hm)?;
+        let coarse = match &mut self.coarse {
+            Some(t) => Some(t.trace(&c.hits, &c.free_ends, c.origin, r, d, hm)?.1),
+            None => None,
+        };
+        Ok((st, Traced { fine, coarse }))
+    }
+
+    /// Traces `cloud` and applies it to `map`: the frame's ray counts and
+    /// times, and the updates made.
+    fn integrate(&mut self, map: &Mutex<Map>, cloud: &Cloud) -> Result<FrameStats> {
+        let (st, mut batch) = self.trace(cloud)?;
+        let mut m = map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))?;
+        let applied = apply(&mut m, &mut batch);
+        drop(m);
+        self.recycle(batch);
+        let applied = applied?;
+        Ok(FrameStats {
+            free_updates: applied.free_updates,
+            occupied_updates: applied.occupied_updates,
+            update_us: applied.update_us,
+            ..st
+        })
+    }
+
+    fn recycle(&mut self, b: Traced) {
+        self.fine.recycle(b.fine);
+        if let (Some(t), Some(c)) = (&mut self.coarse, b.coarse) {
+            t.recycle(c);
+        }
+    }
+
+    fn set_threads(&mut self, n: usize) -> Result<()> {
+        self.fine.set_threads(n)?;
+        if let Some(t) = &mut self.coarse {
+            t.set_threads(n)?;
+        }
+        Ok(())
+    }
+}
+
+/// What the map thread is asked to do, in order.
+enum Job {
+    Frame(Cloud),
+    TraceThreads(usize),
+}
+
 struct Shared {
     map: Mutex<Map>,
-    /// Frames submitted and not yet applied, and the worker's first error.
+    /// Jobs submitted and not yet done, and the map thread's first error.
     state: Mutex<(usize, Option<String>)>,
     done: Condvar,
 }
 
-/// A map fed through the two-thread pipeline (or synchronously when `threaded` is false).
+impl Shared {
+    fn state(&self) -> MutexGuard<'_, (usize, Option<String>)> {
+        self.state.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// A map fed through the map thread (or synchronously when `threaded` is false).
 pub struct PipelinedMap {
     shared: Arc<Shared>,
-    tx: Option<SyncSender<Traced>>,
-    /// Applied batches coming back for their buffers.
-    back: Option<Receiver<Traced>>,
+    tx: Option<SyncSender<Job>>,
+    /// The clouds the map thread is done with, for their buffers.
+    back: Option<Receiver<Cloud>>,
     worker: Option<JoinHandle<()>>,
-    tracer: Tracer,
-    /// The planning map's tracer (its resolution), when there is one.
-    coarse_tracer: Option<Tracer>,
-    hit_miss: (f32, f32),
-    max_range: f64,
-    discretize: bool,
+    /// Clouds back from the map thread, to copy the next frames into.
+    spare: Vec<Cloud>,
+    /// The tracers, here when there is no map thread.
+    tracers: Option<Tracers>,
     /// Seconds this thread waited for the map thread with the queue full
     /// (inside `integrate`).
     pub send_wait_s: std::cell::Cell<f64>,
     /// Seconds this thread waited in flushes before queries, for the map thread
-    /// to apply every submitted frame.
+    /// to take in every submitted frame.
     pub flush_wait_s: std::cell::Cell<f64>,
 }
 
 impl PipelinedMap {
     /// Feeds `map` through the pipeline: a map thread when `threaded`, else every frame
-    /// is applied in `integrate` itself.
+    /// is traced and applied in `integrate` itself.
     pub fn new(map: Map, threaded: bool) -> Result<Self> {
-        let tracer = Tracer::new(map.resolution())?;
-        let coarse_tracer = map.planning_resolution().map(Tracer::new).transpose()?;
-        let hit_miss = map.tree.hit_miss_log_odds();
-        let (max_range, discretize) = (map.max_range_m, map.discretize);
+        let mut tracers = Tracers::new(&map)?;
         let shared = Arc::new(Shared { map: Mutex::new(map), state: Mutex::new((0, None)), done: Condvar::new() });
-        let (tx, back, worker) = if threaded {
-            // two frames in flight at most: the tracer never runs far ahead
-            let (tx, rx) = sync_channel::<Traced>(2);
-            let (back_tx, back) = channel::<Traced>();
+        let (tx, back, worker, tracers) = if threaded {
+            // two frames in flight at most: the simulation never runs far ahead
+            let (tx, rx) = sync_channel::<Job>(2);
+            let (back_tx, back) = channel::<Cloud>();
             let s = shared.clone();
             let worker = std::thread::Builder::new()
                 .name("map-update".into())
                 .spawn(move || {
-                    // lowers the pending count even if applying panics, so
+                    // lowers the pending count even if a job panics, so
                     // that no flush waits for a frame that will never come
                     struct Done<'a>(&'a Shared);
                     impl Drop for Done<'_> {
                         fn drop(&mut self) {
-                            let mut st = self.0.state.lock().unwrap_or_else(|p| p.into_inner());
+                            let mut st = self.0.state();
                             st.0 = st.0.saturating_sub(1);
                             if std::thread::panicking() {
                                 st.1.get_or_insert("the map thread panicked".into());
@@ -77,116 +148,97 @@ impl PipelinedMap {
                             self.0.done.notify_all();
                         }
                     }
-                    for mut batch in rx {
+                    for job in rx {
                         let done = Done(&s);
-                        let r = s
-                            .map
-                            .lock()
-                            .map_err(|_| "map lock poisoned".to_string())
-                            .and_then(|mut m| apply(&mut m, &mut batch).map(|_| ()).map_err(|e| e.to_string()));
+                        let r = match job {
+                            Job::Frame(cloud) => {
+                                let r = tracers.integrate(&s.map, &cloud).map(|_| ());
+                                let _ = back_tx.send(cloud);
+                                r
+                            }
+                            Job::TraceThreads(n) => tracers.set_threads(n),
+                        };
                         if let Err(e) = r {
-                            s.state.lock().unwrap_or_else(|p| p.into_inner()).1.get_or_insert(e);
+                            s.state().1.get_or_insert(e.to_string());
                         }
                         drop(done);
-                        let _ = back_tx.send(batch);
                     }
                 })
                 .map_err(|e| Error::Runtime(format!("cannot start the map thread: {e}")))?;
-            (Some(tx), Some(back), Some(worker))
+            (Some(tx), Some(back), Some(worker), None)
         } else {
-            (None, None, None)
+            (None, None, None, Some(tracers))
         };
         Ok(Self {
             shared,
             tx,
             back,
             worker,
-            tracer,
-            coarse_tracer,
-            hit_miss,
-            max_range,
-            discretize,
+            spare: Vec::new(),
+            tracers,
             send_wait_s: Default::default(),
             flush_wait_s: Default::default(),
         })
     }
 
-    /// Steps each frame's rays on `n` threads (1: this one alone). The same
-    /// updates for every `n` (a union of shares); worth it where cores are
+    /// Steps each frame's rays on `n` threads (1: the tracing thread alone). The
+    /// same updates for every `n` (a union of shares); worth it where cores are
     /// idle, e.g. one episode on a machine.
     pub fn set_trace_threads(&mut self, n: usize) -> Result<()> {
         if n == 0 {
             return Err(Error::Input("trace threads: expected at least 1".into()));
         }
-        self.tracer.set_threads(n)?;
-        if let Some(t) = &mut self.coarse_tracer {
-            t.set_threads(n)?;
+        match &mut self.tracers {
+            Some(t) => t.set_threads(n),
+            None => {
+                self.submit(Job::TraceThreads(n))?;
+                self.flush()
+            }
+        }
+    }
+
+    /// Hands the frame to the map. Without the map thread it is traced and
+    /// applied here, and the stats are the frame's; with it, they are zero
+    /// (the frame is in the map by the next query).
+    pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
+        if let Some(t) = &mut self.tracers {
+            return t.integrate(&self.shared.map, cloud);
+        }
+        // a buffer the map thread is done with, so frames allocate nothing
+        if let Some(b) = &self.back {
+            self.spare.extend(b.try_iter());
+        }
+        let mut copy = self.spare.pop().unwrap_or_default();
+        copy.clone_from(cloud);
+        self.submit(Job::Frame(copy))?;
+        Ok(FrameStats::default())
+    }
+
+    fn submit(&self, job: Job) -> Result<()> {
+        let Some(tx) = &self.tx else { return Err(Error::Runtime("the map has no map thread".into())) };
+        {
+            let mut st = self.shared.state();
+            // a frame that failed on the map thread fails the next one at once
+            if let Some(e) = &st.1 {
+                return Err(Error::Runtime(format!("map update failed: {e}")));
+            }
+            st.0 += 1;
+        }
+        let t = std::time::Instant::now();
+        let sent = tx.send(job);
+        self.send_wait_s.set(self.send_wait_s.get() + t.elapsed().as_secs_f64());
+        if sent.is_err() {
+            let mut st = self.shared.state();
+            st.0 = st.0.saturating_sub(1);
+            return Err(Error::Runtime("the map thread stopped".into()));
         }
         Ok(())
-    }
-
-    /// Traces the frame here and hands its updates to the map. Without the
-    /// map thread the counts and apply time of the frame are in the stats.
-    pub fn integrate(&mut self, cloud: &Cloud) -> Result<FrameStats> {
-        let returned: Vec<Traced> = self.back.as_ref().map(|b| b.try_iter().collect()).unwrap_or_default();
-        for b in returned {
-            self.recycle(b);
-        }
-        let (st, fine) = self.tracer.trace(
-            &cloud.hits,
-            &cloud.free_ends,
-            cloud.origin,
-            self.max_range,
-            self.discretize,
-            self.hit_miss,
-        )?;
-        let coarse = match &mut self.coarse_tracer {
-            Some(t) => Some(
-                t.trace(&cloud.hits, &cloud.free_ends, cloud.origin, self.max_range, self.discretize, self.hit_miss)?.1,
-            ),
-            None => None,
-        };
-        let mut batch = Traced { fine, coarse };
-        match &self.tx {
-            Some(tx) => {
-                self.shared.state.lock().unwrap_or_else(|p| p.into_inner()).0 += 1;
-                let t = std::time::Instant::now();
-                let sent = tx.send(batch);
-                self.send_wait_s.set(self.send_wait_s.get() + t.elapsed().as_secs_f64());
-                if sent.is_err() {
-                    let mut st = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
-                    st.0 = st.0.saturating_sub(1);
-                    return Err(Error::Runtime("the map thread stopped".into()));
-                }
-            }
-            None => {
-                let mut m = self.shared.map.lock().map_err(|_| Error::Runtime("map lock poisoned".into()))?;
-                let applied = apply(&mut m, &mut batch)?;
-                drop(m);
-                self.recycle(batch);
-                // applied here: the frame's counts and apply time are known
-                return Ok(FrameStats {
-                    free_updates: applied.free_updates,
-                    occupied_updates: applied.occupied_updates,
-                    update_us: applied.update_us,
-                    ..st
-                });
-            }
-        }
-        Ok(st)
-    }
-
-    fn recycle(&mut self, b: Traced) {
-        self.tracer.recycle(b.fine);
-        if let (Some(t), Some(c)) = (&mut self.coarse_tracer, b.coarse) {
-            t.recycle(c);
-        }
     }
 
     /// Waits until every submitted frame is in the map.
     pub fn flush(&self) -> Result<()> {
         let t = std::time::Instant::now();
-        let mut st = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
+        let mut st = self.shared.state();
         while st.0 > 0 {
             if self.worker.as_ref().is_none_or(|w| w.is_finished()) {
                 st.1.get_or_insert("the map thread stopped".into());
@@ -228,5 +280,59 @@ impl Drop for PipelinedMap {
         if let Some(w) = self.worker.take() {
             let _ = w.join();
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{CameraConfig, MapConfig};
+
+    fn map() -> Map {
+        let cfg = MapConfig { resolution_m: 0.1, ..MapConfig::default() };
+        Map::new(&cfg, &CameraConfig::default()).unwrap()
+    }
+
+    /// A small frame: returns on a wall 2 m ahead of the origin.
+    fn wall(origin: [f32; 3]) -> Cloud {
+        let mut hits = vec![];
+        for i in 0..20 {
+            for j in 0..10 {
+                hits.extend_from_slice(&[origin[0] + 2.0, origin[1] - 1.0 + 0.1 * i as f32, 0.05 + 0.1 * j as f32]);
+            }
+        }
+        Cloud { origin, hits, free_ends: vec![] }
+    }
+
+    #[test]
+    fn frames_traced_on_the_map_thread_make_the_map_made_here() {
+        let (mut threaded, mut serial) =
+            (PipelinedMap::new(map(), true).unwrap(), PipelinedMap::new(map(), false).unwrap());
+        threaded.set_trace_threads(2).unwrap();
+        for k in 0..6 {
+            let c = wall([0.3 * k as f32, 0.1 * k as f32, 0.5]);
+            threaded.integrate(&c).unwrap();
+            assert!(serial.integrate(&c).unwrap().occupied_updates > 0);
+        }
+        let (mut a, mut b) = (threaded.map().unwrap(), serial.map().unwrap());
+        assert!(a.tree.num_leaves() > 0);
+        let dir = tempfile::tempdir().unwrap();
+        let (pa, pb) = (dir.path().join("a.bt"), dir.path().join("b.bt"));
+        a.tree.write_binary(&pa).unwrap();
+        b.tree.write_binary(&pb).unwrap();
+        assert_eq!(std::fs::read(pa).unwrap(), std::fs::read(pb).unwrap());
+    }
+
+    #[test]
+    fn a_frame_the_map_thread_cannot_trace_fails_the_next_call() {
+        let mut m = PipelinedMap::new(map(), true).unwrap();
+        let mut bad = wall([0.0, 0.0, 0.5]);
+        bad.hits[4] = f32::NAN;
+        // handed over: the map thread finds the point, and the next query says so
+        m.integrate(&bad).unwrap();
+        let e = m.map().err().expect("a NaN point fails the map update").to_string();
+        assert!(e.contains("not finite"), "{e}");
+        assert!(m.integrate(&wall([0.0, 0.0, 0.5])).is_err(), "and every frame after it");
+        assert!(m.set_trace_threads(0).is_err());
     }
 }
