@@ -5,7 +5,7 @@ beside the paper's own numbers, and the claims of its abstract and conclusion.
 
     scripts/results_readme.py [RESULTS_DIR]
 
-The paper's numbers below are copied from its Tables II, IV and V
+The paper's numbers below are copied from its Tables II, III, IV and V
 ("Object-Reconstruction-Aware Whole-body Control of Mobile Manipulators",
 the paper the program implements); nothing here is computed from them."""
 import json
@@ -32,6 +32,31 @@ PAPER_T4 = {
 PAPER_T5 = {
     "free": {"coverage": (0.844, 0.078), "auc": (0.699, 0.075), "entropy": (1770.51, 71.141), "t_total": (600.93, 139.01)},
     "cluttered": {"coverage": (0.862, 0.069), "auc": (0.71, 0.068), "entropy": (1719.60, 67.974), "t_total": (942.57, 193.24)},
+}
+
+# Table III: each variant as our campaign names it (scripts/table3_subset.toml)
+PAPER_T3 = {
+    "res0.12": ("FoV (74°, 60°), planning resolution 0.12 m", {
+        "focus": {"coverage": (0.826, 0.093), "auc": (0.679, 0.09), "entropy": (1825.21, 121.096),
+                  "t_comp": (3.27, 1.02), "t_exec": (577.69, 164.07), "t_total": (580.96, 164.89)},
+        "sampling": {"coverage": (0.828, 0.092), "auc": (0.683, 0.085), "entropy": (1848.14, 117.952),
+                     "t_comp": (63.31, 28.77), "t_exec": (639.18, 215.67), "t_total": (702.49, 241.78)},
+        "no_path": {"coverage": (0.794, 0.103), "auc": (0.61, 0.103), "entropy": (1989.85, 155.32),
+                    "t_comp": None, "t_exec": (555.37, 81.65), "t_total": (555.37, 81.65)}}),
+    "fov60x48": ("FoV (60°, 48°), 0.03 m", {
+        "focus": {"coverage": (0.806, 0.1), "auc": (0.657, 0.09), "entropy": (1880.64, 133.466),
+                  "t_comp": (11.81, 2.70), "t_exec": (588.18, 105.43), "t_total": (599.99, 107.09)},
+        "sampling": {"coverage": (0.814, 0.1), "auc": (0.665, 0.089), "entropy": (1911.60, 146.925),
+                     "t_comp": (136.59, 53.16), "t_exec": (626.52, 139.45), "t_total": (763.11, 188.64)},
+        "no_path": {"coverage": (0.76, 0.113), "auc": (0.561, 0.108), "entropy": (2109.81, 168.758),
+                    "t_comp": None, "t_exec": (547.66, 86.0), "t_total": (547.66, 86.0)}}),
+    "fov45x36": ("FoV (45°, 36°), 0.03 m", {
+        "focus": {"coverage": (0.78, 0.107), "auc": (0.62, 0.099), "entropy": (2024.99, 133.559),
+                  "t_comp": (12.57, 2.65), "t_exec": (604.31, 101.69), "t_total": (616.88, 103.31)},
+        "sampling": {"coverage": (0.78, 0.106), "auc": (0.616, 0.1), "entropy": (2080.97, 143.440),
+                     "t_comp": (77.98, 26.08), "t_exec": (637.39, 118.17), "t_total": (715.37, 138.96)},
+        "no_path": {"coverage": (0.701, 0.127), "auc": (0.486, 0.117), "entropy": (2252.76, 161.614),
+                    "t_comp": None, "t_exec": (547.76, 87.25), "t_total": (547.76, 87.25)}}),
 }
 
 
@@ -162,8 +187,9 @@ def main():
          "what our coverage counts). Each report lists the commits that computed its episodes.", ""]
     status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
     # table3: its stated subset (scripts/table3_subset.toml), its default variant Table II's
-    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "sensitivity": 80}
-    for c in ["table2", "table4", "table5", "table3", "legged", "sensitivity"]:
+    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "sensitivity": 80,
+                "table5_paths": 20}
+    for c in ["table2", "table4", "table5", "table3", "legged", "sensitivity", "table5_paths"]:
         n = counts(c)
         status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
     s += ["## Status", ""] + status + [""]
@@ -199,10 +225,66 @@ def main():
         s += head + [""]
     else:
         s += ["## Table V", "", "Not run yet.", ""]
+    s += table3_section(summary("table3")) + legged_section(summary("legged")) + layout_section(summary("table5_paths"), t5)
     open(os.path.join(ROOT, "README.md"), "w").write("\n".join(s) + "\n")
     print(f"wrote {os.path.join(ROOT, 'README.md')}")
     if t2 and t2["groups"]:
         front_page(t2["groups"][0], counts("table2"))
+
+
+def group_of(summ, **key):
+    """The summary's group whose key has these values (None if there is none)."""
+    for g in (summ or {}).get("groups", []):
+        if all(g["key"].get(k) == v for k, v in key.items()):
+            return g
+    return None
+
+
+def table3_section(t3):
+    """Table III: each FoV / resolution variant of the stated subset beside the paper's (all 114 objects)."""
+    out = ["## Table III: camera FoV and planning resolution (the stated subset: one object of each of 20 categories)", ""]
+    if not t3:
+        return out + ["Not run yet.", ""]
+    for variant, (title, paper) in PAPER_T3.items():
+        g = group_of(t3, variant=variant)
+        out += [f"### {title} (`{variant}`)", ""]
+        out += [side_by_side(g, paper, ["focus", "sampling", "no_path"], METRICS)] if g else ["Not run yet.", ""]
+    return out + ["The paper's columns are over its 114 objects, ours over the subset; "
+                  "`results/table3/report/` compares each variant with Table II's runs of the same objects.", ""]
+
+
+def legged_section(lg):
+    """The legged robot on Table V's objects (the paper has no such table: ours alone)."""
+    out = ["## The legged robot (ours: the paper has no legged table)", ""]
+    if not lg:
+        return out + ["Not run yet.", ""]
+    head = ["| scene | method | objects | coverage | AUC | entropy (10³) | T_total (s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for g in lg["groups"]:
+        for r in g["rows"]:
+            cells = [fmt(k, ours(r, k), d) for k, _, d in METRICS if k in ("coverage", "auc", "entropy", "t_total")]
+            head.append(f"| {g['key']['scene']} | {r['method']} | {r['n']} | " + " | ".join(cells) + " |")
+    return out + head + ["", f"Mean (sd) at NBV {lg['groups'][0]['nbv'] if lg['groups'] else 10}.", ""]
+
+
+def layout_section(paths, t5):
+    """Table V's focus runs with the obstacles on the bases' paths (scripts/clutter_paths.toml)."""
+    out = ["## Table V's layout check: obstacles on the bases' paths (`scripts/table5_paths.toml`)", ""]
+    g = (paths or {}).get("groups", [None])[0] if paths and paths.get("groups") else None
+    if not g:
+        return out + ["Not run yet.", ""]
+    rows = [("obstacles on the paths", g)]
+    for sc in ["free", "cluttered"]:
+        h = group_of(t5, scene=sc)
+        if h:
+            rows.append((f"Table V, {sc}", h))
+    head = ["| scene | objects | coverage | AUC | entropy (10³) | T_exec (s) | T_total (s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for name, h in rows:
+        r = next((r for r in h["rows"] if r["method"] == "focus"), None)
+        if r:
+            cells = [fmt(k, ours(r, k), d) for k, _, d in METRICS if k in ("coverage", "auc", "entropy", "t_exec", "t_total")]
+            head.append(f"| {name} | {r['n']} | " + " | ".join(cells) + " |")
+    return out + head + ["", "The paper's T_total: 600.9 s free, 942.6 s cluttered (+57 %). "
+                         "See docs/sensitivity.md for what the layouts do.", ""]
 
 
 BEGIN, END = "<!-- results: scripts/results_readme.py writes this block -->", "<!-- /results -->"

@@ -470,6 +470,27 @@ fn shapenet_models(dir: &str, list: &str, notes: &mut Vec<String>) -> Result<Vec
 mod tests {
     use super::*;
 
+    /// The specs in `scripts/` that the docs quote resolve, with the run
+    /// counts the docs give them (they are run from the repository root).
+    #[test]
+    fn the_repositorys_campaign_specs_resolve_to_their_stated_runs() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        for (file, runs) in [("sensitivity.toml", 80), ("table3_subset.toml", 180), ("table5_paths.toml", 20)] {
+            let (spec, _) = CampaignSpec::load_resolved(&root.join("scripts").join(file)).unwrap();
+            assert_eq!(spec.runs().len(), runs, "{file}");
+        }
+        // the layout check's obstacles stand on the bases' paths: between the
+        // forbidden cylinder (1 m) and the ring of views (3 m), and low
+        let obstacles =
+            crate::sim::scene::load_obstacles(&root.join("scripts/clutter_paths.toml").to_string_lossy()).unwrap();
+        assert_eq!(obstacles.len(), 6);
+        for o in &obstacles {
+            let crate::sim::scene::Obstacle::Cylinder { center_xy, radius, height } = o else { panic!("{o:?}") };
+            let r = center_xy[0].hypot(center_xy[1]);
+            assert!(r - radius > 1.5 && r + radius < 2.6 && *height < 0.45, "{o:?}");
+        }
+    }
+
     #[test]
     fn library_sources_expand_to_names_and_run_folders() {
         let spec = CampaignSpec {

@@ -209,7 +209,10 @@ impl PipelinedMap {
             self.spare.extend(b.try_iter());
         }
         let mut copy = self.spare.pop().unwrap_or_default();
-        copy.clone_from(cloud);
+        // field by field: a derived `clone_from` would allocate anew
+        copy.origin = cloud.origin;
+        copy.hits.clone_from(&cloud.hits);
+        copy.free_ends.clone_from(&cloud.free_ends);
         self.submit(Job::Frame(copy))?;
         Ok(FrameStats::default())
     }
