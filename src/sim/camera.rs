@@ -67,10 +67,15 @@ pub fn depth_to_cloud(img: &DepthImage, max_range: f64, floor_z: f64, out: &mut 
     out.origin = [o.x as f32, o.y as f32, o.z as f32];
     let r = img.pose.rotation.to_rotation_matrix();
     let no_return = img.far_m * 0.999;
+    // pixel_ray_camera's x depends on the column alone and y on the row: the
+    // same values, computed once each
+    let xs: Vec<f64> = (0..img.width).map(|col| img.pixel_ray_camera(0, col).x).collect();
     for row in 0..img.height {
-        for col in 0..img.width {
-            let d = img.at(row, col) as f64;
-            let ray = r * img.pixel_ray_camera(row, col);
+        let y = img.pixel_ray_camera(row, 0).y;
+        let depths = &img.depth[row * img.width..(row + 1) * img.width];
+        for (&x, &d) in xs.iter().zip(depths) {
+            let d = d as f64;
+            let ray = r * Vector3::new(x, y, -1.0);
             if !d.is_finite() || d >= no_return {
                 let p = o + ray.normalize() * (max_range + 1.0);
                 out.free_ends.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
@@ -164,5 +169,48 @@ impl DepthCamera {
         let mut img = self.placeholder();
         self.render_into(scene, &mut img)?;
         Ok(img)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    /// The cloud is the per-pixel formula's, bit for bit: returns, floor
+    /// returns and no-return pixels, in image order.
+    #[test]
+    fn the_cloud_is_each_pixels_ray_times_its_depth_bit_for_bit() {
+        let (w, h) = (7, 5);
+        let depth: Vec<f32> = (0..w * h)
+            .map(|i| if i % 11 == 3 { 50.0 } else { 0.4 + 0.37 * i as f32 + 0.013 * (i % 3) as f32 })
+            .collect();
+        let pose = CameraPose {
+            position: Point3::new(0.3, -1.2, 0.45),
+            rotation: UnitQuaternion::from_euler_angles(0.4, -0.7, 1.9),
+        };
+        let img = DepthImage { width: w, height: h, depth, pose, tan_half_h: 0.61, tan_half_v: 0.47, far_m: 50.0 };
+        let (max_range, floor_z) = (4.5, 0.02);
+        let mut cloud = Cloud::default();
+        depth_to_cloud(&img, max_range, floor_z, &mut cloud);
+        let (mut hits, mut free) = (vec![], vec![]);
+        let r = pose.rotation.to_rotation_matrix();
+        for row in 0..h {
+            for col in 0..w {
+                let d = img.at(row, col) as f64;
+                let ray = r * img.pixel_ray_camera(row, col);
+                let (p, into) = if d >= img.far_m * 0.999 {
+                    (pose.position + ray.normalize() * (max_range + 1.0), &mut free)
+                } else {
+                    let p = pose.position + ray * d;
+                    (p, if p.z < floor_z { &mut free } else { &mut hits })
+                };
+                into.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
+            }
+        }
+        assert!(!hits.is_empty() && free.len() > 3 * 3, "returns {} and free ends {}", hits.len(), free.len());
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&cloud.hits), bits(&hits));
+        assert_eq!(bits(&cloud.free_ends), bits(&free));
     }
 }

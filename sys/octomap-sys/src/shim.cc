@@ -185,20 +185,16 @@ struct BitAcc {
 };
 
 // One ray of computeRayKeys, set up for stepping (the state after OctoMap's
-// initialisation): first crossings, crossing intervals, the packed key and
-// end key, and what a step of each axis does to the key, the in-block Morton
-// code (kept complemented on negative axes, so every step is an increment of
-// one field) and the block.
+// initialisation): first crossings, crossing intervals, the end voxel's grid
+// index, and what a step of each axis does to the in-block Morton code (kept
+// complemented on negative axes, so every step is an increment of one field)
+// and the block. The grid index stands for the key: within the grid the two
+// are one to one, and every voxel a ray marks lies in it.
 struct Ray {
   double t[3], d[3], len;
-  uint64_t pk, pke, dk[3], bst[3];
+  uint64_t end_idx, bst[3];
   uint32_t flip;
 };
-
-constexpr uint64_t kKeyOff = uint64_t(1) << 19;
-inline uint64_t pack_key(const octomap::OcTreeKey &k) {
-  return (uint64_t(k[0]) + kKeyOff) | ((uint64_t(k[1]) + kKeyOff) << 21) | ((uint64_t(k[2]) + kKeyOff) << 42);
-}
 
 // computeRayKeys' set-up; false when it yields no keys (either point out of
 // the tree's range, or both in one voxel).
@@ -209,12 +205,12 @@ bool ray_setup(const octomap::OcTree &t, const octomap::point3d &origin, const o
   if (key_origin == key_end) return false;
   int step[3];
   r.len = double(float(dda_init(t, origin, end, key_origin, step, r.t, r.d)));
-  r.pk = pack_key(key_origin);
-  r.pke = pack_key(key_end);
+  r.end_idx = g.index(key_end);
+  // the grid holds every end voxel (and a voxel round it): see Tracer::trace
+  if (r.end_idx == SIZE_MAX) throw std::logic_error("a ray's end voxel lies outside the frame's grid");
   const size_t bstride[3] = {1, size_t(g.nb[0]), size_t(g.nb[0]) * g.nb[1]};
   r.flip = 0;
   for (int i = 0; i < 3; ++i) {
-    r.dk[i] = uint64_t(int64_t(step[i]) * int64_t(uint64_t(1) << (21 * i)));
     if (step[i] < 0) r.flip |= 0x249u << i;
     r.bst[i] = step[i] < 0 ? size_t(0) - bstride[i] : bstride[i];
   }
@@ -224,8 +220,9 @@ bool ray_setup(const octomap::OcTree &t, const octomap::point3d &origin, const o
 // The loop of computeRayKeys without branches on the data: the axis to step
 // is chosen by the same comparisons (ties as OctoMap breaks them), made as
 // SSE2 masks, and tMax[dim] += tDelta[dim] becomes an add of tDelta or +0.0
-// to each axis (exact: t + 0.0 == t). Keys are packed in one word (21-bit
-// fields, offset so a step never borrows) for one compare with the end key.
+// to each axis (exact: t + 0.0 == t). The voxel's grid index is compared
+// with the end's (the key compare of computeRayKeys: a step that would leave
+// the grid is a ray's last, past its length, and stops it either way).
 // Marks the grid from the origin voxel's Morton code m and block on; returns
 // the voxels marked (the origin's included).
 size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, size_t nwords, BitAcc &acc) {
@@ -246,7 +243,6 @@ size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, size_t n
   const __m128d dl0 = _mm_set_sd(r.d[0]), dl1 = _mm_set_sd(r.d[1]), dl2 = _mm_set_sd(r.d[2]);
   __m128d t0 = _mm_set_sd(r.t[0]), t1 = _mm_set_sd(r.t[1]), t2 = _mm_set_sd(r.t[2]);
   const __m128d lenv = _mm_set_sd(r.len), ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
-  uint64_t pk = r.pk;
   uint32_t mm = m ^ r.flip;
   while (true) {
     const __m128d c01 = _mm_cmplt_sd(t0, t1);
@@ -257,14 +253,13 @@ size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, size_t n
     t1 = _mm_add_sd(t1, _mm_and_pd(dl1, s1));
     t2 = _mm_add_sd(t2, _mm_and_pd(dl2, s2));
     const unsigned dim = unsigned(_mm_movemask_pd(s1) & 1) | (unsigned(_mm_movemask_pd(s2) & 1) << 1);
-    pk += r.dk[dim];
-    if (pk == r.pke) break;
-    if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(t0, t1), t2), lenv)) break;
     const uint32_t mask = 0x249u << dim;  // the dilated field of this axis
     const bool wrap = (mm & mask) == mask;
     mm = (mm & ~mask) | (((mm | ~mask) + 1) & mask);
     block += wrap ? r.bst[dim] : 0;
     m = mm ^ r.flip;
+    if (((block << 12) | m) == r.end_idx) break;
+    if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(t0, t1), t2), lenv)) break;
     emit();
   }
   return n;
@@ -317,16 +312,8 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
     const __m256d d2 = _mm256_load_pd(fd);
     fill_d([](const Ray &q) { return q.len; });
     const __m256d len = _mm256_load_pd(fd);
-    fill_i([](const Ray &q) { return q.pk; });
-    __m256i pk = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.pke; });
-    const __m256i pke = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.dk[0]; });
-    const __m256i dk0 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.dk[1]; });
-    const __m256i dk1 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.dk[2]; });
-    const __m256i dk2 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.end_idx; });
+    const __m256i end_idx = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
     fill_i([](const Ray &q) { return q.bst[0]; });
     const __m256i bs0 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
     fill_i([](const Ray &q) { return q.bst[1]; });
@@ -358,12 +345,8 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
       t1 = _mm256_add_pd(t1, _mm256_and_pd(d1, s1));
       t2 = _mm256_add_pd(t2, _mm256_and_pd(d2, s2));
       const __m256i i0 = _mm256_castpd_si256(s0), i1 = _mm256_castpd_si256(s1), i2 = _mm256_castpd_si256(s2);
-      pk = _mm256_add_epi64(pk, _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(dk0, i0), _mm256_and_si256(dk1, i1)),
-                                               _mm256_and_si256(dk2, i2)));
-      const __m256i at_end = _mm256_cmpeq_epi64(pk, pke);
       const __m256d tmin = _mm256_min_pd(_mm256_min_pd(t0, t1), t2);
       const __m256i past = _mm256_castpd_si256(_mm256_cmp_pd(tmin, len, _CMP_GT_OQ));
-      act = _mm256_andnot_si256(_mm256_or_si256(at_end, past), act);
       // the Morton field of the stepped axis, incremented; its carry moves the block
       const __m256i mask =
           _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(f0, i0), _mm256_and_si256(f1, i1)), _mm256_and_si256(f2, i2));
@@ -375,6 +358,8 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
           _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(bs0, i0), _mm256_and_si256(bs1, i1)), _mm256_and_si256(bs2, i2));
       block = _mm256_add_epi64(block, _mm256_and_si256(bsel, wrap));
       const __m256i idx = _mm256_or_si256(_mm256_slli_epi64(block, 12), _mm256_xor_si256(mm, flip));
+      const __m256i at_end = _mm256_cmpeq_epi64(idx, end_idx);
+      act = _mm256_andnot_si256(_mm256_or_si256(at_end, past), act);
       int am = _mm256_movemask_pd(_mm256_castsi256_pd(act));
       if (!am) break;
       n += size_t(__builtin_popcount(unsigned(am)));
