@@ -4,9 +4,10 @@ protocol choices the paper leaves open: the tables of docs/sensitivity.md.
 
     scripts/sensitivity.py [RESULTS_DIR]
 
-Reads results/table2 (Table II's runs) and, when it is there,
-results/sensitivity (scripts/sensitivity.toml's campaign). Only complete
-runs count; an object counts where both methods are complete."""
+Reads results/table2 (Table II's runs) and, when they are there,
+results/sensitivity (scripts/sensitivity.toml's campaign), results/table5 and
+results/table5_paths (Table V's layout check). Only complete runs count; an
+object counts where both methods (or all scenes) are complete."""
 import collections
 import glob
 import json
@@ -110,6 +111,54 @@ def entropy_against_sampling(t2):
           f" with fewer frames ({frames['focus']:.0f} against {frames['sampling']:.0f} per episode).")
 
 
+def focus_by_scene(campaign):
+    """{scene label: {object: result}} of a campaign's complete focus runs."""
+    out = collections.defaultdict(dict)
+    for p in glob.glob(os.path.join(ROOT, campaign, "runs", "default", "wheeled", "*", "*", "focus", "seed-0", "result.json")):
+        d = json.load(open(p))
+        if d.get("complete"):
+            out[p.split(os.sep)[-5]][d["object"]] = d
+    return out
+
+
+def layouts():
+    """Table V's focus runs free, in the built-in clutter and with the obstacles on the bases' paths."""
+    t5, paths = focus_by_scene("table5"), focus_by_scene("table5_paths")
+    scenes = [("free", t5.get("free", {})), ("cluttered (built-in)", t5.get("cluttered", {}))]
+    scenes += [("obstacles on the paths", r) for r in paths.values()]
+    objs = sorted(set.intersection(*[set(r) for _, r in scenes])) if len(scenes) == 3 else []
+    if not objs:
+        return False
+    print(f"Focus, {len(objs)} objects (Table V's), NBV 10, mean per episode:\n")
+    print("| scene | coverage | entropy (10³) | T_exec (s) | T_exec / free | base travel (m) | smallest clearance (m) "
+          "| contacts | segments converged |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    free = st.mean(scenes[0][1][o]["t_exec_s"] for o in objs)
+    for name, r in scenes:
+        t = st.mean(r[o]["t_exec_s"] for o in objs)
+        base = st.mean(sum(s["base_travel_m"] for s in r[o]["steps"]) for o in objs)
+        conv = sum(r[o]["terminations"].get("converged", 0) for o in objs)
+        segs = sum(sum(r[o]["terminations"].values()) for o in objs)
+        print(f"| {name} | {st.mean(r[o]['coverage'] for o in objs):.3f} | "
+              f"{st.mean(r[o]['entropy'] for o in objs) / 1e3:.1f} | {t:.1f} | {t / free:.3f} | {base:.1f} | "
+              f"{'—' if name == 'free' else format(min(r[o]['min_obstacle_distance_m'] for o in objs), '.3f')} | "
+              f"{sum(r[o]['robot_obstacle_contacts'] for o in objs)} | {conv} of {segs} |")
+    # segments that start from the same view and go to the same one in both scenes
+    print()
+    for name, r in scenes[1:]:
+        ratios = []
+        for o in objs:
+            for a, b in zip(scenes[0][1][o]["steps"][1:], r[o]["steps"][1:]):
+                if a["view"] != b["view"]:
+                    break
+                if a["t_exec_s"] > 0:
+                    ratios.append(b["t_exec_s"] / a["t_exec_s"])
+        if ratios:
+            print(f"- {name}: on the {len(ratios)} segments both runs share from the start (same views), T_exec is "
+                  f"{st.mean(ratios):.3f} times free's (median {st.median(ratios):.3f}, largest {max(ratios):.2f})")
+    return True
+
+
 def main():
     t2 = runs("table2").get("default", {})
     objs = paired(t2)
@@ -127,6 +176,9 @@ def main():
     if sens:
         print("\n## Protocol variants (scripts/sensitivity.toml, NBV 10)\n")
         variants(sens, t2)
+    print("\n## Table V: where the obstacles stand\n")
+    if not layouts():
+        print("Not run yet (`focusnbv campaign scripts/table5_paths.toml --out results/table5_paths`).")
 
 
 if __name__ == "__main__":
