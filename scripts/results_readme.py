@@ -188,8 +188,8 @@ def main():
     status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
     # table3: its stated subset (scripts/table3_subset.toml), its default variant Table II's
     expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "sensitivity": 80,
-                "table5_paths": 20}
-    for c in ["table2", "table4", "table5", "table3", "legged", "sensitivity", "table5_paths"]:
+                "table5_paths": 20, "table5_corridor": 20}
+    for c in ["table2", "table4", "table5", "table3", "legged", "sensitivity", "table5_paths", "table5_corridor"]:
         n = counts(c)
         status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
     s += ["## Status", ""] + status + [""]
@@ -225,7 +225,9 @@ def main():
         s += head + [""]
     else:
         s += ["## Table V", "", "Not run yet.", ""]
-    s += table3_section(summary("table3")) + legged_section(summary("legged")) + layout_section(summary("table5_paths"), t5)
+    s += table3_section(summary("table3")) + legged_section(summary("legged"))
+    s += layout_section({"obstacles on the chords": summary("table5_paths"),
+                         "obstacles in the corridor": summary("table5_corridor")}, t5)
     open(os.path.join(ROOT, "README.md"), "w").write("\n".join(s) + "\n")
     print(f"wrote {os.path.join(ROOT, 'README.md')}")
     if t2 and t2["groups"]:
@@ -266,17 +268,16 @@ def legged_section(lg):
     return out + head + ["", f"Mean (sd) at NBV {lg['groups'][0]['nbv'] if lg['groups'] else 10}.", ""]
 
 
-def layout_section(paths, t5):
-    """Table V's focus runs with the obstacles on the bases' paths (scripts/clutter_paths.toml)."""
-    out = ["## Table V's layout check: obstacles on the bases' paths (`scripts/table5_paths.toml`)", ""]
-    g = (paths or {}).get("groups", [None])[0] if paths and paths.get("groups") else None
-    if not g:
+def layout_section(layouts, t5):
+    """Table V's focus runs with the obstacles elsewhere (scripts/table5_paths.toml, table5_corridor.toml)."""
+    out = ["## Table V's layout check: where the obstacles stand", ""]
+    rows = [(name, g["groups"][0]) for name, g in layouts.items() if g and g.get("groups")]
+    if not rows:
         return out + ["Not run yet.", ""]
-    rows = [("obstacles on the paths", g)]
     for sc in ["free", "cluttered"]:
         h = group_of(t5, scene=sc)
         if h:
-            rows.append((f"Table V, {sc}", h))
+            rows.append((f"Table V, {sc}" + (" (built-in: just outside the corridor)" if sc == "cluttered" else ""), h))
     head = ["| scene | objects | coverage | AUC | entropy (10³) | T_exec (s) | T_total (s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for name, h in rows:
         r = next((r for r in h["rows"] if r["method"] == "focus"), None)
@@ -284,7 +285,7 @@ def layout_section(paths, t5):
             cells = [fmt(k, ours(r, k), d) for k, _, d in METRICS if k in ("coverage", "auc", "entropy", "t_exec", "t_total")]
             head.append(f"| {name} | {r['n']} | " + " | ".join(cells) + " |")
     return out + head + ["", "The paper's T_total: 600.9 s free, 942.6 s cluttered (+57 %). "
-                         "See docs/sensitivity.md for what the layouts do.", ""]
+                         "[docs/sensitivity.md](../docs/sensitivity.md) says what the layouts are.", ""]
 
 
 BEGIN, END = "<!-- results: scripts/results_readme.py writes this block -->", "<!-- /results -->"

@@ -6,7 +6,7 @@ protocol choices the paper leaves open: the tables of docs/sensitivity.md.
 
 Reads results/table2 (Table II's runs) and, when they are there,
 results/sensitivity (scripts/sensitivity.toml's campaign), results/table5 and
-results/table5_paths (Table V's layout check). Only complete runs count; an
+results/table5_paths and results/table5_corridor (Table V's layout check). Only complete runs count; an
 object counts where both methods (or all scenes) are complete."""
 import collections
 import glob
@@ -123,10 +123,11 @@ def focus_by_scene(campaign):
 
 def layouts():
     """Table V's focus runs free, in the built-in clutter and with the obstacles on the bases' paths."""
-    t5, paths = focus_by_scene("table5"), focus_by_scene("table5_paths")
+    t5 = focus_by_scene("table5")
     scenes = [("free", t5.get("free", {})), ("cluttered (built-in)", t5.get("cluttered", {}))]
-    scenes += [("obstacles on the paths", r) for r in paths.values()]
-    objs = sorted(set.intersection(*[set(r) for _, r in scenes])) if len(scenes) == 3 else []
+    for campaign, name in [("table5_paths", "obstacles on the chords"), ("table5_corridor", "obstacles in the corridor")]:
+        scenes += [(name, r) for r in focus_by_scene(campaign).values()]
+    objs = sorted(set.intersection(*[set(r) for _, r in scenes])) if len(scenes) > 2 else []
     if not objs:
         return False
     print(f"Focus, {len(objs)} objects (Table V's), NBV 10, mean per episode:\n")
@@ -178,7 +179,8 @@ def main():
         variants(sens, t2)
     print("\n## Table V: where the obstacles stand\n")
     if not layouts():
-        print("Not run yet (`focusnbv campaign scripts/table5_paths.toml --out results/table5_paths`).")
+        print("Not run yet (`focusnbv campaign scripts/table5_paths.toml --out results/table5_paths`, and the same"
+              " for table5_corridor).")
 
 
 if __name__ == "__main__":

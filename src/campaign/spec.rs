@@ -475,19 +475,30 @@ mod tests {
     #[test]
     fn the_repositorys_campaign_specs_resolve_to_their_stated_runs() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        for (file, runs) in [("sensitivity.toml", 80), ("table3_subset.toml", 180), ("table5_paths.toml", 20)] {
+        let specs = [
+            ("sensitivity.toml", 80),
+            ("table3_subset.toml", 180),
+            ("table5_paths.toml", 20),
+            ("table5_corridor.toml", 20),
+        ];
+        for (file, runs) in specs {
             let (spec, _) = CampaignSpec::load_resolved(&root.join("scripts").join(file)).unwrap();
             assert_eq!(spec.runs().len(), runs, "{file}");
         }
-        // the layout check's obstacles stand on the bases' paths: between the
-        // forbidden cylinder (1 m) and the ring of views (3 m), and low
-        let obstacles =
-            crate::sim::scene::load_obstacles(&root.join("scripts/clutter_paths.toml").to_string_lossy()).unwrap();
-        assert_eq!(obstacles.len(), 6);
-        for o in &obstacles {
-            let crate::sim::scene::Obstacle::Cylinder { center_xy, radius, height } = o else { panic!("{o:?}") };
-            let r = center_xy[0].hypot(center_xy[1]);
-            assert!(r - radius > 1.5 && r + radius < 2.6 && *height < 0.45, "{o:?}");
+        // the layout checks' obstacles are low (under the camera) and stand on the
+        // chords between views (between the forbidden cylinder, 1 m, and the
+        // views' ring, 3 m) or in the corridor the bases travel (3.3-3.5 m)
+        for (file, n, inner, outer, top) in
+            [("clutter_paths.toml", 6, 1.5, 2.6, 0.45), ("clutter_corridor.toml", 4, 3.25, 3.65, 0.25)]
+        {
+            let obstacles =
+                crate::sim::scene::load_obstacles(&root.join("scripts").join(file).to_string_lossy()).unwrap();
+            assert_eq!(obstacles.len(), n, "{file}");
+            for o in &obstacles {
+                let crate::sim::scene::Obstacle::Cylinder { center_xy, radius, height } = o else { panic!("{o:?}") };
+                let r = center_xy[0].hypot(center_xy[1]);
+                assert!(r - radius > inner && r + radius < outer && *height < top, "{file}: {o:?}");
+            }
         }
     }
 
