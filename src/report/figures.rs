@@ -20,16 +20,25 @@ trait Draw {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>;
 }
 
+/// `stem` with `.ext` appended: a stem may hold dots of its own (a variant
+/// named `period0.25`), which `with_extension` would cut off.
+fn with_suffix(stem: &Path, ext: &str) -> PathBuf {
+    let mut s = stem.as_os_str().to_owned();
+    s.push(".");
+    s.push(ext);
+    PathBuf::from(s)
+}
+
 /// Draws `fig` into `stem.svg` and `stem.png` of `size` pixels; returns the SVG's path.
 fn both(stem: &Path, size: (u32, u32), fig: &impl Draw) -> Result<PathBuf> {
     crate::font::register()?;
-    let svg = stem.with_extension("svg");
+    let svg = with_suffix(stem, "svg");
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
         fig.draw(&root)?;
         root.present().map_err(fig_err)?;
     }
-    let png = stem.with_extension("png");
+    let png = with_suffix(stem, "png");
     {
         let root = BitMapBackend::new(&png, size).into_drawing_area();
         fig.draw(&root)?;
@@ -317,5 +326,31 @@ impl Draw for Scatter<'_> {
         }
         chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(fig_err)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Blank;
+    impl Draw for Blank {
+        fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+            root.fill(&WHITE).map_err(fig_err)
+        }
+    }
+
+    /// Variants named with a dot (`period0.25`, `period0.5`) keep their own
+    /// figures: the dot is not taken for an extension.
+    #[test]
+    fn figure_names_keep_every_dot_of_their_variant() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = both(&dir.path().join("curves_period0.25_wheeled_free"), (8, 8), &Blank).unwrap();
+        let b = both(&dir.path().join("curves_period0.5_wheeled_free"), (8, 8), &Blank).unwrap();
+        assert_eq!(a.file_name().unwrap(), "curves_period0.25_wheeled_free.svg");
+        assert_ne!(a, b);
+        for p in [&a, &b] {
+            assert!(p.exists() && p.with_extension("png").exists(), "{p:?}");
+        }
     }
 }
