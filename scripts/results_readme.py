@@ -234,6 +234,11 @@ def main():
         front_page(t2["groups"][0], counts("table2"))
 
 
+def metric_cells(row, keys):
+    """Our mean (sd) of each metric in `keys`, in METRICS' order."""
+    return [fmt(k, ours(row, k), d) for k, _, d in METRICS if k in keys]
+
+
 def group_of(summ, **key):
     """The summary's group whose key has these values (None if there is none)."""
     for g in (summ or {}).get("groups", []):
@@ -263,7 +268,7 @@ def legged_section(lg):
     head = ["| scene | method | objects | coverage | AUC | entropy (10³) | T_total (s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
     for g in lg["groups"]:
         for r in g["rows"]:
-            cells = [fmt(k, ours(r, k), d) for k, _, d in METRICS if k in ("coverage", "auc", "entropy", "t_total")]
+            cells = metric_cells(r, ("coverage", "auc", "entropy", "t_total"))
             head.append(f"| {g['key']['scene']} | {r['method']} | {r['n']} | " + " | ".join(cells) + " |")
     return out + head + ["", f"Mean (sd) at NBV {lg['groups'][0]['nbv'] if lg['groups'] else 10}.", ""]
 
@@ -282,7 +287,7 @@ def layout_section(layouts, t5):
     for name, h in rows:
         r = next((r for r in h["rows"] if r["method"] == "focus"), None)
         if r:
-            cells = [fmt(k, ours(r, k), d) for k, _, d in METRICS if k in ("coverage", "auc", "entropy", "t_exec", "t_total")]
+            cells = metric_cells(r, ("coverage", "auc", "entropy", "t_exec", "t_total"))
             head.append(f"| {name} | {r['n']} | " + " | ".join(cells) + " |")
     return out + head + ["", "The paper's T_total: 600.9 s free, 942.6 s cluttered (+57 %). "
                          "[docs/sensitivity.md](../docs/sensitivity.md) says what the layouts are.", ""]

@@ -20,17 +20,23 @@ ROOT = sys.argv[1] if len(sys.argv) > 1 else "results"
 PAPER = {"focus": 0.833, "no_path": 0.794}
 
 
-def runs(campaign):
-    """{variant: {object: {method: result}}} of the complete runs."""
-    out = collections.defaultdict(lambda: collections.defaultdict(dict))
-    for p in glob.glob(os.path.join(ROOT, campaign, "runs", "*", "*", "*", "*", "*", "*", "result.json")):
+def complete(campaign):
+    """(variant, robot, scene, result) of each complete run of a campaign."""
+    for p in sorted(glob.glob(os.path.join(ROOT, campaign, "runs", "*", "*", "*", "*", "*", "*", "result.json"))):
         try:
             d = json.load(open(p))
         except (OSError, ValueError) as e:
             sys.exit(f"{p}: {e}")
         if d.get("complete"):
-            variant = os.path.relpath(p, os.path.join(ROOT, campaign, "runs")).split(os.sep)[0]
-            out[variant][d["object"]][d["method"]] = d
+            variant, robot, scene = os.path.relpath(p, os.path.join(ROOT, campaign, "runs")).split(os.sep)[:3]
+            yield variant, robot, scene, d
+
+
+def runs(campaign):
+    """{variant: {object: {method: result}}} of the complete runs."""
+    out = collections.defaultdict(lambda: collections.defaultdict(dict))
+    for variant, _, _, d in complete(campaign):
+        out[variant][d["object"]][d["method"]] = d
     return out
 
 
@@ -112,12 +118,11 @@ def entropy_against_sampling(t2):
 
 
 def focus_by_scene(campaign):
-    """{scene label: {object: result}} of a campaign's complete focus runs."""
+    """{scene label: {object: result}} of a campaign's complete focus runs (default variant, wheeled, seed 0)."""
     out = collections.defaultdict(dict)
-    for p in glob.glob(os.path.join(ROOT, campaign, "runs", "default", "wheeled", "*", "*", "focus", "seed-0", "result.json")):
-        d = json.load(open(p))
-        if d.get("complete"):
-            out[p.split(os.sep)[-5]][d["object"]] = d
+    for variant, robot, scene, d in complete(campaign):
+        if (variant, robot, d["method"], d["seed"]) == ("default", "wheeled", "focus", 0):
+            out[scene][d["object"]] = d
     return out
 
 
