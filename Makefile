@@ -94,14 +94,15 @@ bench: setup
 # variants (docs/sensitivity.md).
 RESULTS_PRESETS := table2 table4 table5
 RESULTS_SPECS   := table3:scripts/table3_subset.toml legged:--preset\ legged sensitivity:scripts/sensitivity.toml \
-                   table5_paths:scripts/table5_paths.toml table5_corridor:scripts/table5_corridor.toml
+                   table5_paths:scripts/table5_paths.toml table5_corridor:scripts/table5_corridor.toml \
+                   table3_dth:scripts/table3_dth.toml
 
 # Every report regenerated from the committed data (no episode is run), and
 # results/README.md (the paper's numbers beside ours). Table IV reads Table
 # II's focus and no_path runs beside its own only_visibility runs, Table III
 # Table II's runs as its default variant.
 results: build
-	@for c in table2 table5 legged sensitivity table5_paths table5_corridor; do \
+	@for c in table2 table5 legged sensitivity table5_paths table5_corridor table3_dth; do \
 	  if [ -f results/$$c/campaign.toml ]; then \
 	    echo "results: $$c"; ./target/release/focusnbv report results/$$c --out results/$$c/report || exit 1; \
 	  fi; \

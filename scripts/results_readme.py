@@ -188,8 +188,9 @@ def main():
     status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
     # table3: its stated subset (scripts/table3_subset.toml), its default variant Table II's
     expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "sensitivity": 80,
-                "table5_paths": 20, "table5_corridor": 20}
-    for c in ["table2", "table4", "table5", "table3", "legged", "sensitivity", "table5_paths", "table5_corridor"]:
+                "table5_paths": 20, "table5_corridor": 20, "table3_dth": 20}
+    for c in ["table2", "table4", "table5", "table3", "table3_dth", "legged", "sensitivity", "table5_paths",
+              "table5_corridor"]:
         n = counts(c)
         status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
     s += ["## Status", ""] + status + [""]
@@ -225,7 +226,7 @@ def main():
         s += head + [""]
     else:
         s += ["## Table V", "", "Not run yet.", ""]
-    s += table3_section(summary("table3")) + legged_section(summary("legged"))
+    s += table3_section(summary("table3"), summary("table3_dth")) + legged_section(summary("legged"))
     s += layout_section({"obstacles on the chords": summary("table5_paths"),
                          "obstacles in the corridor": summary("table5_corridor")}, t5)
     open(os.path.join(ROOT, "README.md"), "w").write("\n".join(s) + "\n")
@@ -247,8 +248,9 @@ def group_of(summ, **key):
     return None
 
 
-def table3_section(t3):
-    """Table III: each FoV / resolution variant of the stated subset beside the paper's (all 114 objects)."""
+def table3_section(t3, dth=None):
+    """Table III: each FoV / resolution variant of the stated subset beside the paper's (all 114 objects),
+    and at (45, 36) deg the focus method with d_th scaled to the FoV (scripts/table3_dth.toml)."""
     out = ["## Table III: camera FoV and planning resolution (the stated subset: one object of each of 20 categories)", ""]
     if not t3:
         return out + ["Not run yet.", ""]
@@ -256,6 +258,18 @@ def table3_section(t3):
         g = group_of(t3, variant=variant)
         out += [f"### {title} (`{variant}`)", ""]
         out += [side_by_side(g, paper, ["focus", "sampling", "no_path"], METRICS)] if g else ["Not run yet.", ""]
+        for d in (dth or {}).get("groups", []) if variant == "fov45x36" else []:
+            row = next((r for r in d["rows"] if r["method"] == "focus"), None)
+            if row:
+                keys = [k for k, _, _ in METRICS]
+                out += ["The paper's d_th = 0.75 m leaves a focus point nearer than 2.43 m no room inside this "
+                        "FoV's planes, and our focus method stalls on many of its segments; with d_th scaled "
+                        f"to the FoV (`{d['key']['variant']}`, `results/table3_dth`, {row['n']} objects; "
+                        "[docs/sensitivity.md](../docs/sensitivity.md#table-iii-the-visibility-threshold-at-a-narrow-fov)), "
+                        "focus reads:", "",
+                        "| " + " | ".join(name for _, name, _ in METRICS) + " |",
+                        "| " + " | ".join("---" for _ in METRICS) + " |",
+                        "| " + " | ".join(metric_cells(row, keys)) + " |", ""]
     return out + ["The paper's columns are over its 114 objects, ours over the subset; "
                   "`results/table3/report/` compares each variant with Table II's runs of the same objects.", ""]
 

@@ -6,11 +6,14 @@ protocol choices the paper leaves open: the tables of docs/sensitivity.md.
 
 Reads results/table2 (Table II's runs) and, when they are there,
 results/sensitivity (scripts/sensitivity.toml's campaign), results/table5 and
-results/table5_paths and results/table5_corridor (Table V's layout check). Only complete runs count; an
-object counts where both methods (or all scenes) are complete."""
+results/table5_paths and results/table5_corridor (Table V's layout check),
+results/table3 and results/table3_dth (Table III's narrow FoV). Only complete
+runs count; an object counts where both methods (or all scenes, or all rows)
+are complete."""
 import collections
 import glob
 import json
+import math
 import os
 import statistics as st
 import sys
@@ -165,6 +168,39 @@ def layouts():
     return True
 
 
+def narrow_fov():
+    """Table III's FoVs with the paper's d_th and, at (45, 36) deg, d_th scaled to the FoV (table3_dth)."""
+    t2, t3, dth = runs("table2").get("default", {}), runs("table3"), runs("table3_dth")
+    # (label, vfov deg, d_th m, {object: {method: result}})
+    rows = [("(74, 60)", 60.0, 0.75, t2), ("(60, 48)", 48.0, 0.75, t3.get("fov60x48", {})),
+            ("(45, 36)", 36.0, 0.75, t3.get("fov45x36", {}))]
+    rows += [("(45, 36)", 36.0, float(v.split("dth")[1]), r) for v, r in sorted(dth.items())]
+    objs = sorted(set.intersection(*[{o for o, m in r.items() if "focus" in m} for *_, r in rows]))
+    if len(rows) < 4 or not objs:
+        return False
+    print(f"NBV 10, mean per episode over the {len(objs)} objects complete in every row; a focus point 2.5 m out"
+          " is in the visibility zone only if it is at least d_th / sin(vfov / 2) from the camera:\n")
+    print("| FoV (deg) | d_th (m) | zone from (m) | method | coverage | entropy (10³) | T_exec (s) | T_total (s) "
+          "| segments: converged, stalled, time limit | stalled: distance left (m) |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for label, vfov, d_th, r in rows:
+        for m in ["focus", "sampling", "no_path"]:
+            if any(m not in r.get(o, {}) for o in objs):
+                continue
+            ds = [r[o][m] for o in objs]
+            term = collections.Counter()
+            left = []
+            for d in ds:
+                term.update(d["terminations"])
+                left += [s["final_position_error_m"] for s in d["steps"] if s["termination"] == "stalled"]
+            zone = f"{d_th / math.sin(math.radians(vfov / 2)):.2f}" if m == "focus" else "—"
+            print(f"| {label} | {d_th:.3f} | {zone} | {m} | {st.mean(d['coverage'] for d in ds):.3f} | "
+                  f"{st.mean(d['entropy'] for d in ds) / 1e3:.1f} | {st.mean(d['t_exec_s'] for d in ds):.1f} | "
+                  f"{st.mean(d['t_total_s'] for d in ds):.1f} | {term['converged']}, {term['stalled']}, "
+                  f"{term['time_limit']} | {f'{st.median(left):.2f} median' if left else '—'} |")
+    return True
+
+
 def main():
     t2 = runs("table2").get("default", {})
     objs = paired(t2)
@@ -186,6 +222,10 @@ def main():
     if not layouts():
         print("Not run yet (`focusnbv campaign scripts/table5_paths.toml --out results/table5_paths`, and the same"
               " for table5_corridor).")
+    print("\n## Table III: the visibility threshold at a narrow FoV\n")
+    if not narrow_fov():
+        print("Not run yet (`focusnbv campaign scripts/table3_subset.toml --out results/table3`, and"
+              " scripts/table3_dth.toml into results/table3_dth).")
 
 
 if __name__ == "__main__":

@@ -421,6 +421,26 @@ mod tests {
     }
 
     #[test]
+    fn the_visibility_zone_starts_d_th_over_sin_half_fov_out_on_the_axis() {
+        // a point z out on the optical axis is z sin(fov / 2) inside each
+        // side plane, so with a threshold d_th none nearer than
+        // d_th / sin(vfov / 2) is inside all four (docs/sensitivity.md, Table III)
+        let (h, v) = (45f64.to_radians(), 36f64.to_radians());
+        let ns = frustum_normals(h, v);
+        for z in [0.5, 2.5, 4.0] {
+            let p = Vector3::new(0.0, 0.0, -z);
+            let d: Vec<f64> = ns.iter().map(|n| n.dot(&p)).collect();
+            assert!((d[0] - z * (h / 2.0).sin()).abs() < 1e-12 && (d[1] - d[0]).abs() < 1e-12);
+            assert!((d[2] - z * (v / 2.0).sin()).abs() < 1e-12 && (d[3] - d[2]).abs() < 1e-12);
+        }
+        let start = |d_th: f64| d_th / (v / 2.0).sin();
+        assert!((start(0.75) - 2.427).abs() < 1e-3 && (start(0.477) - 1.544).abs() < 1e-3);
+        // off the axis it only gets nearer a plane: the axis is the zone's nearest way in
+        let tilted = Vector3::new(0.0, 0.1, -2.43);
+        assert!(ns[2].dot(&tilted).min(ns[3].dot(&tilted)) < 2.43 * (v / 2.0).sin());
+    }
+
+    #[test]
     fn look_rotation_points_the_optical_axis() {
         let f = Vector3::new(-1.0, 0.2, -0.3).normalize();
         let r = look_rotation(&f, &Vector3::z());

@@ -8,7 +8,7 @@ use nalgebra::{Point3, Vector3};
 use serde::Serialize;
 
 use crate::config::CameraConfig;
-use crate::control::{ControllerConfig, Task};
+use crate::control::{Constraint, ControllerConfig, Task};
 use crate::episode::overview::Overview;
 use crate::error::{Error, Result};
 use crate::motion::{self, MotionLimits, MotionStats, Watch};
@@ -155,6 +155,16 @@ pub struct TraceRow {
     pub base_vy: f64,
     /// See `base_vx`.
     pub base_wz: f64,
+    /// The circulation row's unit tangent T in the plane (x, y; its sense
+    /// included) in the QP that was solved; empty: no row this step.
+    pub circulation_tx: Option<f64>,
+    /// See `circulation_tx`.
+    pub circulation_ty: Option<f64>,
+    /// The row's beta: the least base speed along T it asks (m/s; negative:
+    /// the most it allows against T).
+    pub circulation_beta: Option<f64>,
+    /// The QP was infeasible with the circulation row and was solved without it.
+    pub circulation_dropped: bool,
 }
 
 /// Runs a goto; returns the report (and the final scene for inspection).
@@ -199,6 +209,10 @@ pub fn run_traced(
         let q = robot.q(sc);
         let e = &rec.output.error;
         let v = &rec.output.qdot;
+        let qp = &rec.output.qp;
+        // the row is -T^T qdot_base <= -beta
+        let circulation =
+            qp.groups.iter().position(|g| *g == Constraint::Circulation).map(|i| (qp.a[i].clone(), qp.b[i]));
         trace.push(TraceRow {
             time_s: rec.time_s,
             base_x: q[0],
@@ -215,6 +229,10 @@ pub fn run_traced(
             base_vx: v[0],
             base_vy: v[1],
             base_wz: v[2],
+            circulation_tx: circulation.as_ref().map(|(a, _)| -a[0]),
+            circulation_ty: circulation.as_ref().map(|(a, _)| -a[1]),
+            circulation_beta: circulation.as_ref().map(|(_, b)| -b),
+            circulation_dropped: rec.output.circulation_dropped,
         });
         Ok(())
     })?;

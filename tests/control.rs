@@ -265,6 +265,32 @@ fn circulation_gets_the_base_round_a_wide_obstacle() {
     assert_eq!(with.stats.robot_obstacle_contacts + without.stats.robot_obstacle_contacts, 0);
 }
 
+#[test]
+fn the_goto_trace_shows_the_circulation_row_the_base_command_keeps() {
+    // the wide wall of the test above: the trace names the row's tangent and
+    // beta where the base is near it, and the commanded base velocity keeps it
+    let wall = Obstacle::Box { center: [3.4, 1.5, 0.5], half: [1.0, 0.1, 0.5], yaw_rad: 0.0 };
+    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(3.0, 3.0, 0.45), -Vector3::x());
+    opts.obstacles = vec![wall];
+    opts.controller.constraints.forbidden_region = false;
+    opts.controller.circulation_toward_target = false;
+    opts.limits.time_limit_s = 60.0;
+    let mut trace = vec![];
+    goto::run_traced(&opts, &Default::default(), &mut trace).unwrap();
+    let with_row: Vec<_> = trace.iter().filter(|r| r.circulation_tx.is_some()).collect();
+    // within D_0 the row pushes (beta > 0); beyond it, it caps the speed against T
+    let pushing = with_row.iter().filter(|r| r.circulation_beta.unwrap() > 0.0).count();
+    assert!(pushing > 20 && pushing < with_row.len(), "{pushing} of {}", with_row.len());
+    for r in &with_row {
+        let (tx, ty, beta) = (r.circulation_tx.unwrap(), r.circulation_ty.unwrap(), r.circulation_beta.unwrap());
+        assert!(((tx * tx + ty * ty).sqrt() - 1.0).abs() < 1e-9, "{r:?}");
+        assert!(tx * r.base_vx + ty * r.base_vy >= beta - 1e-5, "{r:?}");
+        assert!(!r.circulation_dropped);
+    }
+    // a row only where the base is within the influence distance of the wall
+    assert!(trace.iter().all(|r| r.circulation_tx.is_none() || r.base_distance_m.is_some()));
+}
+
 /// Drives from the home view to the 60 deg view with a focus point that the
 /// camera turning to the target direction early would lose; returns per step
 /// (position error, smallest plane distance of the focus point).
