@@ -40,6 +40,30 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
 }
 
+/// Encodes an 8-bit RGB image (`w` x `h`, row by row) as PNG at the `png`
+/// crate's highest compression and writes it atomically (report figures,
+/// previews and contact sheets).
+pub fn write_rgb_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<()> {
+    if rgb.len() != w as usize * h as usize * 3 {
+        return Err(Error::Runtime(format!("{}: {} bytes for a {w} x {h} RGB image", path.display(), rgb.len())));
+    }
+    let png_err = |e: png::EncodingError| Error::Runtime(format!("{}: {e}", path.display()));
+    let mut bytes = vec![];
+    {
+        let mut enc = png::Encoder::new(&mut bytes, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::High);
+        // flat plot colours deflate best unfiltered (Table II's curves: 88 KB,
+        // 112 KB with the adaptive filter, 420 KB from plotters' encoder)
+        enc.set_filter(png::Filter::NoFilter);
+        let mut writer = enc.write_header().map_err(png_err)?;
+        writer.write_image_data(rgb).map_err(png_err)?;
+        writer.finish().map_err(png_err)?;
+    }
+    write_atomic(path, &bytes)
+}
+
 /// Serialises `value` as pretty JSON and writes it atomically.
 pub fn write_json_atomic(path: &Path, value: &impl serde::Serialize) -> Result<()> {
     let json = serde_json::to_vec_pretty(value).map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
@@ -72,6 +96,24 @@ pub fn extend_unique<T: PartialEq + Clone>(v: &mut Vec<T>, items: &[T]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_rgb_png_reads_back_as_the_pixels_written() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.png");
+        let rgb: Vec<u8> = (0..3 * 2 * 3).map(|i| (i * 37 % 256) as u8).collect();
+        write_rgb_png(&path, (3, 2), &rgb).unwrap();
+        let mut reader =
+            png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&path).unwrap())).read_info().unwrap();
+        let mut back = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut back).unwrap();
+        assert_eq!((info.width, info.height, info.color_type), (3, 2, png::ColorType::Rgb));
+        assert_eq!(&back[..info.buffer_size()], &rgb[..]);
+        // a buffer of the wrong size is an error, and nothing is written
+        let bad = dir.path().join("b.png");
+        assert!(write_rgb_png(&bad, (4, 2), &rgb).unwrap_err().to_string().contains("4 x 2"));
+        assert!(!bad.exists());
+    }
 
     #[test]
     fn extend_unique_keeps_first_seen_order_without_repeats() {

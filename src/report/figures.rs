@@ -38,12 +38,13 @@ fn both(stem: &Path, size: (u32, u32), fig: &impl Draw) -> Result<PathBuf> {
         fig.draw(&root)?;
         root.present().map_err(fig_err)?;
     }
-    let png = with_suffix(stem, "png");
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         fig.draw(&root)?;
         root.present().map_err(fig_err)?;
     }
+    crate::util::write_rgb_png(&with_suffix(stem, "png"), size, &rgb)?;
     Ok(svg)
 }
 

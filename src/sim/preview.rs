@@ -71,9 +71,7 @@ pub fn render(object: &Object, size: u32, view: View) -> Result<Rgb> {
 
 /// Writes one picture as PNG.
 pub fn write_png(path: &Path, img: &Rgb) -> Result<()> {
-    let root = BitMapBackend::new(path, (img.width, img.height)).into_drawing_area();
-    blit(&root, img, (0, 0))?;
-    root.present().map_err(|e| Error::input_file(path, format!("cannot write PNG: {e}")))
+    crate::util::write_rgb_png(path, (img.width, img.height), &img.pixels)
 }
 
 fn blit<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, img: &Rgb, at: (i32, i32)) -> Result<()> {
@@ -97,7 +95,8 @@ pub fn write_contact_sheet(path: &Path, tiles: &[(String, Rgb)], columns: usize)
     let columns = columns.max(1);
     let rows = tiles.len().div_ceil(columns);
     let size = (w * columns as u32, (h + label_h) * rows as u32);
-    let root = BitMapBackend::new(path, size).into_drawing_area();
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
     root.fill(&WHITE).map_err(|e| Error::Render(format!("drawing: {e}")))?;
     crate::font::register()?;
     let font = ("sans-serif", label_h as f64 * 0.8).into_font();
@@ -112,5 +111,7 @@ pub fn write_contact_sheet(path: &Path, tiles: &[(String, Rgb)], columns: usize)
         root.draw_text(name, &style, (x + w as i32 / 2, y + h as i32 + 1))
             .map_err(|e| Error::Render(format!("drawing: {e}")))?;
     }
-    root.present().map_err(|e| Error::input_file(path, format!("cannot write PNG: {e}")))
+    root.present().map_err(|e| Error::Render(format!("drawing: {e}")))?;
+    drop(root);
+    crate::util::write_rgb_png(path, size, &rgb)
 }
