@@ -140,7 +140,56 @@ def find(group, method, against, metric):
     return None
 
 
-def claims(group):
+def comp_factor(group):
+    """How many times less T_comp focus takes than sampling (BEST's median, and its HDI), or None."""
+    c = find(group, "focus", "sampling", "t_comp") if group else None
+    if not c:
+        return None
+    sign = 1 if c["method"] == "focus" else -1
+    fac = lambda v: pow(2.718281828459045, -sign * v)
+    r = c["result"]
+    return fac(r["median"]), fac(r["hdi"][1]), fac(r["hdi"][0])
+
+
+def total_less(group):
+    """How much less T_total focus takes than sampling (a fraction), or None."""
+    rows = {r["method"]: r["metrics"] for r in group["rows"]} if group else {}
+    if "focus" in rows and "sampling" in rows:
+        return 1 - rows["focus"]["t_total"][0] / rows["sampling"]["t_total"][0]
+    return None
+
+
+def table3_claims(t3, dth):
+    """The T_comp and T_total claims, which span Table III's settings: on its subset, each setting."""
+    comp, total = [], []
+    for variant in PAPER_T3:
+        g = group_of(t3, variant=variant)
+        if comp_factor(g):
+            comp.append((variant, comp_factor(g)))
+        if total_less(g) is not None:
+            total.append((variant, total_less(g)))
+    out = []
+    if comp:
+        out.append("| T_comp 6.2 to 19.4 times faster, over Table III's settings | "
+                   + ", ".join(f"{v} {f[0]:.1f}" for v, f in comp) + " times (Table III's subset) | "
+                   + ("yes" if all(f[1] > 1 for _, f in comp) else "no") + " |")
+    if total:
+        # the d_th check ran focus alone: its T_total against fov45x36's sampling
+        g45 = {r["method"]: r["metrics"] for r in (group_of(t3, variant="fov45x36") or {}).get("rows", [])}
+        scaled = next((r["metrics"] for d in (dth or {}).get("groups", []) for r in d["rows"]
+                       if r["method"] == "focus"), None)
+        note = ""
+        if scaled and "sampling" in g45:
+            less = 1 - scaled["t_total"][0] / g45["sampling"]["t_total"][0]
+            note = f"; fov45x36 with d_th scaled to the FoV {100 * less:.1f} % less"
+        held = sum(less > 0 for _, less in total)
+        out.append("| T_total 13.8 to 27.9 % less than sampling, over Table III's settings | "
+                   + ", ".join(f"{v} {100 * less:.1f} %" for v, less in total) + " less (Table III's subset)"
+                   + note + " | " + ("yes" if held == len(total) else f"in {held} of {len(total)} settings") + " |")
+    return out
+
+
+def claims(group, t3=None, dth=None):
     rows = {r["method"]: r["metrics"] for r in group["rows"]}
     out = ["| the paper's claim | ours | holds here? (direction; on the runs so far) |", "| --- | --- | --- |"]
     c = find(group, "focus", "sampling", "coverage")
@@ -156,18 +205,15 @@ def claims(group):
         out.append(f"| no significant entropy difference, focus vs sampling | HDI [{r['hdi'][0] / 1e3:+.1f}, "
                    f"{r['hdi'][1] / 1e3:+.1f}] × 10³ (ROPE ±{r['rope']['half_width'] / 1e3:.1f}), verdict "
                    f"{r['verdict']} | {'no' if r['verdict'] == 'different' else 'yes'} |")
-    c = find(group, "focus", "sampling", "t_comp")
-    if c:
-        r = c["result"]
-        sign = 1 if c["method"] == "focus" else -1
-        fac = lambda v: pow(2.718281828459045, -sign * v)
-        out.append(f"| T_comp 6.2 to 19.4 times faster than sampling | {fac(r['median']):.1f} times (HDI "
-                   f"{fac(r['hdi'][1]):.1f} to {fac(r['hdi'][0]):.1f}; Table II setting) | "
-                   f"{'yes' if fac(r['hdi'][1]) > 1 else 'no'} |")
-    if "focus" in rows and "sampling" in rows:
-        less = 1 - rows["focus"]["t_total"][0] / rows["sampling"]["t_total"][0]
-        out.append(f"| T_total 13.8 to 27.9 % less than sampling | {100 * less:.1f} % less | "
+    f = comp_factor(group)
+    if f:
+        out.append(f"| T_comp 6.2 to 19.4 times faster than sampling | {f[0]:.1f} times (HDI "
+                   f"{f[1]:.1f} to {f[2]:.1f}; Table II setting) | {'yes' if f[1] > 1 else 'no'} |")
+    less = total_less(group)
+    if less is not None:
+        out.append(f"| T_total 13.8 to 27.9 % less than sampling | {100 * less:.1f} % less (Table II setting) | "
                    f"{'yes' if less > 0 else 'no'} |")
+    out += table3_claims(t3, dth)
     if "focus" in rows and "no_path" in rows:
         f, n = rows["focus"], rows["no_path"]
         cov = f["coverage"][0] / n["coverage"][0] - 1
@@ -201,7 +247,7 @@ def main():
               side_by_side(g, PAPER_T2, ["focus", "sampling", "no_path"], METRICS),
               "### Fig. 6: differences of means (BEST; T_comp as a factor)", "", comparisons(g),
               "### Fig. 5: the curves", "", "![curves](table2/report/figures/curves_default_wheeled_free.png)", "",
-              "### The claims of the abstract and conclusion", "", claims(g)]
+              "### The claims of the abstract and conclusion", "", claims(g, summary("table3"), summary("table3_dth"))]
     else:
         s += ["## Table II", "", "Not run yet.", ""]
     t4 = summary("table4")

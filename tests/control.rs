@@ -285,10 +285,11 @@ fn the_goto_trace_shows_the_circulation_row_the_base_command_keeps() {
         let (tx, ty, beta) = (r.circulation_tx.unwrap(), r.circulation_ty.unwrap(), r.circulation_beta.unwrap());
         assert!(((tx * tx + ty * ty).sqrt() - 1.0).abs() < 1e-9, "{r:?}");
         assert!(tx * r.base_vx + ty * r.base_vy >= beta - 1e-5, "{r:?}");
-        assert!(!r.circulation_dropped);
     }
-    // a row only where the base is within the influence distance of the wall
+    // a row only where the base is within the influence distance of the wall,
+    // and none in a QP solved without it
     assert!(trace.iter().all(|r| r.circulation_tx.is_none() || r.base_distance_m.is_some()));
+    assert!(trace.iter().filter(|r| r.circulation_dropped).all(|r| r.circulation_tx.is_none()));
 }
 
 /// Drives from the home view to the 60 deg view with a focus point that the
