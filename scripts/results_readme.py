@@ -367,7 +367,7 @@ def front_page(group, n):
     block = [BEGIN, "",
              f"Table II (wheeled robot, free scene, NBV 10; {n[0] if n else 0} of 342 runs), ours beside the paper's:", "",
              side_by_side(group, PAPER_T2, ["focus", "sampling", "no_path"], METRICS),
-             "The paper's claims (abstract and conclusion) and ours:", "", claims(group),
+             "The paper's claims (abstract and conclusion) and ours:", "", claims(group, summary("table3"), summary("table3_dth")),
              "![coverage, entropy and time by NBV](results/table2/report/figures/curves_default_wheeled_free.png)", "",
              END]
     head, rest = text.split(BEGIN, 1)
