@@ -151,11 +151,18 @@ def comp_factor(group):
     return fac(r["median"]), fac(r["hdi"][1]), fac(r["hdi"][0])
 
 
-def total_less(group):
-    """How much less T_total focus takes than sampling (a fraction), or None."""
-    rows = {r["method"]: r["metrics"] for r in group["rows"]} if group else {}
-    if "focus" in rows and "sampling" in rows:
-        return 1 - rows["focus"]["t_total"][0] / rows["sampling"]["t_total"][0]
+def metrics_by_method(group):
+    """{method: metrics} of a summary's group (empty for None)."""
+    return {r["method"]: r["metrics"] for r in group["rows"]} if group else {}
+
+
+def total_less(group, focus=None):
+    """How much less T_total focus takes than sampling (a fraction), or None; `focus`: focus's
+    metrics from elsewhere (a campaign that ran focus alone) against the group's sampling."""
+    rows = metrics_by_method(group)
+    focus = focus or rows.get("focus")
+    if focus and "sampling" in rows:
+        return 1 - focus["t_total"][0] / rows["sampling"]["t_total"][0]
     return None
 
 
@@ -164,10 +171,11 @@ def table3_claims(t3, dth):
     comp, total = [], []
     for variant in PAPER_T3:
         g = group_of(t3, variant=variant)
-        if comp_factor(g):
-            comp.append((variant, comp_factor(g)))
-        if total_less(g) is not None:
-            total.append((variant, total_less(g)))
+        f, less = comp_factor(g), total_less(g)
+        if f:
+            comp.append((variant, f))
+        if less is not None:
+            total.append((variant, less))
     out = []
     if comp:
         out.append("| T_comp 6.2 to 19.4 times faster, over Table III's settings | "
@@ -175,13 +183,9 @@ def table3_claims(t3, dth):
                    + ("yes" if all(f[1] > 1 for _, f in comp) else "no") + " |")
     if total:
         # the d_th check ran focus alone: its T_total against fov45x36's sampling
-        g45 = {r["method"]: r["metrics"] for r in (group_of(t3, variant="fov45x36") or {}).get("rows", [])}
-        scaled = next((r["metrics"] for d in (dth or {}).get("groups", []) for r in d["rows"]
-                       if r["method"] == "focus"), None)
-        note = ""
-        if scaled and "sampling" in g45:
-            less = 1 - scaled["t_total"][0] / g45["sampling"]["t_total"][0]
-            note = f"; fov45x36 with d_th scaled to the FoV {100 * less:.1f} % less"
+        scaled = next((metrics_by_method(d).get("focus") for d in (dth or {}).get("groups", [])), None)
+        less = total_less(group_of(t3, variant="fov45x36"), focus=scaled) if scaled else None
+        note = f"; fov45x36 with d_th scaled to the FoV {100 * less:.1f} % less" if less is not None else ""
         held = sum(less > 0 for _, less in total)
         out.append("| T_total 13.8 to 27.9 % less than sampling, over Table III's settings | "
                    + ", ".join(f"{v} {100 * less:.1f} %" for v, less in total) + " less (Table III's subset)"
@@ -190,7 +194,7 @@ def table3_claims(t3, dth):
 
 
 def claims(group, t3=None, dth=None):
-    rows = {r["method"]: r["metrics"] for r in group["rows"]}
+    rows = metrics_by_method(group)
     out = ["| the paper's claim | ours | holds here? (direction; on the runs so far) |", "| --- | --- | --- |"]
     c = find(group, "focus", "sampling", "coverage")
     if c:

@@ -171,11 +171,10 @@ def layouts():
 def narrow_fov():
     """Table III's FoVs with the paper's d_th and, at (45, 36) deg, d_th scaled to the FoV (table3_dth)."""
     t2, t3, dth = runs("table2").get("default", {}), runs("table3"), runs("table3_dth")
-    # (label, vfov deg, d_th m, {object: {method: result}})
-    rows = [("(74, 60)", 60.0, 0.75, t2), ("(60, 48)", 48.0, 0.75, t3.get("fov60x48", {})),
-            ("(45, 36)", 36.0, 0.75, t3.get("fov45x36", {}))]
-    rows += [("(45, 36)", 36.0, float(v.split("dth")[1]), r) for v, r in sorted(dth.items())]
-    objs = sorted(set.intersection(*[{o for o, m in r.items() if "focus" in m} for *_, r in rows]))
+    # (label, {object: {method: result}}); vfov and d_th are read from the runs' settings
+    rows = [("(74, 60)", t2), ("(60, 48)", t3.get("fov60x48", {})), ("(45, 36)", t3.get("fov45x36", {}))]
+    rows += [("(45, 36)", r) for _, r in sorted(dth.items())]
+    objs = sorted(set.intersection(*[{o for o, m in r.items() if "focus" in m} for _, r in rows]))
     if len(rows) < 4 or not objs:
         return False
     print(f"NBV 10, mean per episode over the {len(objs)} objects complete in every row; a focus point 2.5 m out"
@@ -183,7 +182,9 @@ def narrow_fov():
     print("| FoV (deg) | d_th (m) | zone from (m) | method | coverage | entropy (10³) | T_exec (s) | T_total (s) "
           "| segments: converged, stalled, time limit | stalled: distance left (m) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for label, vfov, d_th, r in rows:
+    for label, r in rows:
+        config = r[objs[0]]["focus"]["config"]
+        vfov, d_th = config["camera"]["vfov_deg"], config["controller"]["d_th_m"]
         for m in ["focus", "sampling", "no_path"]:
             if any(m not in r.get(o, {}) for o in objs):
                 continue
