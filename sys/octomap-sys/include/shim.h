@@ -104,6 +104,9 @@ class Tree : public octomap::OcTree {
   // Writes every pending value into the tree: the same tree as updating it
   // frame by frame. Logically const (the tree's content is unchanged).
   void flush_pending() const;
+  // Off: apply_batch_deferred updates voxel by voxel (the reference for its
+  // AVX2 path, which it takes where the CPU has AVX2).
+  void set_apply_simd(bool on);
   // Forgets the store (after the tree was changed by another path).
   void drop_store();
   // Cells with values the tree has not received.
@@ -147,6 +150,7 @@ class Tree : public octomap::OcTree {
   Tracer tracer_;
   std::vector<uint32_t> block_order_;
   bool track_ = false;
+  bool simd_ = true;
   std::vector<KeyValue> changes_;
 };
 

@@ -146,6 +146,7 @@ mod ffi {
         fn set_node_value_key(self: Pin<&mut Tree>, x: u16, y: u16, z: u16, log_odds: f32) -> Result<()>;
         fn apply_batch_deferred(self: Pin<&mut Tree>, batch: Pin<&mut UpdateBatch>, track: bool) -> Result<FrameStats>;
         fn flush_pending(self: &Tree);
+        fn set_apply_simd(self: Pin<&mut Tree>, on: bool);
         fn drop_store(self: Pin<&mut Tree>);
         fn pending_cells(self: &Tree) -> usize;
 
@@ -519,6 +520,13 @@ impl OcTree {
     /// change detection or a bounding box on, it is [`OcTree::apply_batch`].
     pub fn apply_batch_deferred(&mut self, batch: &mut UpdateBatch, track: bool) -> Result<FrameStats> {
         Ok(self.inner.pin_mut().apply_batch_deferred(batch.inner.pin_mut(), track)?)
+    }
+
+    /// Off: [`OcTree::apply_batch_deferred`] updates its voxels one by one,
+    /// the reference for the eight-at-a-time (AVX2) path it takes where the
+    /// CPU has AVX2. Both give the same values, bit for bit.
+    pub fn set_apply_simd(&mut self, on: bool) {
+        self.inner.pin_mut().set_apply_simd(on);
     }
 
     /// Writes the deferred values into the tree now (every read does it first).

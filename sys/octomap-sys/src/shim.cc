@@ -1256,6 +1256,78 @@ StoreBlock &Tree::store_block(const int32_t base[3]) {
   return *slot;
 }
 
+namespace {
+
+// The 64 voxels of one word of a store block (log-odds v, NaN: no node) that
+// `any` marks, updated as updateNode does: a new node starts at 0, a clamped
+// leaf aborts (occupied update on a value at the top clamp, free at the
+// bottom), else the clamped f32 sum. Returns the voxels written.
+uint64_t update_word(float *v, uint64_t any, uint64_t occ, float hit, float miss, float cmin, float cmax) {
+  uint64_t written = 0;
+  while (any) {
+    const int bit = __builtin_ctzll(any);
+    any &= any - 1;
+    const float u = (occ >> bit) & 1u ? hit : miss;
+    float x;
+    if (std::isnan(v[bit])) {
+      x = 0.0f;  // a new node's value, then updateNodeLogOdds
+    } else {
+      // updateNode's early abort on a clamped leaf
+      if ((u >= 0 && v[bit] >= cmax) || (u <= 0 && v[bit] <= cmin)) continue;
+      x = v[bit];
+    }
+    x += u;
+    if (x < cmin)
+      x = cmin;
+    else if (x > cmax)
+      x = cmax;
+    v[bit] = x;
+    written |= uint64_t(1) << bit;
+  }
+  return written;
+}
+
+// Eight lanes, all ones where `byte` has its bit.
+__attribute__((target("avx2"))) inline __m256 byte_lanes(uint32_t byte, __m256i sel) {
+  const __m256i b = _mm256_set1_epi32(int(byte));
+  return _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_and_si256(b, sel), sel));
+}
+
+// update_word eight voxels at a time: the same compares, the same f32 add
+// and the clamps as the same selections, so the same bits. A lane that is
+// not written keeps its value (NaN included) bit for bit.
+__attribute__((target("avx2"))) uint64_t update_word_avx2(float *v, uint64_t any, uint64_t occ, float hit,
+                                                          float miss, float cmin, float cmax) {
+  const __m256i sel = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  const __m256 vhit = _mm256_set1_ps(hit), vmiss = _mm256_set1_ps(miss);
+  const __m256 vmin = _mm256_set1_ps(cmin), vmax = _mm256_set1_ps(cmax), zero = _mm256_setzero_ps();
+  uint64_t written = 0;
+  for (int g = 0; g < 8; ++g) {
+    const uint32_t a = uint32_t(any >> (8 * g)) & 0xffu;
+    if (!a) continue;
+    const __m256 am = byte_lanes(a, sel), om = byte_lanes(uint32_t(occ >> (8 * g)) & 0xffu, sel);
+    const __m256 u = _mm256_blendv_ps(vmiss, vhit, om);
+    const __m256 old = _mm256_loadu_ps(v + 8 * g);
+    // ordered compares: false on NaN, so a new node never aborts
+    const __m256 abort =
+        _mm256_or_ps(_mm256_and_ps(_mm256_cmp_ps(u, zero, _CMP_GE_OQ), _mm256_cmp_ps(old, vmax, _CMP_GE_OQ)),
+                     _mm256_and_ps(_mm256_cmp_ps(u, zero, _CMP_LE_OQ), _mm256_cmp_ps(old, vmin, _CMP_LE_OQ)));
+    __m256 x = _mm256_blendv_ps(old, zero, _mm256_cmp_ps(old, old, _CMP_UNORD_Q));
+    x = _mm256_add_ps(x, u);
+    const __m256 below = _mm256_cmp_ps(x, vmin, _CMP_LT_OQ), above = _mm256_cmp_ps(x, vmax, _CMP_GT_OQ);
+    x = _mm256_blendv_ps(x, vmax, above);
+    x = _mm256_blendv_ps(x, vmin, below);  // the scalar code tests below first
+    const __m256 write = _mm256_andnot_ps(abort, am);
+    _mm256_storeu_ps(v + 8 * g, _mm256_blendv_ps(old, x, write));
+    written |= uint64_t(uint32_t(_mm256_movemask_ps(write))) << (8 * g);
+  }
+  return written;
+}
+
+}  // namespace
+
+void Tree::set_apply_simd(bool on) { simd_ = on; }
+
 FrameStats Tree::apply_batch_deferred(UpdateBatch &batch, bool track) {
   // the paths the store does not model
   if (use_change_detection || use_bbx_limit) {
@@ -1274,6 +1346,7 @@ FrameStats Tree::apply_batch_deferred(UpdateBatch &batch, bool track) {
   }
   const MortonTables &mt = morton_tables();
   const float cmin = clamping_thres_min, cmax = clamping_thres_max;
+  const bool simd = simd_ && __builtin_cpu_supports("avx2");
   for (uint32_t blk = 0; blk < grid.blocks() && !batch.gathered; ++blk) {
     const size_t w0 = size_t(blk) * 64;
     uint64_t any_word = 0;
@@ -1289,35 +1362,19 @@ FrameStats Tree::apply_batch_deferred(UpdateBatch &batch, bool track) {
       batch.free_bits[w] = 0;
       batch.occ_bits[w] = 0;
       const uint32_t m0 = uint32_t(w - w0) << 6;
-      uint64_t written = 0;
-      while (any) {
-        const int bit = __builtin_ctzll(any);
-        any &= any - 1;
-        const bool o = (occ >> bit) & 1u;
-        const float u = o ? batch.hit : batch.miss;
-        if (o)
-          st.occupied_updates++;
-        else
-          st.free_updates++;
-        float &v = sb.v[m0 | uint32_t(bit)];
-        float x;
-        if (std::isnan(v)) {
-          x = 0.0f;  // a new node's value, then updateNodeLogOdds
-        } else {
-          // updateNode's early abort on a clamped leaf
-          if ((u >= 0 && v >= cmax) || (u <= 0 && v <= cmin)) continue;
-          x = v;
-        }
-        x += u;
-        if (x < cmin)
-          x = cmin;
-        else if (x > cmax)
-          x = cmax;
-        v = x;
-        written |= uint64_t(1) << bit;
-        if (track) {
+      const int n_occ = __builtin_popcountll(any & occ);
+      st.occupied_updates += size_t(n_occ);
+      st.free_updates += size_t(__builtin_popcountll(any) - n_occ);
+      float *v = sb.v + m0;
+      const uint64_t written = simd ? update_word_avx2(v, any, occ, batch.hit, batch.miss, cmin, cmax)
+                                    : update_word(v, any, occ, batch.hit, batch.miss, cmin, cmax);
+      if (track) {
+        for (uint64_t wb = written; wb;) {
+          const int bit = __builtin_ctzll(wb);
+          wb &= wb - 1;
           const uint16_t *c = mt.inv[m0 | uint32_t(bit)];
-          changes_.push_back(KeyValue{Key{uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2])}, x});
+          changes_.push_back(
+              KeyValue{Key{uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2])}, v[bit]});
         }
       }
       if (written) {

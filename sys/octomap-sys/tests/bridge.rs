@@ -390,6 +390,58 @@ fn deferred_updates_give_the_tree_of_frame_by_frame_updates() {
     }
 }
 
+/// Deferred updates eight voxels at a time (AVX2) write what updates one by
+/// one write: the same voxels and log-odds bits every frame, the same tree.
+/// Frames over one spot drive voxels into both clamps, where updates abort;
+/// a sensor model whose clamps are near puts most updates there.
+#[test]
+fn eight_lane_deferred_updates_write_what_one_by_one_updates_write() {
+    let near_clamps = octomap_sys::SensorModel {
+        prob_hit: 0.9,
+        prob_miss: 0.2,
+        clamping_min: 0.3,
+        clamping_max: 0.8,
+        ..Default::default()
+    };
+    for (seed, discretize, model) in
+        [(61u64, true, octomap_sys::SensorModel::default()), (62, false, near_clamps), (63, true, near_clamps)]
+    {
+        let mut rng = Lcg(seed);
+        let (mut lanes, mut single) = (OcTree::new(0.05).unwrap(), OcTree::new(0.05).unwrap());
+        lanes.set_sensor_model(&model).unwrap();
+        single.set_sensor_model(&model).unwrap();
+        single.set_apply_simd(false);
+        let mut tracer = octomap_sys::Tracer::new(0.05).unwrap();
+        let (mut written, mut aborted) = (0usize, 0usize);
+        for f in 0..12 {
+            let origin = [rng.range(-0.1, 0.1) as f32, rng.range(-0.1, 0.1) as f32, rng.range(0.45, 0.55) as f32];
+            let hits = frame(&mut rng, origin, 4000);
+            let hm = lanes.hit_miss_log_odds();
+            let mut stats = Vec::new();
+            for t in [&mut lanes, &mut single] {
+                let (_, mut b) = tracer.trace(&hits, &hits[..600], origin, 2.0, discretize, hm).unwrap();
+                stats.push(t.apply_batch_deferred(&mut b, true).unwrap());
+                tracer.recycle(b);
+            }
+            let changes = |t: &OcTree| -> Vec<(Key, u32)> {
+                t.frame_changes().iter().map(|k| (k.key, k.log_odds.to_bits())).collect()
+            };
+            assert_eq!(changes(&lanes), changes(&single), "seed {seed} frame {f}: written voxels");
+            assert_eq!(stats[0].free_updates, stats[1].free_updates);
+            assert_eq!(stats[0].occupied_updates, stats[1].occupied_updates);
+            let updates = stats[0].free_updates + stats[0].occupied_updates;
+            written += lanes.frame_changes().len();
+            aborted += updates - lanes.frame_changes().len();
+        }
+        assert!(written > 10_000 && aborted > 10_000, "seed {seed}: {written} written, {aborted} aborted at a clamp");
+        assert_eq!(all_leaves(&lanes), all_leaves(&single), "seed {seed}: leaves");
+        assert!(
+            bt_bytes(&mut lanes, "lanes.bt") == bt_bytes(&mut single, "single.bt"),
+            "seed {seed}: .bt files differ"
+        );
+    }
+}
+
 /// Rays stepped four at a time (AVX2) mark exactly the voxels that rays
 /// stepped one by one mark, discretized or not, with returns beyond range.
 #[test]
