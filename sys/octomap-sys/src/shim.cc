@@ -271,9 +271,11 @@ size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, size_t n
 __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t count, uint32_t m, size_t block0,
                                                       uint64_t *bits, size_t nwords) {
   size_t n = 0;
-  const __m256i all = _mm256_set1_epi64x(-1);
-  const __m256i f0 = _mm256_set1_epi64x(0x249), f1 = _mm256_set1_epi64x(0x492), f2 = _mm256_set1_epi64x(0x924);
-  const __m256i one = _mm256_set1_epi64x(1), c63 = _mm256_set1_epi64x(63);
+  // The dilated Morton fields of x, y, z, complemented (all bits but the field).
+  const __m256i nf0 = _mm256_set1_epi64x(~int64_t(0x249)), nf1 = _mm256_set1_epi64x(~int64_t(0x492)),
+                nf2 = _mm256_set1_epi64x(~int64_t(0x924));
+  const __m256i nf20 = _mm256_xor_si256(nf2, nf0), nf21 = _mm256_xor_si256(nf2, nf1);
+  const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi64x(1), c63 = _mm256_set1_epi64x(63);
   alignas(32) uint64_t ix[4], ia[4];
   alignas(64) uint64_t sink[4 * 8] = {};  // a cache line per lane
   const __m256i base_addr = _mm256_set1_epi64x(int64_t(reinterpret_cast<uintptr_t>(bits)));
@@ -314,55 +316,59 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
     const __m256d len = _mm256_load_pd(fd);
     fill_i([](const Ray &q) { return q.end_idx; });
     const __m256i end_idx = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.bst[0]; });
+    // block steps in the grid index's block field (index = block << 12 | Morton code)
+    fill_i([](const Ray &q) { return q.bst[0] << 12; });
     const __m256i bs0 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.bst[1]; });
+    fill_i([](const Ray &q) { return q.bst[1] << 12; });
     const __m256i bs1 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    fill_i([](const Ray &q) { return q.bst[2]; });
+    fill_i([](const Ray &q) { return q.bst[2] << 12; });
     const __m256i bs2 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    const __m256i bs20 = _mm256_xor_si256(bs2, bs0), bs21 = _mm256_xor_si256(bs2, bs1);
     fill_i([](const Ray &q) { return q.flip; });
     const __m256i flip = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
     __m256i mm = _mm256_xor_si256(_mm256_set1_epi64x(m), flip);
-    __m256i block = _mm256_set1_epi64x(int64_t(block0));
+    __m256i block = _mm256_set1_epi64x(int64_t(block0 << 12));
     __m256i act = _mm256_setr_epi64x(live & 1 ? -1 : 0, live & 2 ? -1 : 0, live & 4 ? -1 : 0, live & 8 ? -1 : 0);
+    __m256i steps = zero;  // minus the voxels each lane marked after its first
     // Each lane gathers the bits of its current 64-bit word (a 4^3 Morton
     // cube, where a ray takes several steps) in a register and writes them
     // when it moves on. Writing every step made the neighbouring lanes, which
     // mostly share a word, a chain of read-modify-writes to one address.
     // Lanes that stay write to a sink of their own, so there is no branch.
+    // A lane whose ray has ended goes on stepping, unread and unwritten, until
+    // the last lane's ray ends: nothing it computes reaches memory or a count.
     const size_t origin_idx = (block0 << 12) | m;
     FOCUSNBV_CHECK_WORD(origin_idx >> 6, nwords);
     __m256i cur = _mm256_set1_epi64x(int64_t(origin_idx >> 6));  // every ray marks the origin voxel first
     __m256i acc = _mm256_set1_epi64x(int64_t(uint64_t(1) << (origin_idx & 63)));
     n += size_t(__builtin_popcount(unsigned(live)));
-    while (_mm256_movemask_pd(_mm256_castsi256_pd(act))) {
+    while (true) {
+      // the axis to step, as step_ray chooses it: s0 (x), s1 (y), else z
       const __m256d c01 = _mm256_cmp_pd(t0, t1, _CMP_LT_OQ);
-      const __m256d a = _mm256_castsi256_pd(act);
-      const __m256d s0 = _mm256_and_pd(a, _mm256_and_pd(c01, _mm256_cmp_pd(t0, t2, _CMP_LT_OQ)));
-      const __m256d s1 = _mm256_and_pd(a, _mm256_andnot_pd(c01, _mm256_cmp_pd(t1, t2, _CMP_LT_OQ)));
-      const __m256d s2 = _mm256_andnot_pd(_mm256_or_pd(s0, s1), a);
+      const __m256d s0 = _mm256_and_pd(c01, _mm256_cmp_pd(t0, t2, _CMP_LT_OQ));
+      const __m256d s1 = _mm256_andnot_pd(c01, _mm256_cmp_pd(t1, t2, _CMP_LT_OQ));
       t0 = _mm256_add_pd(t0, _mm256_and_pd(d0, s0));
       t1 = _mm256_add_pd(t1, _mm256_and_pd(d1, s1));
-      t2 = _mm256_add_pd(t2, _mm256_and_pd(d2, s2));
-      const __m256i i0 = _mm256_castpd_si256(s0), i1 = _mm256_castpd_si256(s1), i2 = _mm256_castpd_si256(s2);
+      t2 = _mm256_add_pd(t2, _mm256_andnot_pd(_mm256_or_pd(s0, s1), d2));
+      const __m256i i0 = _mm256_castpd_si256(s0), i1 = _mm256_castpd_si256(s1);
       const __m256d tmin = _mm256_min_pd(_mm256_min_pd(t0, t1), t2);
       const __m256i past = _mm256_castpd_si256(_mm256_cmp_pd(tmin, len, _CMP_GT_OQ));
-      // the Morton field of the stepped axis, incremented; its carry moves the block
-      const __m256i mask =
-          _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(f0, i0), _mm256_and_si256(f1, i1)), _mm256_and_si256(f2, i2));
-      const __m256i wrap = _mm256_cmpeq_epi64(_mm256_and_si256(mm, mask), mask);
-      const __m256i inc =
-          _mm256_and_si256(_mm256_add_epi64(_mm256_or_si256(mm, _mm256_xor_si256(mask, all)), _mm256_set1_epi64x(1)), mask);
-      mm = _mm256_or_si256(_mm256_andnot_si256(mask, mm), inc);
+      // the stepped axis's Morton field incremented: every other bit set, add
+      // one, keep the field; it wraps (the sum is zero) when the field was
+      // full, and then the block steps
+      const __m256i nmask =
+          _mm256_xor_si256(nf2, _mm256_xor_si256(_mm256_and_si256(nf20, i0), _mm256_and_si256(nf21, i1)));
+      const __m256i inc = _mm256_add_epi64(_mm256_or_si256(mm, nmask), one);
+      const __m256i wrap = _mm256_cmpeq_epi64(inc, zero);
+      mm = _mm256_or_si256(_mm256_and_si256(mm, nmask), _mm256_andnot_si256(nmask, inc));
       const __m256i bsel =
-          _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(bs0, i0), _mm256_and_si256(bs1, i1)), _mm256_and_si256(bs2, i2));
+          _mm256_xor_si256(bs2, _mm256_xor_si256(_mm256_and_si256(bs20, i0), _mm256_and_si256(bs21, i1)));
       block = _mm256_add_epi64(block, _mm256_and_si256(bsel, wrap));
-      const __m256i idx = _mm256_or_si256(_mm256_slli_epi64(block, 12), _mm256_xor_si256(mm, flip));
+      const __m256i idx = _mm256_or_si256(block, _mm256_xor_si256(mm, flip));
       const __m256i at_end = _mm256_cmpeq_epi64(idx, end_idx);
       act = _mm256_andnot_si256(_mm256_or_si256(at_end, past), act);
-      int am = _mm256_movemask_pd(_mm256_castsi256_pd(act));
-      if (!am) break;
-      n += size_t(__builtin_popcount(unsigned(am)));
+      if (!_mm256_movemask_pd(_mm256_castsi256_pd(act))) break;
+      steps = _mm256_add_epi64(steps, act);
       const __m256i w = _mm256_srli_epi64(idx, 6);
       const __m256i bit = _mm256_sllv_epi64(one, _mm256_and_si256(idx, c63));
       // active lanes entering another word: their old word gets its bits
@@ -374,9 +380,13 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
         FOCUSNBV_CHECK_ADDR(ix[l], bits, nwords, sink);
         *reinterpret_cast<uint64_t *>(ix[l]) |= ia[l];
       }
-      acc = _mm256_blendv_epi8(_mm256_blendv_epi8(acc, _mm256_or_si256(acc, bit), act), bit, moved);
+      // moved: the new bit alone; active: the bit added; ended: kept
+      acc = _mm256_or_si256(_mm256_andnot_si256(moved, acc), _mm256_and_si256(bit, act));
       cur = _mm256_blendv_epi8(cur, w, moved);
     }
+    alignas(32) int64_t sl[4];
+    _mm256_store_si256(reinterpret_cast<__m256i *>(sl), steps);
+    n += size_t(-(sl[0] + sl[1] + sl[2] + sl[3]));
     _mm256_store_si256(reinterpret_cast<__m256i *>(ix), cur);
     _mm256_store_si256(reinterpret_cast<__m256i *>(ia), acc);
     for (int l = 0; l < 4; ++l) {
@@ -439,6 +449,55 @@ __attribute__((target_clones("avx2", "default"))) void point_keys(const octomap:
       hi[a] = std::max(hi[a], int32_t(k[a]));
     }
   }
+}
+
+// point_keys of the discretized path, four points at a time: the same
+// double product, floor and truncation as coordToKeyChecked, and its range
+// test. The factor and the key offset are the tree's (1 / resolution, as
+// setResolution computes it, and 2^(depth - 1)).
+__attribute__((target("avx2"))) void point_keys_avx2(const octomap::OcTree &t, const float *q, size_t n,
+                                                     uint64_t *keys, int32_t lo[3], int32_t hi[3]) {
+  const double factor = 1.0 / t.getResolution();
+  const int32_t max_val = int32_t(1) << (t.getTreeDepth() - 1);
+  const __m256d f = _mm256_set1_pd(factor);
+  const __m128i off = _mm_set1_epi32(max_val), below = _mm_set1_epi32(-1), above = _mm_set1_epi32(2 * max_val);
+  __m128i vlo[3], vhi[3];
+  for (int a = 0; a < 3; ++a) {
+    vlo[a] = _mm_set1_epi32(lo[a]);
+    vhi[a] = _mm_set1_epi32(hi[a]);
+  }
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4, q += 12) {
+    __m128i k[3];
+    __m128i ok = below;  // all ones
+    for (int a = 0; a < 3; ++a) {
+      const __m128 c = _mm_setr_ps(q[a], q[3 + a], q[6 + a], q[9 + a]);
+      const __m256d scaled = _mm256_floor_pd(_mm256_mul_pd(f, _mm256_cvtps_pd(c)));
+      k[a] = _mm_add_epi32(_mm256_cvttpd_epi32(scaled), off);
+      ok = _mm_and_si128(ok, _mm_and_si128(_mm_cmpgt_epi32(k[a], below), _mm_cmplt_epi32(k[a], above)));
+    }
+    alignas(16) int32_t kx[4], ky[4], kz[4], okl[4];
+    _mm_store_si128(reinterpret_cast<__m128i *>(kx), k[0]);
+    _mm_store_si128(reinterpret_cast<__m128i *>(ky), k[1]);
+    _mm_store_si128(reinterpret_cast<__m128i *>(kz), k[2]);
+    _mm_store_si128(reinterpret_cast<__m128i *>(okl), ok);
+    for (int l = 0; l < 4; ++l)
+      keys[i + l] = okl[l] ? uint64_t(uint32_t(kx[l])) | (uint64_t(uint32_t(ky[l])) << 16) |
+                                 (uint64_t(uint32_t(kz[l])) << 32)
+                           : kNoKey;
+    for (int a = 0; a < 3; ++a) {  // the box of the keys in range
+      vlo[a] = _mm_min_epi32(vlo[a], _mm_blendv_epi8(vlo[a], k[a], ok));
+      vhi[a] = _mm_max_epi32(vhi[a], _mm_blendv_epi8(vhi[a], k[a], ok));
+    }
+  }
+  for (int a = 0; a < 3; ++a) {
+    alignas(16) int32_t l4[4], h4[4];
+    _mm_store_si128(reinterpret_cast<__m128i *>(l4), vlo[a]);
+    _mm_store_si128(reinterpret_cast<__m128i *>(h4), vhi[a]);
+    lo[a] = std::min(std::min(l4[0], l4[1]), std::min(l4[2], l4[3]));
+    hi[a] = std::max(std::max(h4[0], h4[1]), std::max(h4[2], h4[3]));
+  }
+  if (i < n) point_keys(t, q, n - i, true, octomap::point3d(), 0.0, keys + i, lo, hi);
 }
 
 }  // namespace
@@ -744,8 +803,13 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   const size_t n_of[2] = {hits.size() / 3, free_ends.size() / 3};
   end_keys_.resize(n_of[0] + n_of[1]);
   int32_t lo[3] = {ko[0], ko[1], ko[2]}, hi[3] = {ko[0], ko[1], ko[2]};
-  point_keys(keys_, pts_of[0], n_of[0], discretize, origin, max_range, end_keys_.data(), lo, hi);
-  point_keys(keys_, pts_of[1], n_of[1], discretize, origin, max_range, end_keys_.data() + n_of[0], lo, hi);
+  if (discretize && simd_ && __builtin_cpu_supports("avx2")) {
+    point_keys_avx2(keys_, pts_of[0], n_of[0], end_keys_.data(), lo, hi);
+    point_keys_avx2(keys_, pts_of[1], n_of[1], end_keys_.data() + n_of[0], lo, hi);
+  } else {
+    point_keys(keys_, pts_of[0], n_of[0], discretize, origin, max_range, end_keys_.data(), lo, hi);
+    point_keys(keys_, pts_of[1], n_of[1], discretize, origin, max_range, end_keys_.data() + n_of[0], lo, hi);
+  }
   for (int a = 0; a < 3; ++a) {  // voxel centres of clipped ends may step one key out
     // the DDA may end one voxel past a ray's end: that voxel must exist in
     // the grid, so no end may lie on the outermost keys of the tree
