@@ -51,9 +51,10 @@ class Tracer {
   void recycle(std::unique_ptr<UpdateBatch> batch);
   // Steps four rays at once where the CPU has AVX2 (the default), or one by one.
   void set_simd(bool on);
-  // Threads that step a frame's rays (1: the caller's alone, the default).
-  // Each steps a share into a grid of its own and the grids are OR-ed: the
-  // same voxels, so the same updates, for any number.
+  // Threads that set up and step a frame's rays (1: the caller's alone, the
+  // default). Each takes chunks of the rays as it comes free and steps them
+  // into a grid of its own, and the grids are OR-ed: the same voxels, so the
+  // same updates, for any number.
   void set_threads(uint32_t n);
 
  private:
@@ -68,7 +69,7 @@ class Tracer {
   uint32_t pend_nb_[3] = {0, 0, 0};
   float pend_hit_ = 0, pend_miss_ = 0;
   bool simd_ = true;
-  std::unique_ptr<TraceWorkers> workers_;  // threads - 1 helpers and their grids
+  std::unique_ptr<TraceWorkers> workers_;  // threads - 1 helpers, their grids, the frame's chunks
 };
 
 std::unique_ptr<Tracer> new_tracer(double resolution);

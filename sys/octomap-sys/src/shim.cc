@@ -2,6 +2,7 @@
 #include "octomap-sys/src/lib.rs.h"
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <thread>
 #include <immintrin.h>
@@ -521,20 +522,125 @@ static void check_key_ray(const octomap::OcTreeKey &ko, const octomap::OcTreeKey
 
 Tree::Tree(double resolution) : octomap::OcTree(resolution), keyray_(), tracer_(resolution) {}
 
-// Helper threads for Tracer::trace: each waits for a share of a frame's rays,
-// steps them into its own bit grid and reports back. An exception in a helper
-// is handed to the caller.
-struct TraceWorkers {
-  struct Share {
-    std::vector<uint64_t> bits;
-    size_t begin = 0, end = 0, voxels = 0;
-    std::exception_ptr error;
-  };
-  std::vector<Share> shares;
-  const std::vector<Ray> *rays = nullptr;
+// A frame's free-space rays, taken a chunk at a time by the map thread and
+// its helpers: each thread sets its chunks' rays up and steps them into a
+// grid of its own, and the grids are OR-ed (the same union for any split).
+// Chunks go to whichever thread is free, so a helper that the simulation's
+// thread keeps off a core leaves its work to the others instead of holding
+// up the frame.
+struct FrameRays {
+  const octomap::OcTree *keys = nullptr;
+  octomap::point3d origin;
+  octomap::OcTreeKey ko;
+  const FrameGrid *grid = nullptr;
+  double max_range = 0.0;
+  bool discretize = true, simd = true;
+  // discretized: the end grids' non-zero words, the hits' first (each word
+  // is read and cleared by the thread whose chunk holds it)
+  const uint32_t *hit_words = nullptr, *free_words = nullptr;
+  size_t n_hit_words = 0;
+  uint64_t *hit_end_bits = nullptr, *free_end_bits = nullptr;
+  // not discretized: the points, the hits' first
+  const float *pts[2] = {nullptr, nullptr};
+  size_t n_hits = 0;
   uint32_t m0 = 0;
   size_t block0 = 0, nwords = 0;
-  bool simd = true;
+  size_t items = 0, per_chunk = 1, chunks = 0;  // words or points
+  std::atomic<size_t> next{0};                 // the next chunk to take
+};
+
+// What one thread made of its chunks of a frame.
+struct RayShare {
+  std::vector<Ray> rays;
+  std::vector<uint64_t> bits;  // a helper's grid (the map thread marks the frame's own)
+  std::vector<size_t> occ;     // discretized: grid indices of occupied end voxels
+  size_t voxels = 0;
+  std::exception_ptr error;
+  void reset() {
+    occ.clear();
+    voxels = 0;
+    error = nullptr;
+  }
+};
+
+// Takes chunks until none is left: sets each one's rays up (computeRayKeys'
+// set-up, one ray per end voxel or point) and steps them into `bits`.
+void run_chunks(FrameRays &f, RayShare &s, uint64_t *bits) {
+  const FrameGrid &g = *f.grid;
+  auto add_ray = [&](const octomap::point3d &end) {
+    Ray r;
+    if (ray_setup(*f.keys, f.origin, f.ko, end, g, r)) s.rays.push_back(r);
+  };
+  for (size_t c; (c = f.next.fetch_add(1, std::memory_order_relaxed)) < f.chunks;) {
+    s.rays.clear();
+    const size_t b = c * f.per_chunk, e = std::min(f.items, b + f.per_chunk);
+    if (f.discretize) {
+      // computeDiscreteUpdate: a ray to each end voxel's centre (clipped to
+      // max range); a hit's voxel is occupied when its centre is in range
+      for (size_t j = b; j < e; ++j) {
+        const bool hit = j < f.n_hit_words;
+        const uint32_t w = hit ? f.hit_words[j] : f.free_words[j - f.n_hit_words];
+        uint64_t *v = hit ? f.hit_end_bits : f.free_end_bits;
+        uint64_t word = v[w];
+        v[w] = 0;  // the end grids are all zero again for the next frame
+        int32_t base[3];
+        g.block_base(w >> 6, base);
+        while (word) {
+          const int bit = __builtin_ctzll(word);
+          word &= word - 1;
+          const uint16_t *k = morton_tables().inv[((w & 63) << 6) | uint32_t(bit)];
+          const octomap::point3d centre = f.keys->keyToCoord(
+              octomap::OcTreeKey(uint16_t(base[0] + k[0]), uint16_t(base[1] + k[1]), uint16_t(base[2] + k[2])));
+          bool in_range;
+          add_ray(clipped_end(f.origin, centre, f.max_range, in_range));
+          octomap::OcTreeKey kc;
+          if (hit && in_range && f.keys->coordToKeyChecked(centre, kc)) {
+            const size_t idx = g.index(kc);
+            if (idx != SIZE_MAX) s.occ.push_back(idx);
+          }
+        }
+      }
+    } else {
+      for (size_t j = b; j < e; ++j) {
+        const float *q = j < f.n_hits ? f.pts[0] + 3 * j : f.pts[1] + 3 * (j - f.n_hits);
+        bool in_range;
+        add_ray(clipped_end(f.origin, octomap::point3d(q[0], q[1], q[2]), f.max_range, in_range));
+      }
+    }
+    // rays come in end-voxel or image order: neighbours, of similar lengths
+    s.voxels += step_rays(s.rays, 0, s.rays.size(), f.m0, f.block0, bits, f.nwords, f.simd);
+  }
+}
+
+// A bit grid of at least n words, all zero: grown a quarter beyond n, since
+// the frames' key boxes vary and every reallocation is fresh pages to clear.
+void grow_zeroed(std::vector<uint64_t> &v, size_t n) {
+  if (v.size() < n) v.assign(n + n / 4, 0);
+}
+
+// bits |= g, and g cleared, over n words, writing only where g is not zero.
+void union_into(uint64_t *bits, uint64_t *g, size_t n) {
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    if (!(g[i] | g[i + 1] | g[i + 2] | g[i + 3])) continue;
+    for (size_t j = i; j < i + 4; ++j) {
+      bits[j] |= g[j];
+      g[j] = 0;
+    }
+  }
+  for (; i < n; ++i) {
+    bits[i] |= g[i];
+    g[i] = 0;
+  }
+}
+
+// Helper threads for Tracer::trace (none with one trace thread): each waits
+// for a frame, takes chunks of its rays (run_chunks) and reports back. An
+// exception in a helper is handed to the caller.
+struct TraceWorkers {
+  FrameRays job;
+  RayShare mine;               // the calling (map) thread's
+  std::vector<RayShare> shares;  // the helpers'
   std::mutex mu;
   std::condition_variable cv;
   uint64_t generation = 0;
@@ -560,11 +666,11 @@ struct TraceWorkers {
       cv.wait(l, [&] { return quit || generation != seen; });
       if (quit) return;
       seen = generation;
-      Share &sh = shares[i];
+      RayShare &sh = shares[i];
       l.unlock();
       try {
-        if (sh.bits.size() < nwords) sh.bits.assign(nwords, 0);
-        sh.voxels = step_rays(*rays, sh.begin, sh.end, m0, block0, sh.bits.data(), nwords, simd);
+        grow_zeroed(sh.bits, job.nwords);
+        run_chunks(job, sh, sh.bits.data());
       } catch (...) {
         sh.error = std::current_exception();
       }
@@ -572,8 +678,10 @@ struct TraceWorkers {
       if (--pending == 0) cv.notify_all();
     }
   }
-  // Starts the helpers on their shares (set by the caller).
+  // Starts the helpers on `job` (set by the caller).
   void start() {
+    for (auto &sh : shares) sh.reset();
+    if (shares.empty()) return;
     {
       std::lock_guard<std::mutex> l(mu);
       pending = shares.size();
@@ -587,16 +695,14 @@ struct TraceWorkers {
   }
 };
 
-Tracer::Tracer(double resolution) : keys_(resolution) {}
+Tracer::Tracer(double resolution) : keys_(resolution), workers_(std::make_unique<TraceWorkers>(0)) {}
 Tracer::~Tracer() = default;
 
 void Tracer::set_simd(bool on) { simd_ = on; }
 
 void Tracer::set_threads(uint32_t n) {
   if (n == 0) throw std::invalid_argument("trace threads must be >= 1");
-  if (n == 1) {
-    workers_.reset();
-  } else if (!workers_ || workers_->shares.size() != n - 1) {
+  if (workers_->shares.size() != n - 1) {
     workers_.reset();
     workers_ = std::make_unique<TraceWorkers>(n - 1);
   }
@@ -831,10 +937,8 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
 
   const size_t nwords = grid.words();
   // cleared as they are read below, so only grown here
-  if (free_bits_.size() < nwords) {
-    free_bits_.assign(nwords, 0);
-    occ_bits_.assign(nwords, 0);
-  }
+  grow_zeroed(free_bits_, nwords);
+  grow_zeroed(occ_bits_, nwords);
 
   FrameStats st{};
   using clock = std::chrono::steady_clock;
@@ -842,31 +946,31 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   // Free space: the rays' voxels, on set_threads' threads (worth it only
   // where a core would idle: with two episodes on two cores it is not).
   uint64_t *bits = free_bits_.data();
-  // the rays are set up first, then stepped together (four at a time with AVX2)
-  thread_local std::vector<Ray> rays;
-  rays.clear();
-  auto add_ray = [&](const octomap::point3d &end) {
-    Ray r;
-    if (ray_setup(keys_, origin, ko, end, grid, r)) rays.push_back(r);
-  };
-  auto set_bit = [&](std::vector<uint64_t> &v, const octomap::OcTreeKey &k) {
-    const size_t idx = grid.index(k);
-    if (idx != SIZE_MAX) v[idx >> 6] |= uint64_t(1) << (idx & 63);
-  };
+  TraceWorkers &w = *workers_;
+  FrameRays &f = w.job;
+  f.keys = &keys_;
+  f.origin = origin;
+  f.ko = ko;
+  f.grid = &grid;
+  f.max_range = max_range;
+  f.discretize = discretize;
+  f.simd = simd_;
+  f.nwords = nwords;
   if (!discretize) {
-    for (int which = 0; which < 2; ++which) {
-      const float *q = pts_of[which];
-      for (size_t i = 0; i < n_of[which]; ++i, q += 3) {
-        bool in_range;
-        add_ray(clipped_end(origin, octomap::point3d(q[0], q[1], q[2]), max_range, in_range));
-      }
-    }
+    f.pts[0] = pts_of[0];
+    f.pts[1] = pts_of[1];
+    f.n_hits = n_of[0];
+    f.items = n_of[0] + n_of[1];
+    f.per_chunk = 1024;
     // Occupied endpoints: returns within max range (computeUpdate's test).
     const float *q = pts_of[0];
     for (size_t i = 0; i < n_of[0]; ++i, q += 3) {
       const octomap::point3d p(q[0], q[1], q[2]);
       octomap::OcTreeKey k;
-      if ((p - origin).norm() <= max_range && keys_.coordToKeyChecked(p, k)) set_bit(occ_bits_, k);
+      if ((p - origin).norm() <= max_range && keys_.coordToKeyChecked(p, k)) {
+        const size_t idx = grid.index(k);
+        if (idx != SIZE_MAX) occ_bits_[idx >> 6] |= uint64_t(1) << (idx & 63);
+      }
     }
   } else {
     // computeDiscreteUpdate: one ray per distinct end voxel, to its centre.
@@ -874,10 +978,8 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     // a centre beyond max range is then clipped (its ray clears space along
     // the centre's direction and stops at max range). Free-only ends are
     // discretized alike; their voxels are never occupied.
-    if (hit_end_bits_.size() < nwords) {
-      hit_end_bits_.assign(nwords, 0);
-      free_end_bits_.assign(nwords, 0);
-    }
+    grow_zeroed(hit_end_bits_, nwords);
+    grow_zeroed(free_end_bits_, nwords);
     // The end voxels, each once: a bit per voxel, and the words in the
     // order they were first touched (image order, so neighbouring rays come
     // together), which are all the grid's non-zero words.
@@ -896,73 +998,46 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
         word |= uint64_t(1) << (idx & 63);
       }
     }
-    auto each_key = [&](std::vector<uint64_t> &v, const std::vector<uint32_t> &words, auto &&f) {
-      for (const uint32_t w : words) {
-        uint64_t word = v[w];
-        v[w] = 0;
-        int32_t base[3];
-        grid.block_base(w >> 6, base);
-        while (word) {
-          const int b = __builtin_ctzll(word);
-          word &= word - 1;
-          const uint16_t *c = morton_tables().inv[((w & 63) << 6) | uint32_t(b)];
-          f(octomap::OcTreeKey(uint16_t(base[0] + c[0]), uint16_t(base[1] + c[1]), uint16_t(base[2] + c[2])));
-        }
-      }
-    };
-    each_key(hit_end_bits_, hit_words_, [&](const octomap::OcTreeKey &k) {
-      bool in_range;
-      const octomap::point3d c = keys_.keyToCoord(k);
-      add_ray(clipped_end(origin, c, max_range, in_range));
-      octomap::OcTreeKey kc;
-      if (in_range && keys_.coordToKeyChecked(c, kc)) set_bit(occ_bits_, kc);
-    });
-    each_key(free_end_bits_, free_words_, [&](const octomap::OcTreeKey &k) {
-      bool in_range;
-      add_ray(clipped_end(origin, keys_.keyToCoord(k), max_range, in_range));
-    });
+    f.hit_words = hit_words_.data();
+    f.free_words = free_words_.data();
+    f.n_hit_words = hit_words_.size();
+    f.hit_end_bits = hit_end_bits_.data();
+    f.free_end_bits = free_end_bits_.data();
+    f.items = hit_words_.size() + free_words_.size();
+    f.per_chunk = 64;  // some hundreds of rays
   }
+  f.chunks = (f.items + f.per_chunk - 1) / f.per_chunk;
+  f.next.store(0, std::memory_order_relaxed);
   int32_t rel[3];
   for (int i = 0; i < 3; ++i) rel[i] = int32_t(ko[i]) - grid.k0[i];
-  const uint32_t m0 = grid.t.fwd[rel[0] & 15][rel[1] & 15][rel[2] & 15];
-  const size_t block0 = (size_t(rel[2] >> 4) * grid.nb[1] + size_t(rel[1] >> 4)) * grid.nb[0] + size_t(rel[0] >> 4);
-  if (!workers_) {
-    st.ray_voxels = step_rays(rays, 0, rays.size(), m0, block0, bits, nwords, simd_);
-  } else {
-    // equal shares of consecutive rays (neighbours, so each share's grid
-    // words stay few); the caller steps the first
-    TraceWorkers &w = *workers_;
-    const size_t parts = w.shares.size() + 1, per = (rays.size() + parts - 1) / parts;
-    for (size_t i = 0; i < w.shares.size(); ++i) {
-      w.shares[i].begin = std::min(rays.size(), (i + 1) * per);
-      w.shares[i].end = std::min(rays.size(), (i + 2) * per);
-      w.shares[i].error = nullptr;
-    }
-    w.rays = &rays;
-    w.m0 = m0;
-    w.block0 = block0;
-    w.nwords = nwords;
-    w.simd = simd_;
-    w.start();
-    std::exception_ptr mine;
-    try {
-      st.ray_voxels = step_rays(rays, 0, std::min(rays.size(), per), m0, block0, bits, nwords, simd_);
-    } catch (...) {
-      mine = std::current_exception();
-    }
-    w.wait();  // the helpers read `rays`: never unwind before they are done
-    for (auto &sh : w.shares) {
-      if (sh.error && !mine) mine = sh.error;
-      st.ray_voxels += sh.voxels;
-      // the union, leaving the helper's grid all zero for the next frame
-      uint64_t *g = sh.bits.data();
-      const size_t n = std::min(nwords, sh.bits.size());
-      for (size_t i = 0; i < n; ++i) {
-        bits[i] |= g[i];
-        g[i] = 0;
-      }
-    }
-    if (mine) std::rethrow_exception(mine);
+  f.m0 = grid.t.fwd[rel[0] & 15][rel[1] & 15][rel[2] & 15];
+  f.block0 = (size_t(rel[2] >> 4) * grid.nb[1] + size_t(rel[1] >> 4)) * grid.nb[0] + size_t(rel[0] >> 4);
+  w.start();
+  w.mine.reset();
+  try {
+    run_chunks(f, w.mine, bits);
+  } catch (...) {
+    w.mine.error = std::current_exception();
+  }
+  w.wait();  // the helpers read the frame's buffers: never unwind before they are done
+  std::exception_ptr error = w.mine.error;
+  auto take = [&](RayShare &sh) {
+    if (sh.error && !error) error = sh.error;
+    st.ray_voxels += sh.voxels;
+    for (const size_t idx : sh.occ) occ_bits_[idx >> 6] |= uint64_t(1) << (idx & 63);
+  };
+  take(w.mine);
+  for (auto &sh : w.shares) {
+    take(sh);
+    // the union, leaving the helper's grid all zero for the next frame;
+    // few of its words are set (a ray's voxels lie in a thin tube), so only
+    // those are written
+    union_into(bits, sh.bits.data(), std::min(nwords, sh.bits.size()));
+  }
+  if (error) {
+    // a failed chunk may have left bits set: the next frame starts from zero
+    for (auto *v : {&free_bits_, &occ_bits_, &hit_end_bits_, &free_end_bits_}) std::fill(v->begin(), v->end(), 0);
+    std::rethrow_exception(error);
   }
 
   // The gather (one update per key, in octree order) is left to whoever
