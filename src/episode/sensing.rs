@@ -138,20 +138,22 @@ impl Sensing {
     ) -> Result<()> {
         timer.time(Stage::Render, || self.camera.render_into(scene, &mut self.img))?;
         let c = *self.camera.config();
-        timer.time(Stage::Integrate, || {
-            depth_to_cloud(&self.img, c.max_range_m, c.floor_z_m, &mut self.cloud);
-            map.integrate(&self.cloud)
-        })?;
+        timer.time(Stage::Integrate, || depth_to_cloud(&self.img, c.max_range_m, c.floor_z_m, &mut self.cloud));
+        // the logged points first: the cloud's buffers go to the map thread
+        let k = self.log_stride.max(1);
+        let logged: Option<Vec<f32>> = (log.is_some() && self.log_cloud)
+            .then(|| self.cloud.hits.chunks_exact(3).step_by(k * k).flatten().copied().collect());
+        timer.time(Stage::Integrate, || map.integrate_owned(&mut self.cloud))?;
         self.frames += 1;
         self.last_t = t;
         self.last_pose = Some(self.img.pose);
         if let Some(log) = log {
-            self.log_frame(scene, robot, log, t);
+            self.log_frame(scene, robot, log, t, logged.as_deref());
         }
         Ok(())
     }
 
-    fn log_frame(&self, scene: &Scene, robot: &Robot, log: &EpisodeLog, t: f64) {
+    fn log_frame(&self, scene: &Scene, robot: &Robot, log: &EpisodeLog, t: f64, cloud: Option<&[f32]>) {
         let q = robot.q(scene);
         log.transforms(t, [q[0], q[1], q[2]], &self.img.pose);
         log.robot(t, &robot_links(scene));
@@ -164,9 +166,8 @@ impl Sensing {
             }
             log.depth(t, w, h, &d);
         }
-        if self.log_cloud {
-            let pts: Vec<f32> = self.cloud.hits.chunks_exact(3).step_by(k * k).flatten().copied().collect();
-            log.cloud(t, &pts);
+        if let Some(pts) = cloud {
+            log.cloud(t, pts);
         }
         let c = self.camera.config();
         log.frustum(t, &self.img.pose, c.hfov_deg().to_radians(), c.vfov_deg.to_radians(), 0.5);

@@ -217,6 +217,22 @@ impl PipelinedMap {
         Ok(FrameStats::default())
     }
 
+    /// [`integrate`](Self::integrate) without the copy: the frame's buffers
+    /// go to the map thread, and `cloud` gets those of a frame it is done
+    /// with (stale points, for the next frame to overwrite).
+    pub fn integrate_owned(&mut self, cloud: &mut Cloud) -> Result<FrameStats> {
+        if self.tracers.is_some() {
+            return self.integrate(cloud);
+        }
+        if let Some(b) = &self.back {
+            self.spare.extend(b.try_iter());
+        }
+        let mut frame = self.spare.pop().unwrap_or_default();
+        std::mem::swap(&mut frame, cloud);
+        self.submit(Job::Frame(frame))?;
+        Ok(FrameStats::default())
+    }
+
     fn submit(&self, job: Job) -> Result<()> {
         let Some(tx) = &self.tx else { return Err(Error::Runtime("the map has no map thread".into())) };
         {
