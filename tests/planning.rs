@@ -291,6 +291,33 @@ fn chair_with_occupied_floor(views: &[usize]) -> (Map, CameraConfig, MapConfig, 
 }
 
 #[test]
+fn the_nbv_on_several_threads_is_the_nbv_on_one() {
+    use focusnbv::planning::rays::RsvGain;
+    let (map, cam, mcfg, all) = chair_with_occupied_floor(&[0, 37, 81]);
+    let kb = KeyBox::from_config(&mcfg).with_floor(0.05);
+    let fov = Fov { h: cam.hfov_deg().to_radians(), v: cam.vfov_deg.to_radians() };
+    // some views already visited: the shares are not all the same length
+    let set = ViewSet::new(all.into_iter().filter(|v| v.id % 7 != 3).collect());
+    for rsv_gain in [RsvGain::RearSide, RsvGain::AnyOccupied] {
+        let cfg = RayConfig { rsv_gain, ..RayConfig::default() };
+        let mut c1 = RayCounters::default();
+        let one = set.best(&map.mirror, &kb, 0.05, fov, &cfg, &mut c1).unwrap().unwrap();
+        assert!(one.gain > 0 && one.gains.iter().filter(|g| g.1 > 0).count() > 10, "{rsv_gain:?}: a map with gains");
+        for threads in [2, 3, 8, 400] {
+            let mut c = RayCounters::default();
+            let many = set.best_on_threads(&map.mirror, &kb, 0.05, fov, &cfg, &mut c, threads).unwrap().unwrap();
+            assert_eq!(many.gains, one.gains, "{rsv_gain:?} on {threads} threads: every view's gain, in id order");
+            assert_eq!((many.view, many.gain), (one.view, one.gain), "{rsv_gain:?} on {threads} threads");
+            assert_eq!(c, c1, "{rsv_gain:?} on {threads} threads: rays and voxels counted");
+        }
+    }
+    // the authors' rays need the OctoMap: refused on threads as on one
+    let cfg = RayConfig { rsv_gain: RsvGain::PastTheEnd, ..RayConfig::default() };
+    let mut c = RayCounters::default();
+    assert!(set.best_on_threads(&map.mirror, &kb, 0.05, fov, &cfg, &mut c, 2).is_err());
+}
+
+#[test]
 fn the_authors_rsv_counts_every_ray_that_reaches_an_occupied_voxel_floor_included() {
     use focusnbv::planning::rays::{AngleRange, RsvGain};
     // their grid: yaw -37..33, pitch -30..25 in 5 deg steps = 15 x 12 rays

@@ -54,7 +54,7 @@ impl Episode {
             match rays.rsv_gain {
                 // the authors' code reads the OctoMap itself, with no box
                 RsvGain::PastTheEnd => self.views.best(&m.tree, &self.rsv_bounds, r, fov, rays, counters),
-                _ => self.views.best(&m.mirror, &self.rsv_bounds, r, fov, rays, counters),
+                _ => self.views.best_on_threads(&m.mirror, &self.rsv_bounds, r, fov, rays, counters, self.threads),
             }
         });
         drop(m);

@@ -68,6 +68,8 @@ pub struct Episode {
     pub timer: StageTimer,
     /// Writes `steps.csv` and `result.json`.
     pub recorder: Recorder,
+    /// Cores it may use (`EpisodeOptions::threads`): the trace's threads, and the NBV's.
+    pub threads: usize,
 }
 
 /// Builds the episode of `opts` for `method`; `started` is when the episode
@@ -143,6 +145,7 @@ pub fn setup(
         overview,
         timer: StageTimer::default(),
         recorder,
+        threads: opts.threads,
     })
 }
 

@@ -59,6 +59,30 @@ fn rsv_gain_with(
     Ok(res.iter().filter(|r| scores(r)).count() as u32)
 }
 
+/// The gains of `views`, in their order (one storage for the authors' rays
+/// across them all, as one call of their view evaluation).
+fn gains_of(
+    views: &[View],
+    map: &impl VoxelQuery,
+    bounds: &KeyBox,
+    resolution: f64,
+    fov: Fov,
+    cfg: &RayConfig,
+    counters: &mut RayCounters,
+) -> Result<Vec<(usize, u32)>> {
+    let mut slots = KeyRaySlots::new();
+    views
+        .iter()
+        .map(|v| Ok((v.id, rsv_gain_with(map, bounds, resolution, v, fov, cfg, counters, &mut slots)?)))
+        .collect()
+}
+
+/// The NBV among `gains`: the highest, ties to the lowest id.
+fn choose(gains: Vec<(usize, u32)>) -> Option<NbvChoice> {
+    let (view, gain) = gains.iter().cloned().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0)))?;
+    Some(NbvChoice { view, gain, gains })
+}
+
 /// The candidate views still to visit.
 #[derive(Debug, Clone)]
 pub struct ViewSet {
@@ -105,16 +129,54 @@ impl ViewSet {
         cfg: &RayConfig,
         counters: &mut RayCounters,
     ) -> Result<Option<NbvChoice>> {
-        let mut slots = KeyRaySlots::new();
-        let gains = self
-            .views
-            .iter()
-            .map(|v| Ok((v.id, rsv_gain_with(map, bounds, resolution, v, fov, cfg, counters, &mut slots)?)))
-            .collect::<Result<Vec<(usize, u32)>>>()?;
-        let Some((view, gain)) = gains.iter().cloned().max_by(|a, b| a.1.cmp(&b.1).then(b.0.cmp(&a.0))) else {
-            return Ok(None);
-        };
-        Ok(Some(NbvChoice { view, gain, gains }))
+        let gains = gains_of(&self.views, map, bounds, resolution, fov, cfg, counters)?;
+        Ok(choose(gains))
+    }
+
+    /// [`best`](Self::best) on `threads` threads, each evaluating a run of
+    /// consecutive views: the same gains, ray counts and NBV for any number.
+    /// `RsvGain::PastTheEnd` runs on one (its storage carries from view to view).
+    #[allow(clippy::too_many_arguments)]
+    pub fn best_on_threads(
+        &self,
+        map: &(impl VoxelQuery + Sync),
+        bounds: &KeyBox,
+        resolution: f64,
+        fov: Fov,
+        cfg: &RayConfig,
+        counters: &mut RayCounters,
+        threads: usize,
+    ) -> Result<Option<NbvChoice>> {
+        if threads <= 1 || cfg.rsv_gain == RsvGain::PastTheEnd || self.views.len() < 2 {
+            return self.best(map, bounds, resolution, fov, cfg, counters);
+        }
+        let per = self.views.len().div_ceil(threads);
+        let mut shares = self.views.chunks(per);
+        let first = shares.next().unwrap_or_default();
+        let (mine, theirs) = std::thread::scope(|s| {
+            let handles: Vec<_> = shares
+                .map(|share| {
+                    s.spawn(move || {
+                        let mut c = RayCounters::default();
+                        gains_of(share, map, bounds, resolution, fov, cfg, &mut c).map(|g| (g, c))
+                    })
+                })
+                .collect();
+            let mut c = RayCounters::default();
+            let mine = gains_of(first, map, bounds, resolution, fov, cfg, &mut c).map(|g| (g, c));
+            let theirs: Vec<_> = handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|_| Err(Error::Runtime("an NBV thread panicked".into()))))
+                .collect();
+            (mine, theirs)
+        });
+        let mut gains = Vec::with_capacity(self.views.len());
+        for part in std::iter::once(mine).chain(theirs) {
+            let (g, c) = part?;
+            gains.extend(g);
+            counters.add(&c);
+        }
+        Ok(choose(gains))
     }
 
     /// Removes a chosen view.
