@@ -48,7 +48,8 @@ pub struct EpisodeArgs {
     #[arg(long, value_name = "DIR")]
     export_scene: Option<PathBuf>,
     /// Cores the episode may use (default: all of them): each frame's rays
-    /// are traced in N shares. The same map and results for any N.
+    /// are set up and traced on N threads, and the NBV's views evaluated in
+    /// N shares. The same map and results for any N.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=64))]
     threads: Option<u32>,
     #[arg(long)]

@@ -57,8 +57,9 @@ pub struct EpisodeOptions {
     pub out: PathBuf,
     /// A time-lapse of the overview camera (`.gif` or `.mp4`); None: none.
     pub video: Option<PathBuf>,
-    /// Cores the episode may use: frames are traced on this many threads.
-    /// Never changes a result; [`default_threads`] gives one per core.
+    /// Cores the episode may use: frames are traced, and the NBV's views
+    /// evaluated, on this many threads. Never changes a result;
+    /// [`default_threads`] gives one per core.
     pub threads: usize,
 }
 
