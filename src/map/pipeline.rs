@@ -204,11 +204,7 @@ impl PipelinedMap {
         if let Some(t) = &mut self.tracers {
             return t.integrate(&self.shared.map, cloud);
         }
-        // a buffer the map thread is done with, so frames allocate nothing
-        if let Some(b) = &self.back {
-            self.spare.extend(b.try_iter());
-        }
-        let mut copy = self.spare.pop().unwrap_or_default();
+        let mut copy = self.spent_frame();
         // field by field: a derived `clone_from` would allocate anew
         copy.origin = cloud.origin;
         copy.hits.clone_from(&cloud.hits);
@@ -224,13 +220,19 @@ impl PipelinedMap {
         if self.tracers.is_some() {
             return self.integrate(cloud);
         }
-        if let Some(b) = &self.back {
-            self.spare.extend(b.try_iter());
-        }
-        let mut frame = self.spare.pop().unwrap_or_default();
+        let mut frame = self.spent_frame();
         std::mem::swap(&mut frame, cloud);
         self.submit(Job::Frame(frame))?;
         Ok(FrameStats::default())
+    }
+
+    /// A frame's buffers the map thread is done with (new ones only while
+    /// none has come back), so frames allocate nothing.
+    fn spent_frame(&mut self) -> Cloud {
+        if let Some(b) = &self.back {
+            self.spare.extend(b.try_iter());
+        }
+        self.spare.pop().unwrap_or_default()
     }
 
     fn submit(&self, job: Job) -> Result<()> {
