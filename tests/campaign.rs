@@ -277,4 +277,24 @@ fn a_lock_names_its_process_by_boot_and_start_time_not_by_pid_alone() {
     assert!(text(&o).contains("1 runs, 1 to run") || text(&o).contains("1 run, 1 to run"), "{}", text(&o));
     assert_eq!(c.state(&run), focusnbv::campaign::RunState::Complete);
     assert!(!rd.join("run.lock").exists());
+    // a campaign killed between its episode's complete result and the lock's
+    // removal: the next start removes the dead lock of the complete run, and
+    // keeps a live one
+    let reopen = || {
+        focusnbv::campaign::Campaign::create(
+            &c.root,
+            &focusnbv::campaign::CampaignSpec::load(&spec).unwrap().resolve().unwrap(),
+            false,
+        )
+        .unwrap()
+    };
+    let mut sleep = Command::new("sleep").arg("30").spawn().unwrap();
+    write(&Lock::of_process(sleep.id()));
+    reopen();
+    assert!(rd.join("run.lock").exists(), "a live lock stays");
+    sleep.kill().unwrap();
+    sleep.wait().unwrap();
+    reopen();
+    assert!(!rd.join("run.lock").exists(), "a dead lock goes");
+    assert_eq!(c.state(&run), focusnbv::campaign::RunState::Complete);
 }

@@ -101,7 +101,25 @@ impl Campaign {
         }
         remove_dead_writers_temporaries(root)?;
         crate::util::write_atomic(&path, spec.to_toml()?.as_bytes())?;
-        Ok(Self { root: root.to_path_buf(), runs: spec.runs(), spec: spec.clone() })
+        let c = Self { root: root.to_path_buf(), runs: spec.runs(), spec: spec.clone() };
+        c.remove_dead_locks()?;
+        Ok(c)
+    }
+
+    /// Removes the locks whose process is gone. A rerun's spawn replaces its
+    /// own, but a campaign killed between its episode's complete result and
+    /// the lock's removal leaves one in a run that is never run again.
+    fn remove_dead_locks(&self) -> Result<()> {
+        for run in &self.runs {
+            let lock = run.dir(&self.root).join(LOCK);
+            if lock.exists() && !lock_alive(&lock) {
+                match std::fs::remove_file(&lock) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(&lock, e)),
+                    _ => {}
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Opens an existing campaign folder.
