@@ -297,4 +297,11 @@ fn a_lock_names_its_process_by_boot_and_start_time_not_by_pid_alone() {
     reopen();
     assert!(!rd.join("run.lock").exists(), "a dead lock goes");
     assert_eq!(c.state(&run), focusnbv::campaign::RunState::Complete);
+    // so does a Slurm task's, when its task runs again on the complete run
+    let dead = Lock::of_process(std::process::id());
+    write(&Lock { start_ticks: dead.start_ticks.map(|t| t + 1), ..dead });
+    let o = focusnbv(&["campaign", "run", c.root.to_str().unwrap(), "--index", "0"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(!rd.join("run.lock").exists(), "a task's dead lock goes:\n{}", text(&o));
+    assert_eq!(c.state(&run), focusnbv::campaign::RunState::Complete);
 }

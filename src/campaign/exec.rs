@@ -110,13 +110,16 @@ impl Campaign {
     /// own, but a campaign killed between its episode's complete result and
     /// the lock's removal leaves one in a run that is never run again.
     fn remove_dead_locks(&self) -> Result<()> {
-        for run in &self.runs {
-            let lock = run.dir(&self.root).join(LOCK);
-            if lock.exists() && !lock_alive(&lock) {
-                match std::fs::remove_file(&lock) {
-                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(&lock, e)),
-                    _ => {}
-                }
+        self.runs.iter().try_for_each(|run| self.remove_dead_lock(run))
+    }
+
+    /// Removes `run`'s lock if its process is gone.
+    fn remove_dead_lock(&self, run: &Run) -> Result<()> {
+        let lock = run.dir(&self.root).join(LOCK);
+        if lock.exists() && !lock_alive(&lock) {
+            match std::fs::remove_file(&lock) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(Error::io(&lock, e)),
+                _ => {}
             }
         }
         Ok(())
@@ -593,12 +596,17 @@ fn progress(
     p
 }
 
-/// Runs one run (Slurm's array task): skipped when complete, otherwise run
-/// from the start. Returns its outcome (None: it was complete already).
+/// Runs one run (Slurm's array task): skipped when complete (its lock
+/// removed if its process is gone: a task killed between the complete result
+/// and the lock's removal left it), otherwise run from the start. Returns its
+/// outcome (None: it was complete already).
 pub fn run_one(c: &Campaign, index: usize, exe: &Path, stop: &StopRequests) -> Result<Option<Outcome>> {
     let run = c.run(index)?;
     match c.state(run) {
-        RunState::Complete => return Ok(None),
+        RunState::Complete => {
+            c.remove_dead_lock(run)?;
+            return Ok(None);
+        }
         RunState::Running => {
             return Err(Error::Runtime(format!("run {index} ({}) is running in another process", run.short())))
         }
