@@ -315,8 +315,8 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
     const __m256d d2 = _mm256_load_pd(fd);
     fill_d([](const Ray &q) { return q.len; });
     const __m256d len = _mm256_load_pd(fd);
-    fill_i([](const Ray &q) { return q.end_idx; });
-    const __m256i end_idx = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    fill_i([](const Ray &q) { return q.end_idx ^ q.flip; });
+    const __m256i end_f = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
     // block steps in the grid index's block field (index = block << 12 | Morton code)
     fill_i([](const Ray &q) { return q.bst[0] << 12; });
     const __m256i bs0 = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
@@ -327,8 +327,8 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
     const __m256i bs20 = _mm256_xor_si256(bs2, bs0), bs21 = _mm256_xor_si256(bs2, bs1);
     fill_i([](const Ray &q) { return q.flip; });
     const __m256i flip = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
-    __m256i mm = _mm256_xor_si256(_mm256_set1_epi64x(m), flip);
-    __m256i block = _mm256_set1_epi64x(int64_t(block0 << 12));
+    // the grid index with its Morton code complemented on negative axes
+    __m256i mm = _mm256_xor_si256(_mm256_set1_epi64x(int64_t((block0 << 12) | m)), flip);
     __m256i act = _mm256_setr_epi64x(live & 1 ? -1 : 0, live & 2 ? -1 : 0, live & 4 ? -1 : 0, live & 8 ? -1 : 0);
     __m256i steps = zero;  // minus the voxels each lane marked after its first
     // Each lane gathers the bits of its current 64-bit word (a 4^3 Morton
@@ -364,12 +364,12 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
       mm = _mm256_or_si256(_mm256_and_si256(mm, nmask), _mm256_andnot_si256(nmask, inc));
       const __m256i bsel =
           _mm256_xor_si256(bs2, _mm256_xor_si256(_mm256_and_si256(bs20, i0), _mm256_and_si256(bs21, i1)));
-      block = _mm256_add_epi64(block, _mm256_and_si256(bsel, wrap));
-      const __m256i idx = _mm256_or_si256(block, _mm256_xor_si256(mm, flip));
-      const __m256i at_end = _mm256_cmpeq_epi64(idx, end_idx);
+      mm = _mm256_add_epi64(mm, _mm256_and_si256(bsel, wrap));
+      const __m256i at_end = _mm256_cmpeq_epi64(mm, end_f);
       act = _mm256_andnot_si256(_mm256_or_si256(at_end, past), act);
       if (!_mm256_movemask_pd(_mm256_castsi256_pd(act))) break;
       steps = _mm256_add_epi64(steps, act);
+      const __m256i idx = _mm256_xor_si256(mm, flip);
       const __m256i w = _mm256_srli_epi64(idx, 6);
       const __m256i bit = _mm256_sllv_epi64(one, _mm256_and_si256(idx, c63));
       // active lanes entering another word: their old word gets its bits
