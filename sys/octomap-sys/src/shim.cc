@@ -532,7 +532,8 @@ struct FrameRays {
   const octomap::OcTree *keys = nullptr;
   octomap::point3d origin;
   octomap::OcTreeKey ko;
-  const FrameGrid *grid = nullptr;
+  const FrameGrid *grid = nullptr;      // the rays' voxels
+  const FrameGrid *end_grid = nullptr;  // the end voxels (discretized)
   double max_range = 0.0;
   bool discretize = true, simd = true;
   // discretized: the end grids' non-zero words, the hits' first (each word
@@ -566,7 +567,7 @@ struct RayShare {
 // Takes chunks until none is left: sets each one's rays up (computeRayKeys'
 // set-up, one ray per end voxel or point) and steps them into `bits`.
 void run_chunks(FrameRays &f, RayShare &s, uint64_t *bits) {
-  const FrameGrid &g = *f.grid;
+  const FrameGrid &g = *f.grid, &eg = *f.end_grid;
   auto add_ray = [&](const octomap::point3d &end) {
     Ray r;
     if (ray_setup(*f.keys, f.origin, f.ko, end, g, r)) s.rays.push_back(r);
@@ -584,7 +585,7 @@ void run_chunks(FrameRays &f, RayShare &s, uint64_t *bits) {
         uint64_t word = v[w];
         v[w] = 0;  // the end grids are all zero again for the next frame
         int32_t base[3];
-        g.block_base(w >> 6, base);
+        eg.block_base(w >> 6, base);
         while (word) {
           const int bit = __builtin_ctzll(word);
           word &= word - 1;
@@ -924,18 +925,34 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     lo[a] -= 1;
     hi[a] += 1;
   }
-  FrameGrid grid;
-  grid.fit(lo, hi);
+  // The end voxels' grid spans the frame's key box, far returns included
+  // (discretized, every point's voxel is an end); the rays' grid only the
+  // part within reach of max range: every voxel a ray marks lies within max
+  // range of the origin, give or take a voxel (the clipped end's key, and the
+  // DDA's step past it). Far returns made the box tens of metres wide, its
+  // grids tens of MiB, for rays that stay within a few metres.
+  FrameGrid end_grid, grid;
+  end_grid.fit(lo, hi);
+  {
+    const double reach = std::ceil(max_range / keys_.getResolution()) + 3.0;
+    int32_t rlo[3], rhi[3];
+    for (int a = 0; a < 3; ++a) {
+      rlo[a] = reach < 65536.0 ? std::max(lo[a], int32_t(ko[a]) - int32_t(reach)) : lo[a];
+      rhi[a] = reach < 65536.0 ? std::min(hi[a], int32_t(ko[a]) + int32_t(reach)) : hi[a];
+    }
+    grid.fit(rlo, rhi);
+  }
   // a bit per voxel of the frame's key box: refuse boxes no machine holds
-  // (a 4.5 m frame at 0.03 m is a few MB)
-  if (grid.blocks() > (size_t(1) << 21)) {
+  // (a depth image's far returns at 0.03 m make tens of MiB)
+  if (end_grid.blocks() > (size_t(1) << 21)) {
     std::ostringstream msg;
-    msg << "the frame's rays span " << (hi[0] - lo[0] + 1) << " x " << (hi[1] - lo[1] + 1) << " x "
-        << (hi[2] - lo[2] + 1) << " voxels: their bit grids would need more than 1 GiB each; use a smaller max range";
+    msg << "the frame's ray ends span " << (hi[0] - lo[0] + 1) << " x " << (hi[1] - lo[1] + 1) << " x "
+        << (hi[2] - lo[2] + 1)
+        << " voxels: their bit grids would need more than 1 GiB each; drop returns far beyond max range";
     throw std::length_error(msg.str());
   }
 
-  const size_t nwords = grid.words();
+  const size_t nwords = grid.words(), end_nwords = end_grid.words();
   // cleared as they are read below, so only grown here
   grow_zeroed(free_bits_, nwords);
   grow_zeroed(occ_bits_, nwords);
@@ -952,6 +969,7 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   f.origin = origin;
   f.ko = ko;
   f.grid = &grid;
+  f.end_grid = &end_grid;
   f.max_range = max_range;
   f.discretize = discretize;
   f.simd = simd_;
@@ -978,8 +996,8 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
     // a centre beyond max range is then clipped (its ray clears space along
     // the centre's direction and stops at max range). Free-only ends are
     // discretized alike; their voxels are never occupied.
-    grow_zeroed(hit_end_bits_, nwords);
-    grow_zeroed(free_end_bits_, nwords);
+    grow_zeroed(hit_end_bits_, end_nwords);
+    grow_zeroed(free_end_bits_, end_nwords);
     // The end voxels, each once: a bit per voxel, and the words in the
     // order they were first touched (image order, so neighbouring rays come
     // together), which are all the grid's non-zero words.
@@ -991,7 +1009,7 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
       for (size_t i = 0; i < n_of[which]; ++i, ++at) {
         const uint64_t pk = end_keys_[at];
         if (pk == kNoKey) continue;
-        const size_t idx = grid.index(octomap::OcTreeKey(uint16_t(pk), uint16_t(pk >> 16), uint16_t(pk >> 32)));
+        const size_t idx = end_grid.index(octomap::OcTreeKey(uint16_t(pk), uint16_t(pk >> 16), uint16_t(pk >> 32)));
         if (idx == SIZE_MAX) continue;
         uint64_t &word = v[idx >> 6];
         if (!word) words.push_back(uint32_t(idx >> 6));

@@ -225,6 +225,11 @@ fn free_only_rays_clear_without_occupying() {
 /// beyond the 2 m max range: discretized integration equals
 /// insertPointCloud(discretize = true) after every frame.
 fn check_discretized(seed: u64, far: f64) {
+    check_discretized_to(seed, far, 3.5);
+}
+
+/// check_discretized with the far returns out to `far_max` metres.
+fn check_discretized_to(seed: u64, far: f64, far_max: f64) {
     let mut rng = Lcg(seed);
     let mut a = OcTree::new(0.05).unwrap();
     let mut b = OcTree::new(0.05).unwrap();
@@ -232,7 +237,7 @@ fn check_discretized(seed: u64, far: f64) {
         let origin = [rng.range(-0.2, 0.2) as f32, rng.range(-0.2, 0.2) as f32, 0.5];
         let mut hits = Vec::new();
         for _ in 0..4000 {
-            let r = if far > 0.0 && rng.next() < far { rng.range(2.05, 3.5) } else { rng.range(0.5, 1.9) };
+            let r = if far > 0.0 && rng.next() < far { rng.range(2.05, far_max) } else { rng.range(0.5, 1.9) };
             let th = rng.range(0.0, std::f64::consts::TAU);
             let z = rng.range(-0.7, 0.7);
             let s = (1.0 - z * z).sqrt();
@@ -287,6 +292,14 @@ fn a_tree_read_from_a_file_integrates_at_the_file_resolution() {
 #[test]
 fn discretized_integration_equals_octomap_discretize_with_far_returns() {
     check_discretized(23, 0.3);
+}
+
+/// The same with returns out to ten times max range, as a depth image's floor
+/// towards the horizon: the end voxels' grid spans them all, the rays' grid
+/// only the reach of max range.
+#[test]
+fn discretized_integration_equals_octomap_discretize_with_returns_ten_times_max_range() {
+    check_discretized_to(29, 0.3, 20.0);
 }
 
 /// A frame of `n` returns round `origin`, quantised so that rays share voxels.
