@@ -66,16 +66,20 @@ pub fn depth_to_cloud(img: &DepthImage, max_range: f64, floor_z: f64, out: &mut 
     let o = img.pose.position;
     out.origin = [o.x as f32, o.y as f32, o.z as f32];
     let r = img.pose.rotation.to_rotation_matrix();
+    let r = r.matrix();
     let no_return = img.far_m * 0.999;
-    // pixel_ray_camera's x depends on the column alone and y on the row: the
-    // same values, computed once each
-    let xs: Vec<f64> = (0..img.width).map(|col| img.pixel_ray_camera(0, col).x).collect();
+    // The world ray `r * (x, y, -1)` is, per component, (r0 x + r1 y) + r2 (-1)
+    // with each product rounded, as nalgebra's product sums them: the column's
+    // products are computed once per column, the row's once per row, the
+    // same values bit for bit.
+    let col_terms: Vec<Vector3<f64>> = (0..img.width).map(|col| r.column(0) * img.pixel_ray_camera(0, col).x).collect();
+    let z_term = r.column(2) * -1.0;
     for row in 0..img.height {
-        let y = img.pixel_ray_camera(row, 0).y;
+        let row_term = r.column(1) * img.pixel_ray_camera(row, 0).y;
         let depths = &img.depth[row * img.width..(row + 1) * img.width];
-        for (&x, &d) in xs.iter().zip(depths) {
+        for (&col_term, &d) in col_terms.iter().zip(depths) {
             let d = d as f64;
-            let ray = r * Vector3::new(x, y, -1.0);
+            let ray = (col_term + row_term) + z_term;
             if !d.is_finite() || d >= no_return {
                 let p = o + ray.normalize() * (max_range + 1.0);
                 out.free_ends.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);
@@ -181,13 +185,39 @@ mod tests {
     /// returns and no-return pixels, in image order.
     #[test]
     fn the_cloud_is_each_pixels_ray_times_its_depth_bit_for_bit() {
-        let (w, h) = (7, 5);
+        for (k, euler) in [(0.4, -0.7, 1.9), (-2.1, 0.3, -0.8), (1.3, 1.1, 2.7)].into_iter().enumerate() {
+            cloud_matches_the_per_pixel_formula(63 + k, 47 - k, euler);
+        }
+    }
+
+    /// What depth_to_cloud's hoisting relies on: nalgebra's rotation times
+    /// (x, y, -1) is (r0 x + r1 y) + r2 (-1), each product rounded, bit for bit
+    /// in f64 (the cloud's f32 points would hide most differences).
+    #[test]
+    fn a_rotated_pixel_ray_sums_the_columns_products_in_order() {
+        let mut differ_reassociated = 0;
+        for i in 0..20_000u32 {
+            let f = |k: u32| ((i.wrapping_mul(2_654_435_761).wrapping_add(k * 40_503)) % 100_003) as f64 / 100_003.0;
+            let r = UnitQuaternion::from_euler_angles(6.0 * f(1) - 3.0, 3.0 * f(2) - 1.5, 6.0 * f(3) - 3.0)
+                .to_rotation_matrix();
+            let (x, y) = (1.4 * f(4) - 0.7, 1.2 * f(5) - 0.6);
+            let m = r.matrix();
+            let (a, b, c) = (m.column(0) * x, m.column(1) * y, m.column(2) * -1.0);
+            let want = r * Vector3::new(x, y, -1.0);
+            assert_eq!((a + b) + c, want, "rotation {m} at ({x}, {y})");
+            differ_reassociated += usize::from(a + (b + c) != want);
+        }
+        // the order matters: the check can tell
+        assert!(differ_reassociated > 100, "{differ_reassociated}");
+    }
+
+    fn cloud_matches_the_per_pixel_formula(w: usize, h: usize, (roll, pitch, yaw): (f64, f64, f64)) {
         let depth: Vec<f32> = (0..w * h)
-            .map(|i| if i % 11 == 3 { 50.0 } else { 0.4 + 0.37 * i as f32 + 0.013 * (i % 3) as f32 })
+            .map(|i| if i % 11 == 3 { 50.0 } else { 0.4 + 0.0037 * i as f32 + 0.013 * (i % 3) as f32 })
             .collect();
         let pose = CameraPose {
             position: Point3::new(0.3, -1.2, 0.45),
-            rotation: UnitQuaternion::from_euler_angles(0.4, -0.7, 1.9),
+            rotation: UnitQuaternion::from_euler_angles(roll, pitch, yaw),
         };
         let img = DepthImage { width: w, height: h, depth, pose, tan_half_h: 0.61, tan_half_v: 0.47, far_m: 50.0 };
         let (max_range, floor_z) = (4.5, 0.02);
