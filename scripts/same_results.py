@@ -2,7 +2,8 @@
 """Are two folders of episodes the same episodes? For every run under A with a
 result.json, the run at the same relative path under B must have a byte-identical
 map.bt and the same result.json but for wall times (and what sums them), the
-program that made it and the integration setting that must not matter.
+program and machine that made it and the integration setting that must not
+matter.
 
     scripts/same_results.py BEFORE_DIR AFTER_DIR
 
@@ -12,7 +13,7 @@ import json
 import os
 import sys
 
-WALL = {"wall_s", "t_comp_s", "t_nbv_s", "t_total_s", "real_time_factor", "wall_breakdown", "program"}
+WALL = {"wall_s", "t_comp_s", "t_nbv_s", "t_total_s", "real_time_factor", "wall_breakdown", "program", "machine"}
 
 
 def strip(v):

@@ -58,6 +58,10 @@ pub struct Machine {
     pub host: String,
     /// Logical cores available to the process.
     pub cores: usize,
+    /// The processor, from `/proc/cpuinfo` (see [`cpu_description`]); empty in
+    /// records written before it was kept.
+    #[serde(default)]
+    pub cpu: String,
 }
 
 impl Machine {
@@ -66,8 +70,39 @@ impl Machine {
         let host =
             std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default();
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        Self { host, cores }
+        let cpu = std::fs::read_to_string("/proc/cpuinfo").map_or_else(|_| "unknown".into(), |s| cpu_description(&s));
+        Self { host, cores, cpu }
     }
+}
+
+/// The first processor of a `/proc/cpuinfo`: its name, vendor, family, model
+/// and stepping, and whether it has AVX2 and AVX-512. Wall times compare only
+/// on one processor, and a virtual machine's name alone ("AMD EPYC") does not
+/// tell its generation; the family and model do (AMD's 23 / 1 is Zen 1,
+/// where a 256-bit operation runs as two 128-bit halves).
+pub fn cpu_description(cpuinfo: &str) -> String {
+    let first = cpuinfo.split("\n\n").next().unwrap_or("");
+    let field = |name: &str| {
+        first.lines().find_map(|l| {
+            let (k, v) = l.split_once(':')?;
+            (k.trim() == name).then(|| v.trim().to_string())
+        })
+    };
+    let Some(name) = field("model name") else { return "unknown".into() };
+    let mut s = name;
+    if let (Some(vendor), Some(family), Some(model)) = (field("vendor_id"), field("cpu family"), field("model")) {
+        s += &format!(", {vendor} family {family} model {model}");
+        if let Some(stepping) = field("stepping") {
+            s += &format!(" stepping {stepping}");
+        }
+    }
+    let flags = field("flags").unwrap_or_default();
+    for f in ["avx2", "avx512f"] {
+        if flags.split_whitespace().any(|x| x == f) {
+            s += &format!(", {f}");
+        }
+    }
+    s
 }
 
 #[cfg(test)]
@@ -91,5 +126,21 @@ mod tests {
         }
         assert!(p.short_commit().starts_with(&p.commit[..p.commit.len().min(10)]));
         assert!(Machine::this().cores >= 1);
+    }
+
+    #[test]
+    fn the_cpu_is_named_with_its_family_model_and_vector_units() {
+        let info = "processor\t: 0\nvendor_id\t: AuthenticAMD\ncpu family\t: 23\nmodel\t\t: 1\n\
+                    model name\t: AMD EPYC\nstepping\t: 2\nflags\t\t: fpu sse2 avx avx2 bmi2\n\n\
+                    processor\t: 1\nvendor_id\t: GenuineIntel\nmodel name\t: other\nflags\t\t: avx512f\n";
+        assert_eq!(cpu_description(info), "AMD EPYC, AuthenticAMD family 23 model 1 stepping 2, avx2");
+        assert_eq!(cpu_description("processor\t: 0\nmodel name\t: X\nflags : avx2 avx512f\n"), "X, avx2, avx512f");
+        assert_eq!(cpu_description(""), "unknown");
+        // records from before the field read as before
+        let old: Machine = serde_json::from_str(r#"{"host":"h","cores":2}"#).unwrap();
+        assert_eq!(old.cpu, "");
+        if std::path::Path::new("/proc/cpuinfo").exists() {
+            assert_ne!(Machine::this().cpu, "unknown");
+        }
     }
 }

@@ -188,6 +188,22 @@ fn t_comp_is_a_factor_and_groups_name_their_commits() {
     episode_by(dir.path(), "obj0", "focus", 0.1, program("c", 2));
     let (_, out) = report(dir.path(), &[]);
     assert!(out.contains("mixed results epochs in this group: epoch 1 (29), epoch 2 (1)"), "{out}");
+    assert!(!out.contains("processors"), "{out}");
+    // episodes that say their processor: one processor is no note, two are
+    let with_cpu = |d: &Path, cpu: &str| {
+        let f = d.join("result.json");
+        let mut r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
+        r["machine"] = json!({"host": "h", "cores": 2, "cpu": cpu});
+        std::fs::write(&f, r.to_string()).unwrap();
+    };
+    for i in 0..10 {
+        with_cpu(&dir.path().join(format!("obj{i}_focus")), "A");
+    }
+    let (_, out) = report(dir.path(), &[]);
+    assert!(!out.contains("processors"), "{out}");
+    with_cpu(&dir.path().join("obj3_sampling"), "B");
+    let (_, out) = report(dir.path(), &[]);
+    assert!(out.contains("episodes of this group ran on 2 processors: A (10), B (1)"), "{out}");
 }
 
 /// Table IV's report reads two campaign folders as one, keeping the methods asked for.

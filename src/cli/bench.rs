@@ -51,6 +51,9 @@ pub struct BenchArgs {
 
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let BenchArgs { what, json, frames, .. } = args;
+    // timings compare only on one processor: say which (stderr keeps --json's stdout one object)
+    let machine = focusnbv::provenance::Machine::this();
+    eprintln!("machine: {}, {} cores, {}", machine.host, machine.cores, machine.cpu);
     let results = match what {
         BenchWhat::Sweep => return sweep(args),
         BenchWhat::Perception => focusnbv::bench::perception(frames.max(1))?,

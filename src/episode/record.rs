@@ -164,6 +164,8 @@ pub struct EpisodeResult {
     pub complete: bool,
     /// The program that computed it (version, git commit, results epoch).
     pub program: crate::provenance::Program,
+    /// The machine it ran on (its wall times are that machine's).
+    pub machine: crate::provenance::Machine,
     /// The `--video` file written (not in `result.json`: not a result).
     #[serde(skip)]
     pub video: Option<crate::video::VideoStats>,
@@ -199,6 +201,7 @@ impl EpisodeResult {
             wall_breakdown: WallBreakdown::default(),
             complete: false,
             program: crate::provenance::Program::this(),
+            machine: crate::provenance::Machine::this(),
             video: None,
         }
     }

@@ -395,12 +395,17 @@ fn compare_methods(
 
 /// The group's commits; a note where its episodes come from builds whose
 /// results could differ (different results epochs, or results that do not
-/// say), or from a build with uncommitted changes.
+/// say), from a build with uncommitted changes, or from several processors
+/// (their times do not compare).
 fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> Vec<(String, usize)> {
     let mut commits: BTreeMap<String, usize> = BTreeMap::new();
     let mut epochs: BTreeMap<String, usize> = BTreeMap::new();
+    let mut cpus: BTreeMap<&str, usize> = BTreeMap::new();
     let mut dirty = 0;
     for r in runs {
+        if let Some(m) = r.machine.as_ref().filter(|m| !m.cpu.is_empty()) {
+            *cpus.entry(m.cpu.as_str()).or_default() += 1;
+        }
         let (c, e) = match &r.program {
             Some(p) => {
                 dirty += usize::from(p.dirty);
@@ -420,6 +425,14 @@ fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> Vec<(Strin
     }
     if dirty > 0 {
         notes.push(format!("{dirty} episode(s) from a build with uncommitted changes: their commit does not say all"));
+    }
+    if cpus.len() > 1 {
+        let list: Vec<String> = cpus.iter().map(|(c, n)| format!("{c} ({n})")).collect();
+        notes.push(format!(
+            "episodes of this group ran on {} processors: {}; their times (T_comp, wall) compare only on one",
+            cpus.len(),
+            list.join(", ")
+        ));
     }
     commits.into_iter().collect()
 }

@@ -55,6 +55,8 @@ pub struct EpisodeRun {
     /// The program that computed it (None: a result written before results
     /// recorded it).
     pub program: Option<crate::provenance::Program>,
+    /// The machine it ran on (None: a result written before results recorded it).
+    pub machine: Option<crate::provenance::Machine>,
 }
 
 #[derive(Deserialize)]
@@ -69,6 +71,8 @@ struct ResultFile {
     config: serde_json::Value,
     #[serde(default)]
     program: Option<crate::provenance::Program>,
+    #[serde(default)]
+    machine: Option<crate::provenance::Machine>,
 }
 
 #[derive(Deserialize)]
@@ -163,6 +167,7 @@ fn read_one(path: &Path, run_dir: &Path) -> Result<EpisodeRun> {
         steps,
         config: f.config,
         program: f.program,
+        machine: f.machine,
     })
 }
 

@@ -45,13 +45,22 @@ pub fn small_options(robot: RobotKind, method: Method, out: &Path, sets: &[Strin
     }
 }
 
-/// `DIR/result.json` without wall times (and what sums them) and the
-/// program, and without the settings at `ignored` (paths of keys, e.g.
+/// `DIR/result.json` without wall times (and what sums them), the program
+/// and the machine, and without the settings at `ignored` (paths of keys, e.g.
 /// `&["config", "log"]`): what two runs of one episode may differ in.
 pub fn result_without_wall_times(dir: &Path, ignored: &[&[&str]]) -> serde_json::Value {
     fn strip(v: &mut serde_json::Value) {
         if let Some(o) = v.as_object_mut() {
-            for k in ["wall_s", "t_comp_s", "t_nbv_s", "t_total_s", "real_time_factor", "wall_breakdown", "program"] {
+            for k in [
+                "wall_s",
+                "t_comp_s",
+                "t_nbv_s",
+                "t_total_s",
+                "real_time_factor",
+                "wall_breakdown",
+                "program",
+                "machine",
+            ] {
                 o.remove(k);
             }
             o.values_mut().for_each(strip);
