@@ -182,7 +182,8 @@ fn t_comp_is_a_factor_and_groups_name_their_commits() {
     assert!(notes.iter().any(|n| n.contains("T_comp of focus against no_path") && n.contains("no ratio")), "{notes:?}");
     assert!(!notes.iter().any(|n| n.contains("epochs")), "{notes:?}");
     let md = std::fs::read_to_string(dir.path().join("report/report.md")).unwrap();
-    assert!(md.contains("computed by commits aaaaaaaaaa (15 episodes), bbbbbbbbbb (15 episodes)"), "{md}");
+    assert!(md.contains("computed by commits aaaaaaaaaa (15 episodes), bbbbbbbbbb (15 episodes)."), "{md}");
+    assert!(!md.contains("processor"), "no result records one: {md}");
     assert!(md.contains("| focus / sampling | T_comp | ×0.1"), "{md}");
     // a run of another results epoch in the group is flagged
     episode_by(dir.path(), "obj0", "focus", 0.1, program("c", 2));
@@ -201,6 +202,8 @@ fn t_comp_is_a_factor_and_groups_name_their_commits() {
     }
     let (_, out) = report(dir.path(), &[]);
     assert!(!out.contains("processors"), "{out}");
+    let md = std::fs::read_to_string(dir.path().join("report/report.md")).unwrap();
+    assert!(md.contains("(1 episodes) on processor A (10 episodes)."), "{md}");
     with_cpu(&dir.path().join("obj3_sampling"), "B");
     let (_, out) = report(dir.path(), &[]);
     assert!(out.contains("episodes of this group ran on 2 processors: A (10), B (1)"), "{out}");

@@ -149,6 +149,10 @@ pub struct GroupReport {
     /// The commits its episodes were computed by, with their episode
     /// counts (`unrecorded` for results older than the record).
     pub commits: Vec<(String, usize)>,
+    /// The processors its episodes ran on, with their episode counts (empty
+    /// when none of its results records one).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub processors: Vec<(String, usize)>,
     /// Things the reader must know (mixed settings or results epochs,
     /// missing methods, unpaired runs).
     pub notes: Vec<String>,
@@ -215,7 +219,7 @@ fn group(key: GroupKey, runs: &[&EpisodeRun], opts: &ReportOptions) -> GroupRepo
     let mut notes = vec![];
     let k = opts.nbv.unwrap_or_else(|| runs.iter().map(|r| nbvs_of(r)).min().unwrap_or(0));
     mixed_settings(runs, &mut notes);
-    let commits = provenance_notes(runs, &mut notes);
+    let (commits, processors) = provenance_notes(runs, &mut notes);
     let order = method_order(runs);
     let by = usable(runs, k, &mut notes);
     let paired = paired_objects(&by, &order, &mut notes);
@@ -228,7 +232,7 @@ fn group(key: GroupKey, runs: &[&EpisodeRun], opts: &ReportOptions) -> GroupRepo
         Some(b) => compare_methods(&by, &paired, &order, b, k, opts, &mut notes),
         None => (vec![], vec![]),
     };
-    GroupReport { key, nbv: k, paired, rows, baseline, comparisons, scatter, commits, notes }
+    GroupReport { key, nbv: k, paired, rows, baseline, comparisons, scatter, commits, processors, notes }
 }
 
 /// The group's episodes usable at NBV `k`, by (method, "object seed s").
@@ -393,11 +397,12 @@ fn compare_methods(
     (comparisons, scatter)
 }
 
-/// The group's commits; a note where its episodes come from builds whose
-/// results could differ (different results epochs, or results that do not
-/// say), from a build with uncommitted changes, or from several processors
-/// (their times do not compare).
-fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> Vec<(String, usize)> {
+/// The group's commits and processors; a note where its episodes come from
+/// builds whose results could differ (different results epochs, or results
+/// that do not say), from a build with uncommitted changes, or from several
+/// processors (their times do not compare).
+type Counts = Vec<(String, usize)>;
+fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> (Counts, Counts) {
     let mut commits: BTreeMap<String, usize> = BTreeMap::new();
     let mut epochs: BTreeMap<String, usize> = BTreeMap::new();
     let mut cpus: BTreeMap<&str, usize> = BTreeMap::new();
@@ -434,5 +439,6 @@ fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> Vec<(Strin
             list.join(", ")
         ));
     }
-    commits.into_iter().collect()
+    let processors = cpus.into_iter().map(|(c, n)| (c.to_string(), n)).collect();
+    (commits.into_iter().collect(), processors)
 }

@@ -117,11 +117,17 @@ fn plain(rows: Vec<Vec<String>>) -> Vec<Vec<(String, bool)>> {
     rows.into_iter().map(|r| r.into_iter().map(|c| (c, false)).collect()).collect()
 }
 
-/// "computed by commit C (n episodes), ...".
+/// "computed by commit C (n episodes), ..." and, where results record it,
+/// "on processor P (n episodes)".
 fn commits(g: &GroupReport) -> String {
-    let list: Vec<String> = g.commits.iter().map(|(c, n)| format!("{c} ({n} episodes)")).collect();
+    let counted = |v: &[(String, usize)]| v.iter().map(|(c, n)| format!("{c} ({n} episodes)")).collect::<Vec<_>>();
     let word = if g.commits.len() == 1 { "commit" } else { "commits" };
-    format!("computed by {word} {}", list.join(", "))
+    let mut s = format!("computed by {word} {}", counted(&g.commits).join(", "));
+    if !g.processors.is_empty() {
+        let word = if g.processors.len() == 1 { "processor" } else { "processors" };
+        s += &format!(" on {word} {}", counted(&g.processors).join(", "));
+    }
+    s
 }
 
 /// The report as Markdown; `figures` are per group: (caption, relative path).
