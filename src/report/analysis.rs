@@ -397,11 +397,13 @@ fn compare_methods(
     (comparisons, scatter)
 }
 
+/// Names with their episode counts.
+type Counts = Vec<(String, usize)>;
+
 /// The group's commits and processors; a note where its episodes come from
 /// builds whose results could differ (different results epochs, or results
 /// that do not say), from a build with uncommitted changes, or from several
 /// processors (their times do not compare).
-type Counts = Vec<(String, usize)>;
 fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> (Counts, Counts) {
     let mut commits: BTreeMap<String, usize> = BTreeMap::new();
     let mut epochs: BTreeMap<String, usize> = BTreeMap::new();
