@@ -67,12 +67,17 @@ pub struct Machine {
 impl Machine {
     /// This machine.
     pub fn this() -> Self {
-        let host =
-            std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default();
+        let host = host_name();
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let cpu = std::fs::read_to_string("/proc/cpuinfo").map_or_else(|_| "unknown".into(), |s| cpu_description(&s));
         Self { host, cores, cpu }
     }
+}
+
+/// This machine's host name (empty where the kernel does not say): cheap,
+/// for checks that need the host alone.
+pub fn host_name() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname").map(|s| s.trim().to_string()).unwrap_or_default()
 }
 
 /// The first processor of a `/proc/cpuinfo`: its name, vendor, family, model

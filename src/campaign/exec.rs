@@ -242,7 +242,7 @@ fn read_result(dir: &Path) -> Option<ResultHead> {
 }
 
 fn hostname() -> String {
-    crate::provenance::Machine::this().host
+    crate::provenance::host_name()
 }
 
 /// `run.json`: the run, the program that ran it and the machine.
