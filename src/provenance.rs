@@ -62,6 +62,11 @@ pub struct Machine {
     /// records written before it was kept.
     #[serde(default)]
     pub cpu: String,
+    /// The map's vector kernels as dispatched on this processor
+    /// ([`octomap_sys::simd_kernel`]: `avx2` or `scalar`; the same maps
+    /// either way, not the same speed); empty in records written before it was kept.
+    #[serde(default)]
+    pub map_kernel: String,
 }
 
 impl Machine {
@@ -70,7 +75,7 @@ impl Machine {
         let host = host_name();
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let cpu = std::fs::read_to_string("/proc/cpuinfo").map_or_else(|_| "unknown".into(), |s| cpu_description(&s));
-        Self { host, cores, cpu }
+        Self { host, cores, cpu, map_kernel: octomap_sys::simd_kernel().to_string() }
     }
 }
 
@@ -144,8 +149,12 @@ mod tests {
         // records from before the field read as before
         let old: Machine = serde_json::from_str(r#"{"host":"h","cores":2}"#).unwrap();
         assert_eq!(old.cpu, "");
+        assert_eq!(old.map_kernel, "");
         if std::path::Path::new("/proc/cpuinfo").exists() {
-            assert_ne!(Machine::this().cpu, "unknown");
+            let m = Machine::this();
+            assert_ne!(m.cpu, "unknown");
+            // the kernel dispatched is the one the processor's flags allow
+            assert_eq!(m.map_kernel, if m.cpu.contains("avx2") { "avx2" } else { "scalar" });
         }
     }
 }

@@ -53,7 +53,10 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let BenchArgs { what, json, frames, .. } = args;
     // timings compare only on one processor: say which (stderr keeps --json's stdout one object)
     let machine = focusnbv::provenance::Machine::this();
-    eprintln!("machine: {}, {} cores, {}", machine.host, machine.cores, machine.cpu);
+    eprintln!(
+        "machine: {}, {} cores, {}; map kernels: {}",
+        machine.host, machine.cores, machine.cpu, machine.map_kernel
+    );
     let results = match what {
         BenchWhat::Sweep => return sweep(args),
         BenchWhat::Perception => focusnbv::bench::perception(frames.max(1))?,

@@ -17,8 +17,9 @@ fn main() {
         .flag("-ffp-contract=off")
         .flag_if_supported("-Wno-unused-parameter")
         .flag_if_supported("-Wno-deprecated-copy");
-    // debug builds check every bit the tracer marks against its grid
-    if std::env::var("PROFILE").as_deref() == Ok("debug") {
+    // debug builds, and the `checked` feature, check every bit the tracer
+    // marks against its grid
+    if std::env::var("PROFILE").as_deref() == Ok("debug") || std::env::var_os("CARGO_FEATURE_CHECKED").is_some() {
         build.define("FOCUSNBV_CHECKED", None);
     }
     for p in &lib.include_paths {

@@ -128,7 +128,8 @@ class Tree : public octomap::OcTree {
                      double maxz, rust::Vec<Leaf> &out) const;
   void set_bbx(double minx, double miny, double minz, double maxx, double maxy, double maxz);
   void changed_keys_into(rust::Vec<ChangedKey> &out) const;
-  void write_binary_file(rust::Str path);
+  void write_binary_file(rust::Str path) const;
+  uint64_t leaf_digest() const;
   void update_inner();
   std::size_t num_leaves() const;
   // After readBinary changed the tree's resolution: the embedded tracer follows.
@@ -139,6 +140,7 @@ class Tree : public octomap::OcTree {
   bool update_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const Update *b,
                       const Update *e, bool lazy_eval);
 
+  void refuse_bbx_limit() const;
   StoreBlock &store_block(const int32_t base[3]);
   void fill_from_tree(StoreBlock &b, const int32_t base[3]) const;
   bool set_subtree(octomap::OcTreeNode *node, bool just_created, unsigned depth, const KeyValue *b,
@@ -156,6 +158,9 @@ class Tree : public octomap::OcTree {
 };
 
 std::unique_ptr<Tree> new_tree(double resolution);
+// Whether the CPU has AVX2: where the tracer steps four rays at once and the
+// deferred updates apply eight voxels at once.
+bool cpu_has_avx2();
 std::unique_ptr<Tree> read_binary_file(rust::Str path);
 
 }  // namespace focusnbv

@@ -68,6 +68,10 @@ mod ffi {
         trace_us: f64,
         /// Microseconds spent updating the tree.
         update_us: f64,
+        /// Rays the trace stepped at once: 4 (AVX2) or 1 (one by one); 0: no trace.
+        trace_lanes: u32,
+        /// Voxels the update wrote at once: 8 (AVX2, deferred updates) or 1; 0: no update.
+        apply_lanes: u32,
     }
 
     unsafe extern "C++" {
@@ -77,7 +81,9 @@ mod ffi {
 
         fn new_tree(resolution: f64) -> Result<UniquePtr<Tree>>;
         fn read_binary_file(path: &str) -> Result<UniquePtr<Tree>>;
-        fn write_binary_file(self: Pin<&mut Tree>, path: &str) -> Result<()>;
+        fn write_binary_file(self: &Tree, path: &str) -> Result<()>;
+        fn leaf_digest(self: &Tree) -> u64;
+        fn cpu_has_avx2() -> bool;
 
         fn getResolution(self: &Tree) -> f64;
         fn setProbHit(self: Pin<&mut Tree>, p: f64);
@@ -267,6 +273,31 @@ impl Tracer {
     }
 }
 
+/// The map kernels this CPU runs: `"avx2"` (the tracer steps four rays at
+/// once, deferred updates write eight voxels at once) or `"scalar"` (no AVX2:
+/// one at a time). Both give the same maps, bit for bit.
+pub fn simd_kernel() -> &'static str {
+    if ffi::cpu_has_avx2() {
+        "avx2"
+    } else {
+        "scalar"
+    }
+}
+
+/// `fsync` of a written file: its bytes are on disk before it is renamed into place.
+fn sync_file(path: &Path) -> std::io::Result<()> {
+    std::fs::File::open(path)?.sync_all()
+}
+
+/// `fsync` of the folder holding `path`: its new name survives a power loss.
+fn sync_parent(path: &Path) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::File::open(dir)?.sync_all()
+}
+
 /// Finest depth of an OctoMap tree.
 pub const TREE_DEPTH: u32 = 16;
 
@@ -359,12 +390,17 @@ impl OcTree {
     }
 
     /// Writes the tree as an OctoMap binary file (`.bt`, opens in octovis),
-    /// atomically: through a temporary file beside it, renamed when complete,
-    /// so a full disk or a kill never leaves a half-written map.
-    pub fn write_binary(&mut self, path: &Path) -> Result<()> {
+    /// atomically and durably: through a temporary file beside it, synced to
+    /// disk and renamed when complete, so a full disk, a kill or a power loss
+    /// never leaves a half-written map. OctoMap's `writeBinary` converts the
+    /// tree to maximum likelihood and prunes it; here a copy is converted,
+    /// and the tree itself is left as it was (the same bytes either way).
+    pub fn write_binary(&self, path: &Path) -> Result<()> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-        let written = path_str(&tmp).and_then(|p| Ok(self.pin().write_binary_file(p)?));
+        let written = path_str(&tmp)
+            .and_then(|p| Ok(self.tree().write_binary_file(p)?))
+            .and_then(|()| sync_file(&tmp).map_err(|e| Error::Octomap(format!("writing {}: {e}", path.display()))));
         if let Err(e) = written {
             let _ = std::fs::remove_file(&tmp);
             return Err(match e {
@@ -375,7 +411,16 @@ impl OcTree {
         std::fs::rename(&tmp, path).map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
             Error::Octomap(format!("writing {}: {e}", path.display()))
-        })
+        })?;
+        sync_parent(path).map_err(|e| Error::Octomap(format!("writing {}: {e}", path.display())))
+    }
+
+    /// A digest of every leaf (key, depth and log-odds bits, in the tree's
+    /// order; FNV-1a, 64 bits) as 16 hex digits: equal for two trees of the
+    /// same values, where a `.bt` file, which keeps maximum-likelihood states
+    /// only, cannot tell trees apart whose free-space log-odds differ.
+    pub fn log_odds_digest(&self) -> String {
+        format!("{:016x}", self.tree().leaf_digest())
     }
 
     /// The tree to change: with every deferred update in it, and the store
@@ -425,8 +470,10 @@ impl OcTree {
 
     /// OctoMap's `insertPointCloud`: `xyz` holds x, y, z triples in the world
     /// frame; points beyond `max_range` (< 0: no limit) only clear space. An
-    /// error, before any update, when a ray could cross more keys than
-    /// OctoMap's `KeyRay` holds (100 000): use a max range.
+    /// error, before any update, when a point is not finite, when a ray could
+    /// cross more keys than OctoMap's `KeyRay` holds (100 000: use a max
+    /// range), or when a ray's ends lie in different voxels but its length is
+    /// 0 in float (OctoMap's DDA would never end).
     pub fn insert_point_cloud(
         &mut self,
         xyz: &[f32],
@@ -447,8 +494,14 @@ impl OcTree {
     /// de-duplication instead of hash sets, and updates in octree order.
     ///
     /// With `discretize`, the updates of `insertPointCloud(.., discretize =
-    /// true)`: one ray per distinct end voxel, cast to its centre (free-only
-    /// ends are clipped to max range, then discretized the same way).
+    /// true)`: every point is discretized first (far returns included), then
+    /// one ray per distinct end voxel is cast to its centre, clipped to max
+    /// range when the centre lies beyond it; free-only ends go the same way.
+    ///
+    /// A ray whose ends lie in different voxels but whose length is 0 in
+    /// float (OctoMap's DDA would step forever) is an error; so is a
+    /// bounding-box limit ([`OcTree::set_bbx_limit`]), which only
+    /// [`OcTree::insert_point_cloud`] implements.
     pub fn integrate_frame(
         &mut self,
         hits: &[f32],
@@ -517,7 +570,8 @@ impl OcTree {
     /// The tree it then holds is the one frame-by-frame updates give (the
     /// log-odds of a voxel depend on its own updates alone, inner nodes and
     /// pruning on the leaves alone): the bridge tests compare them. With
-    /// change detection or a bounding box on, it is [`OcTree::apply_batch`].
+    /// change detection on, it is [`OcTree::apply_batch`]; a bounding-box
+    /// limit is an error (neither implements OctoMap's box).
     pub fn apply_batch_deferred(&mut self, batch: &mut UpdateBatch, track: bool) -> Result<FrameStats> {
         Ok(self.inner.pin_mut().apply_batch_deferred(batch.inner.pin_mut(), track)?)
     }
@@ -580,10 +634,11 @@ impl OcTree {
         )?)
     }
 
-    /// OctoMap's `computeRayKeys`: the keys from `origin` to `end`, end voxel
-    /// excluded. False when either point is outside the tree's range; an
-    /// error for a ray that could cross more keys than OctoMap's `KeyRay`
-    /// holds (100 000).
+    /// OctoMap's `computeRayKeys` on the points rounded to float, as it
+    /// takes them: the keys from `origin` to `end`, end voxel excluded. False
+    /// when either point is outside the tree's range; an error for a ray that
+    /// could cross more keys than OctoMap's `KeyRay` holds (100 000), and for
+    /// ends in different voxels whose distance is 0 in float.
     pub fn compute_ray_keys(&self, origin: [f64; 3], end: [f64; 3], out: &mut Vec<Key>) -> Result<bool> {
         finite3("ray origin", origin)?;
         finite3("ray end", end)?;
@@ -599,7 +654,10 @@ impl OcTree {
         Ok(())
     }
 
-    /// Bounding box for OctoMap's `useBBXLimit` (which drops points outside it).
+    /// Bounding box for OctoMap's `useBBXLimit` (which drops the updates of
+    /// keys outside it). Only [`OcTree::insert_point_cloud`] honours it: the
+    /// frame paths ([`OcTree::integrate_frame`], [`OcTree::apply_batch`],
+    /// [`OcTree::apply_batch_deferred`]) refuse to run while it is set.
     pub fn set_bbx_limit(&mut self, limit: Option<([f64; 3], [f64; 3])>) -> Result<()> {
         match limit {
             Some((lo, hi)) => {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <limits>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
@@ -18,8 +19,9 @@
 
 namespace focusnbv {
 
-// Debug builds of the Rust crate (build.rs defines FOCUSNBV_CHECKED) check
-// what release builds rely on: every bit the DDA marks lies in its frame grid.
+// Debug builds of the Rust crate and its `checked` feature (build.rs defines
+// FOCUSNBV_CHECKED) check what release builds rely on: every bit the DDA marks
+// lies in its frame grid.
 #ifdef FOCUSNBV_CHECKED
 #define FOCUSNBV_CHECK_WORD(w, nwords) \
   do {                                 \
@@ -32,7 +34,10 @@ namespace focusnbv {
     if (!((a_ >= g_ && a_ < g_ + 8 * (nwords)) || (a_ >= s_ && a_ < s_ + 8 * 32)))                   \
       throw std::logic_error("ray stepped out of its frame grid");                                   \
   } while (0)
+// a ray that reaches its step cap has arithmetic the cap is there for
+#define FOCUSNBV_CHECK_CAP() throw std::logic_error("a ray reached its DDA step cap (Manhattan key distance + 3)")
 #else
+#define FOCUSNBV_CHECK_CAP() (void)0
 #define FOCUSNBV_CHECK_WORD(w, nwords) (void)(nwords)
 #define FOCUSNBV_CHECK_ADDR(a, bits, nwords, sink) (void)(nwords)
 #endif
@@ -53,6 +58,35 @@ octomap::OcTreeKey checked_key(const octomap::OcTree &t, const octomap::point3d 
     throw std::out_of_range(msg.str());
   }
   return k;
+}
+
+// computeRayKeys' direction in its own float arithmetic. Two ends a hair
+// apart in different voxels (origin (-1e-25, -1e-25, 0.5), end (1e-25, 1e-25,
+// 0.5)) give a length that underflows to 0 and a direction of infinities and
+// NaN: OctoMap's DDA then never meets the end key and steps forever, writing
+// past its KeyRay (and the tracer past its grid). Such a ray is refused
+// before OctoMap or the tracer sees it.
+void check_ray_direction(const octomap::point3d &origin, const octomap::point3d &end, size_t point = SIZE_MAX) {
+  octomap::point3d d = end - origin;
+  const float length = (float)d.norm();
+  d /= length;
+  if (length > 0.0f && std::isfinite(d.x()) && std::isfinite(d.y()) && std::isfinite(d.z())) return;
+  std::ostringstream msg;
+  msg.precision(9);
+  if (point != SIZE_MAX) msg << "point " << point << ": ";
+  msg << "the ray from (" << origin.x() << ", " << origin.y() << ", " << origin.z() << ") to ("
+      << end.x() << ", " << end.y() << ", " << end.z()
+      << ") crosses voxels but its length is 0 in float: it has no direction to step along";
+  throw std::invalid_argument(msg.str());
+}
+
+// The most steps a DDA from key a to key b takes: one per key of the
+// Manhattan distance, and one past the end per axis (discretization moves an
+// end by at most a key). Every ray loop stops there whatever its arithmetic.
+inline uint32_t max_dda_steps(const octomap::OcTreeKey &a, const octomap::OcTreeKey &b) {
+  uint32_t n = 3;
+  for (int i = 0; i < 3; ++i) n += uint32_t(std::abs(int32_t(a[i]) - int32_t(b[i])));
+  return n;
 }
 
 // Morton order of the low 4 bits of each coordinate: iteration inside a
@@ -149,6 +183,7 @@ struct FrameGrid {
 // Returns the ray length.
 double dda_init(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
                 const octomap::OcTreeKey &key_origin, int step[3], double tMax[3], double tDelta[3]) {
+  check_ray_direction(origin, end);
   octomap::point3d direction = (end - origin);
   float length = (float)direction.norm();
   direction /= length;
@@ -195,6 +230,7 @@ struct Ray {
   double t[3], d[3], len;
   uint64_t end_idx, bst[3];
   uint32_t flip;
+  uint32_t max_steps;  // max_dda_steps of its keys: where the loop stops whatever happens
 };
 
 // computeRayKeys' set-up; false when it yields no keys (either point out of
@@ -206,6 +242,7 @@ bool ray_setup(const octomap::OcTree &t, const octomap::point3d &origin, const o
   if (key_origin == key_end) return false;
   int step[3];
   r.len = double(float(dda_init(t, origin, end, key_origin, step, r.t, r.d)));
+  r.max_steps = max_dda_steps(key_origin, key_end);
   r.end_idx = g.index(key_end);
   // the grid holds every end voxel (and a voxel round it): see Tracer::trace
   if (r.end_idx == SIZE_MAX) throw std::logic_error("a ray's end voxel lies outside the frame's grid");
@@ -245,7 +282,7 @@ size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, size_t n
   __m128d t0 = _mm_set_sd(r.t[0]), t1 = _mm_set_sd(r.t[1]), t2 = _mm_set_sd(r.t[2]);
   const __m128d lenv = _mm_set_sd(r.len), ones = _mm_castsi128_pd(_mm_set1_epi32(-1));
   uint32_t mm = m ^ r.flip;
-  while (true) {
+  for (uint32_t steps = 1;; ++steps) {
     const __m128d c01 = _mm_cmplt_sd(t0, t1);
     const __m128d s0 = _mm_and_pd(c01, _mm_cmplt_sd(t0, t2));
     const __m128d s1 = _mm_andnot_pd(c01, _mm_cmplt_sd(t1, t2));
@@ -261,6 +298,10 @@ size_t step_ray(const Ray &r, uint32_t m, size_t block, uint64_t *bits, size_t n
     m = mm ^ r.flip;
     if (((block << 12) | m) == r.end_idx) break;
     if (_mm_comigt_sd(_mm_min_sd(_mm_min_sd(t0, t1), t2), lenv)) break;
+    if (steps > r.max_steps) {
+      FOCUSNBV_CHECK_CAP();
+      break;
+    }
     emit();
   }
   return n;
@@ -327,6 +368,10 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
     const __m256i bs20 = _mm256_xor_si256(bs2, bs0), bs21 = _mm256_xor_si256(bs2, bs1);
     fill_i([](const Ray &q) { return q.flip; });
     const __m256i flip = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
+    // the step cap, against `steps` below (minus the steps marked so far):
+    // a lane whose next step would be past max_steps stops
+    fill_i([](const Ray &q) { return -int64_t(q.max_steps) + 1; });
+    const __m256i cap = _mm256_load_si256(reinterpret_cast<const __m256i *>(fi));
     // the grid index with its Morton code complemented on negative axes
     __m256i mm = _mm256_xor_si256(_mm256_set1_epi64x(int64_t((block0 << 12) | m)), flip);
     __m256i act = _mm256_setr_epi64x(live & 1 ? -1 : 0, live & 2 ? -1 : 0, live & 4 ? -1 : 0, live & 8 ? -1 : 0);
@@ -366,7 +411,13 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
           _mm256_xor_si256(bs2, _mm256_xor_si256(_mm256_and_si256(bs20, i0), _mm256_and_si256(bs21, i1)));
       mm = _mm256_add_epi64(mm, _mm256_and_si256(bsel, wrap));
       const __m256i at_end = _mm256_cmpeq_epi64(mm, end_f);
-      act = _mm256_andnot_si256(_mm256_or_si256(at_end, past), act);
+      const __m256i ended = _mm256_or_si256(at_end, past);
+#ifdef FOCUSNBV_CHECKED
+      if (_mm256_movemask_pd(_mm256_castsi256_pd(
+              _mm256_andnot_si256(ended, _mm256_and_si256(act, _mm256_cmpgt_epi64(cap, steps))))))
+        FOCUSNBV_CHECK_CAP();
+#endif
+      act = _mm256_andnot_si256(_mm256_or_si256(ended, _mm256_cmpgt_epi64(cap, steps)), act);
       if (!_mm256_movemask_pd(_mm256_castsi256_pd(act))) break;
       steps = _mm256_add_epi64(steps, act);
       const __m256i idx = _mm256_xor_si256(mm, flip);
@@ -403,7 +454,7 @@ __attribute__((target("avx2"))) size_t step_rays_avx2(const Ray *rays, size_t co
 size_t step_rays(const std::vector<Ray> &rays, size_t begin, size_t end, uint32_t m, size_t block, uint64_t *bits,
                  size_t nwords, bool simd) {
   // rays come in image or end-voxel order: neighbours have similar lengths
-  if (simd && __builtin_cpu_supports("avx2")) return step_rays_avx2(rays.data() + begin, end - begin, m, block, bits, nwords);
+  if (simd && cpu_has_avx2()) return step_rays_avx2(rays.data() + begin, end - begin, m, block, bits, nwords);
   BitAcc acc;
   size_t n = 0;
   for (size_t i = begin; i < end; ++i) n += step_ray(rays[i], m, block, bits, nwords, acc);
@@ -835,11 +886,27 @@ std::unique_ptr<Tree> read_binary_file(rust::Str path) {
   return tree;
 }
 
-void Tree::write_binary_file(rust::Str path) {
+// writeBinary is not const: it turns the tree into maximum-likelihood
+// values and prunes it in place. A copy is written instead (the same bytes),
+// so that a write changes no value read after it.
+void Tree::write_binary_file(rust::Str path) const {
   std::string p(path);
   std::ofstream out(p, std::ios_base::out | std::ios_base::binary);
   if (!out.is_open()) throw std::runtime_error("cannot open " + p + " for writing");
-  if (!writeBinary(out)) throw std::runtime_error("writing " + p + " failed");
+  flush_pending();
+  // a copy: writeBinary turns the tree it writes into maximum likelihood
+  octomap::OcTree copy(static_cast<const octomap::OcTree &>(*this));
+  copy.toMaxLikelihood();
+  copy.prune();
+  // OctoMap's writeBinaryConst, line for line, without its debug prints on
+  // stderr ("Writing N nodes to output stream... done."): Debian's library
+  // is built without NDEBUG
+  out << binaryFileHeader << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n";
+  out << "id " << copy.getTreeType() << std::endl;
+  out << "size " << copy.size() << std::endl;
+  out << "res " << copy.getResolution() << std::endl;
+  out << "data" << std::endl;
+  if (copy.getRoot()) copy.writeBinaryNode(out, copy.getRoot());
   out.close();
   if (out.fail()) throw std::runtime_error("writing " + p + " failed");
 }
@@ -874,7 +941,17 @@ void Tree::insert_point_cloud(rust::Slice<const float> xyz, float ox, float oy, 
       msg << "point " << i / 3 << " is outside the tree's range (discretize needs every point inside)";
       throw std::out_of_range(msg.str());
     }
-    if (origin_in && coordToKeyChecked(end, ke)) check_key_ray(ko, ke, i / 3);
+    // discretized, computeUpdate casts to the point's voxel centre (clipped alike)
+    octomap::point3d ray_end = end;
+    if (discretize) {
+      const octomap::point3d c = keyToCoord(ke);
+      const bool c_in = max_range < 0.0 || (c - origin).norm() <= max_range;
+      ray_end = c_in ? c : origin + (c - origin).normalized() * float(max_range);
+    }
+    if (origin_in && coordToKeyChecked(ray_end, ke)) {
+      check_key_ray(ko, ke, i / 3);
+      if (ke != ko) check_ray_direction(origin, ray_end, i / 3);
+    }
     cloud.push_back(xyz[i], xyz[i + 1], xyz[i + 2]);
   }
   insertPointCloud(cloud, octomap::point3d(ox, oy, oz), max_range, lazy_eval, discretize);
@@ -910,7 +987,7 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   const size_t n_of[2] = {hits.size() / 3, free_ends.size() / 3};
   end_keys_.resize(n_of[0] + n_of[1]);
   int32_t lo[3] = {ko[0], ko[1], ko[2]}, hi[3] = {ko[0], ko[1], ko[2]};
-  if (discretize && simd_ && __builtin_cpu_supports("avx2")) {
+  if (discretize && simd_ && cpu_has_avx2()) {
     point_keys_avx2(keys_, pts_of[0], n_of[0], end_keys_.data(), lo, hi);
     point_keys_avx2(keys_, pts_of[1], n_of[1], end_keys_.data() + n_of[0], lo, hi);
   } else {
@@ -1067,6 +1144,7 @@ FrameStats Tracer::trace(rust::Slice<const float> hits, rust::Slice<const float>
   pend_hit_ = hit;
   pend_miss_ = miss;
   st.trace_us = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
+  st.trace_lanes = simd_ && cpu_has_avx2() ? 4 : 1;
   return st;
 }
 
@@ -1139,23 +1217,27 @@ void gather(UpdateBatch &b, std::vector<uint32_t> &block_order, FrameStats &st) 
 FrameStats Tree::integrate_frame(rust::Slice<const float> hits, rust::Slice<const float> free_ends, float ox,
                                  float oy, float oz, double max_range, bool lazy_eval, bool discretize,
                                  bool track) {
+  refuse_bbx_limit();
   FrameStats st = tracer_.trace(hits, free_ends, ox, oy, oz, max_range, discretize, prob_hit_log, prob_miss_log);
   auto batch = tracer_.take_batch();
   FrameStats ap = apply_batch(*batch, lazy_eval, track);
   tracer_.recycle(std::move(batch));
   st.update_us = ap.update_us;
+  st.apply_lanes = ap.apply_lanes;
   st.free_updates = ap.free_updates;
   st.occupied_updates = ap.occupied_updates;
   return st;
 }
 
 FrameStats Tree::apply_batch(UpdateBatch &batch, bool lazy_eval, bool track) {
+  refuse_bbx_limit();
   const auto t0 = std::chrono::steady_clock::now();
   FrameStats counts{};
   gather(batch, block_order_, counts);
   FrameStats st = apply_updates(batch.updates, lazy_eval, track);
   st.free_updates = counts.free_updates;
   st.occupied_updates = counts.occupied_updates;
+  st.apply_lanes = 1;
   st.update_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return st;
 }
@@ -1298,10 +1380,14 @@ RayHit Tree::cast_ray_to(double ox, double oy, double oz, double dx, double dy, 
 bool Tree::compute_ray_keys_into(double ox, double oy, double oz, double ex, double ey, double ez,
                                  rust::Vec<Key> &out) const {
   out.clear();
+  for (double v : {ox, oy, oz, ex, ey, ez}) check_finite(v, "ray end");
+  // computeRayKeys' points are float: keys and direction are those of the rounded ends
+  const octomap::point3d o(ox, oy, oz), e(ex, ey, ez);
   octomap::OcTreeKey ko, ke;
-  if (!coordToKeyChecked(ox, oy, oz, ko) || !coordToKeyChecked(ex, ey, ez, ke)) return false;
+  if (!coordToKeyChecked(o, ko) || !coordToKeyChecked(e, ke)) return false;
   check_key_ray(ko, ke, 0);
-  if (!computeRayKeys(octomap::point3d(ox, oy, oz), octomap::point3d(ex, ey, ez), keyray_)) return false;
+  if (ko != ke) check_ray_direction(o, e);
+  if (!computeRayKeys(o, e, keyray_)) return false;
   out.reserve(keyray_.size());
   for (auto it = keyray_.begin(); it != keyray_.end(); ++it) out.push_back(Key{(*it)[0], (*it)[1], (*it)[2]});
   return true;
@@ -1343,6 +1429,44 @@ void Tree::set_node_value_key(uint16_t x, uint16_t y, uint16_t z, float log_odds
 }
 
 std::size_t Tree::num_leaves() const { return getNumLeafNodes(); }
+
+// FNV-1a over every leaf in the tree's own order: its key, depth and
+// log-odds bits. A .bt keeps maximum-likelihood states only; this tells two
+// trees apart whose free-space log-odds differ where no state flips.
+uint64_t Tree::leaf_digest() const {
+  uint64_t h = 0xcbf29ce484222325ull;
+  auto eat = [&h](uint32_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i, v >>= 8) {
+      h ^= v & 0xffu;
+      h *= 0x100000001b3ull;
+    }
+  };
+  if (!root) return h;
+  for (auto it = begin_leafs(), end = end_leafs(); it != end; ++it) {
+    const octomap::OcTreeKey k = it.getKey();
+    eat(k[0], 2);
+    eat(k[1], 2);
+    eat(k[2], 2);
+    eat(it.getDepth(), 1);
+    uint32_t bits;
+    const float lo = it->getLogOdds();
+    std::memcpy(&bits, &lo, 4);
+    eat(bits, 4);
+  }
+  return h;
+}
+
+// The frame tracer and its updates do not implement OctoMap's bounding-box
+// limit (computeUpdate's inBBX test of every key): with a box set, only
+// insert_point_cloud gives OctoMap's tree.
+void Tree::refuse_bbx_limit() const {
+  if (use_bbx_limit)
+    throw std::logic_error(
+        "a bounding-box limit is set: integrate_frame and apply_batch do not implement OctoMap's box (use "
+        "insert_point_cloud, or set_bbx_limit(None))");
+}
+
+bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
 
 // ---- Deferred updates ------------------------------------------------------
 //
@@ -1486,8 +1610,9 @@ __attribute__((target("avx2"))) uint64_t update_word_avx2(float *v, uint64_t any
 void Tree::set_apply_simd(bool on) { simd_ = on; }
 
 FrameStats Tree::apply_batch_deferred(UpdateBatch &batch, bool track) {
-  // the paths the store does not model
-  if (use_change_detection || use_bbx_limit) {
+  refuse_bbx_limit();
+  // the path the store does not model
+  if (use_change_detection) {
     flush_pending();
     drop_store();
     return apply_batch(batch, false, track);
@@ -1503,7 +1628,8 @@ FrameStats Tree::apply_batch_deferred(UpdateBatch &batch, bool track) {
   }
   const MortonTables &mt = morton_tables();
   const float cmin = clamping_thres_min, cmax = clamping_thres_max;
-  const bool simd = simd_ && __builtin_cpu_supports("avx2");
+  const bool simd = simd_ && cpu_has_avx2();
+  st.apply_lanes = simd ? 8 : 1;
   for (uint32_t blk = 0; blk < grid.blocks() && !batch.gathered; ++blk) {
     const size_t w0 = size_t(blk) * 64;
     uint64_t any_word = 0;

@@ -53,11 +53,17 @@ fn binary_files_round_trip() {
     t.write_binary(&path).unwrap();
     let r = OcTree::read_binary(&path).unwrap();
     assert_eq!(r.resolution(), 0.05);
-    assert_eq!(r.num_nodes(), t.num_nodes());
-    // .bt stores maximum-likelihood values (clamped to the thresholds): compare occupancy.
-    let a: Vec<_> = all_leaves(&t).iter().map(|l| (l.0, l.1, l.2 >= 0.0)).collect();
-    let b: Vec<_> = all_leaves(&r).iter().map(|l| (l.0, l.1, l.2 >= 0.0)).collect();
-    assert_eq!(a, b);
+    // .bt stores maximum-likelihood values (clamped to the thresholds), pruned
+    // where they agree: every finest voxel of the tree has its occupancy there
+    assert!(r.num_nodes() <= t.num_nodes(), "{} nodes read, {} in the tree", r.num_nodes(), t.num_nodes());
+    for (key, _, lo) in all_leaves(&t) {
+        let n = r.search_key(key, 0).unwrap();
+        assert!(n.known && (n.log_odds >= 0.0) == (lo >= 0.0), "{key:?}: {lo} written as {n:?}");
+    }
+    // the file read back and written again: the same bytes
+    let again = dir.join("again.bt");
+    r.write_binary(&again).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), std::fs::read(&again).unwrap());
     assert!(OcTree::read_binary(&dir.join("missing.bt")).is_err());
     std::fs::write(dir.join("junk.bt"), b"not an octree").unwrap();
     assert!(OcTree::read_binary(&dir.join("junk.bt")).is_err());
@@ -403,6 +409,22 @@ fn deferred_updates_give_the_tree_of_frame_by_frame_updates() {
     }
 }
 
+/// The lanes the default (SIMD) kernels must run with here: `lanes` where
+/// the CPU has AVX2, else 1, said loudly, since the lane tests then compare
+/// the one-by-one kernel with itself.
+fn expected_lanes(lanes: u32) -> u32 {
+    if std::is_x86_feature_detected!("avx2") {
+        assert_eq!(octomap_sys::simd_kernel(), "avx2");
+        lanes
+    } else {
+        eprintln!(
+            "SKIPPED: this CPU has no AVX2, so the {lanes}-lane kernel is not tested here (scalar against scalar)"
+        );
+        assert_eq!(octomap_sys::simd_kernel(), "scalar");
+        1
+    }
+}
+
 /// Deferred updates eight voxels at a time (AVX2) write what updates one by
 /// one write: the same voxels and log-odds bits every frame, the same tree.
 /// Frames over one spot drive voxels into both clamps, where updates abort;
@@ -439,6 +461,8 @@ fn eight_lane_deferred_updates_write_what_one_by_one_updates_write() {
             let changes = |t: &OcTree| -> Vec<(Key, u32)> {
                 t.frame_changes().iter().map(|k| (k.key, k.log_odds.to_bits())).collect()
             };
+            assert_eq!(stats[0].apply_lanes, expected_lanes(8), "seed {seed} frame {f}: the kernel that ran");
+            assert_eq!(stats[1].apply_lanes, 1);
             assert_eq!(changes(&lanes), changes(&single), "seed {seed} frame {f}: written voxels");
             assert_eq!(stats[0].free_updates, stats[1].free_updates);
             assert_eq!(stats[0].occupied_updates, stats[1].occupied_updates);
@@ -471,6 +495,8 @@ fn four_lane_stepping_marks_what_one_by_one_stepping_marks() {
             let hm = a.hit_miss_log_odds();
             let (sa, mut ba) = lanes.trace(&hits, &hits[..300], origin, 2.0, discretize, hm).unwrap();
             let (sb, mut bb) = single.trace(&hits, &hits[..300], origin, 2.0, discretize, hm).unwrap();
+            assert_eq!(sa.trace_lanes, expected_lanes(4), "seed {seed} frame {f}: the kernel that ran");
+            assert_eq!(sb.trace_lanes, 1);
             assert_eq!(sa.ray_voxels, sb.ray_voxels, "seed {seed} frame {f}: voxels stepped");
             assert!(sa.ray_voxels > 10_000);
             a.apply_batch(&mut ba, false).unwrap();
@@ -516,4 +542,76 @@ fn stepping_on_several_threads_marks_what_one_thread_marks() {
         }
     }
     assert!(octomap_sys::Tracer::new(0.05).unwrap().set_threads(0).is_err());
+}
+
+/// Writing a `.bt` mid-episode changes nothing read after it: the tree, its
+/// deferred store and the leaves written per frame stay those of a twin that
+/// was never written (OctoMap's writeBinary converts the tree it writes to
+/// maximum likelihood and prunes it; the bridge writes a copy).
+#[test]
+fn a_write_changes_no_value_that_is_read_afterwards() {
+    let dir = std::env::temp_dir().join(format!("octomap-sys-write-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for deferred in [false, true] {
+        let mut rng = Lcg(71);
+        let (mut written, mut twin) = (OcTree::new(0.05).unwrap(), OcTree::new(0.05).unwrap());
+        let mut tracer = octomap_sys::Tracer::new(0.05).unwrap();
+        let mut files = vec![];
+        for f in 0..8 {
+            let origin = [rng.range(-0.1, 0.1) as f32, rng.range(-0.1, 0.1) as f32, 0.5];
+            let hits = frame(&mut rng, origin, 3000);
+            let hm = twin.hit_miss_log_odds();
+            let mut changes = vec![];
+            for t in [&mut written, &mut twin] {
+                let (_, mut b) = tracer.trace(&hits, &hits[..300], origin, 2.0, true, hm).unwrap();
+                if deferred {
+                    t.apply_batch_deferred(&mut b, true).unwrap();
+                } else {
+                    t.apply_batch(&mut b, true).unwrap();
+                }
+                tracer.recycle(b);
+                let mut c: Vec<(Key, u32)> = t.frame_changes().iter().map(|k| (k.key, k.log_odds.to_bits())).collect();
+                c.sort();
+                changes.push(c);
+            }
+            assert_eq!(changes[0], changes[1], "deferred {deferred} frame {f}: leaves written");
+            if f % 2 == 1 {
+                let before = (all_leaves(&written), written.num_nodes(), written.log_odds_digest());
+                let p = dir.join(format!("{deferred}-{f}.bt"));
+                written.write_binary(&p).unwrap();
+                files.push(p);
+                assert_eq!((all_leaves(&written), written.num_nodes(), written.log_odds_digest()), before);
+                assert_eq!(before.2, twin.log_odds_digest(), "deferred {deferred} frame {f}");
+                assert!(all_leaves(&written).iter().any(|l| l.2 > -2.0 && l.2 < 0.0), "free log-odds not at a clamp");
+            }
+        }
+        assert_eq!(all_leaves(&written), all_leaves(&twin));
+        // each write is the twin's tree at that frame: the last one equals the twin's own write
+        let last = dir.join(format!("{deferred}-twin.bt"));
+        twin.write_binary(&last).unwrap();
+        assert_eq!(std::fs::read(files.last().unwrap()).unwrap(), std::fs::read(&last).unwrap());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The digest of the log-odds tells apart trees whose `.bt` files are the
+/// same: one more free update that flips no state.
+#[test]
+fn the_log_odds_digest_sees_what_a_bt_file_does_not() {
+    let dir = std::env::temp_dir().join(format!("octomap-sys-digest-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (mut a, mut b) = (OcTree::new(0.05).unwrap(), OcTree::new(0.05).unwrap());
+    let hit = [1.025f32, 0.025, 0.525];
+    a.integrate_frame(&hit, &[], [0.025, 0.025, 0.525], 4.5, false, false).unwrap();
+    b.integrate_frame(&hit, &[], [0.025, 0.025, 0.525], 4.5, false, false).unwrap();
+    assert_eq!(a.log_odds_digest(), b.log_odds_digest());
+    // a second free ray along the same voxels, ending short of the hit
+    b.integrate_frame(&[], &[0.525, 0.025, 0.525], [0.025, 0.025, 0.525], 4.5, false, false).unwrap();
+    assert_ne!(a.log_odds_digest(), b.log_odds_digest());
+    let (pa, pb) = (dir.join("a.bt"), dir.join("b.bt"));
+    a.write_binary(&pa).unwrap();
+    b.write_binary(&pb).unwrap();
+    assert_eq!(std::fs::read(&pa).unwrap(), std::fs::read(&pb).unwrap(), "the .bt files cannot tell them apart");
+    assert_eq!(OcTree::new(0.05).unwrap().log_odds_digest(), OcTree::new(0.1).unwrap().log_odds_digest());
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -74,7 +74,10 @@ fn ray_ends_on_the_outermost_voxels_are_refused_and_their_neighbours_traced() {
         assert_eq!(t.coord_to_key([-3276.65, 0.05, 0.05]).unwrap().x, 1);
         assert!(t.search([-3276.65, 0.05, 0.05]).unwrap().log_odds > 0.0);
         assert!(t.search([-1000.05, 0.05, 0.05]).unwrap().log_odds < 0.0);
-        // beyond the tree's range: skipped, as OctoMap skips it
+        // beyond the tree's range: skipped. insertPointCloud skips it too,
+        // but only without discretize: discretized, OctoMap keys every point
+        // unchecked and this one's key wraps round (insert_point_cloud
+        // refuses it, see a_ray_longer_than_octomaps_key_ray_is_an_error_not_an_overrun)
         t.integrate_frame(&[-5000.0, 0.0, 0.0], &[], [0.05; 3], 1e5, false, discretize).unwrap();
     }
 }
@@ -169,4 +172,106 @@ fn a_truncated_or_damaged_bt_file_is_an_error_never_a_crash() {
     b.extend_from_slice(&good[header_end..]);
     assert!(read(&b).unwrap_err().to_string().contains("nodes"));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Ends a hair apart in different voxels: the ray's length underflows to 0
+/// in float and its direction is (inf, inf, NaN), with which OctoMap's DDA
+/// (and the tracer's) would step forever and write past its buffers. Every
+/// path refuses it before stepping; the discretized paths cast to the end
+/// voxel's centre, a real ray, and integrate it.
+#[test]
+fn a_ray_whose_length_underflows_to_zero_is_refused_on_every_path() {
+    let origin = [-1e-25f32, -1e-25, 0.5];
+    let end = [1e-25f32, 1e-25, 0.5];
+    let t = OcTree::new(0.05).unwrap();
+    let (ko, ke) = (t.coord_to_key(origin.map(f64::from)).unwrap(), t.coord_to_key(end.map(f64::from)).unwrap());
+    assert!(ko.x != ke.x && ko.y != ke.y, "the ends lie in different voxels");
+    let refused = |e: octomap_sys::Error| assert!(e.to_string().contains("length is 0"), "{e}");
+    let mut t = OcTree::new(0.05).unwrap();
+    refused(t.integrate_frame(&end, &[], origin, 4.5, false, false).unwrap_err());
+    refused(t.integrate_frame(&[], &end, origin, 4.5, false, false).unwrap_err());
+    refused(t.insert_point_cloud(&end, origin, 4.5, false, false).unwrap_err());
+    refused(t.insert_point_cloud(&end, origin, -1.0, false, false).unwrap_err());
+    let mut keys = vec![];
+    refused(t.compute_ray_keys(origin.map(f64::from), end.map(f64::from), &mut keys).unwrap_err());
+    let mut tracer = octomap_sys::Tracer::new(0.05).unwrap();
+    for simd in [true, false] {
+        tracer.set_simd(simd);
+        refused(tracer.trace(&end, &[], origin, 4.5, false, t.hit_miss_log_odds()).err().unwrap());
+    }
+    // a refused frame leaves nothing behind: the next one integrates as on a fresh tree
+    let good = [1.0f32, 0.2, 0.5];
+    t.integrate_frame(&good, &[], origin, 4.5, false, false).unwrap();
+    let mut fresh = OcTree::new(0.05).unwrap();
+    fresh.integrate_frame(&good, &[], origin, 4.5, false, false).unwrap();
+    assert_eq!(leaves(&t), leaves(&fresh));
+    assert_eq!(t.log_odds_digest(), fresh.log_odds_digest());
+    // discretized: the ray goes to the end voxel's centre
+    for discretize_in_octomap in [false, true] {
+        let mut d = OcTree::new(0.05).unwrap();
+        if discretize_in_octomap {
+            d.insert_point_cloud(&end, origin, 4.5, false, true).unwrap();
+        } else {
+            d.integrate_frame(&end, &[], origin, 4.5, false, true).unwrap();
+        }
+        assert!(d.search(end.map(f64::from)).unwrap().log_odds > 0.0);
+    }
+}
+
+/// NaN and infinite coordinates, and a NaN max range, are errors on every
+/// path, never a key computed from them.
+#[test]
+fn non_finite_points_and_origins_are_errors_on_every_path() {
+    let mut t = OcTree::new(0.05).unwrap();
+    let mut tracer = octomap_sys::Tracer::new(0.05).unwrap();
+    let hm = t.hit_miss_log_odds();
+    let ok = [1.0f32, 0.0, 0.5];
+    for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+        let point = [1.0f32, bad, 0.5];
+        let origin = [0.0f32, 0.0, bad];
+        for discretize in [false, true] {
+            assert!(t.integrate_frame(&point, &[], [0.0; 3], 4.5, false, discretize).is_err());
+            assert!(t.integrate_frame(&[], &point, [0.0; 3], 4.5, false, discretize).is_err());
+            assert!(t.integrate_frame(&ok, &[], origin, 4.5, false, discretize).is_err());
+            assert!(t.insert_point_cloud(&point, [0.0; 3], 4.5, false, discretize).is_err());
+            assert!(t.insert_point_cloud(&ok, origin, 4.5, false, discretize).is_err());
+            assert!(tracer.trace(&point, &[], [0.0; 3], 4.5, discretize, hm).is_err());
+            assert!(tracer.trace(&ok, &[], origin, 4.5, discretize, hm).is_err());
+        }
+        let mut keys = vec![];
+        assert!(t.compute_ray_keys([0.0, 0.0, bad as f64], [1.0; 3], &mut keys).is_err());
+        assert!(t.compute_ray_keys([0.0; 3], [1.0, bad as f64, 1.0], &mut keys).is_err());
+        assert!(t.cast_ray([0.0; 3], [1.0, bad as f64, 0.0], false, 4.5).is_err());
+    }
+    assert!(t.integrate_frame(&ok, &[], [0.0; 3], f64::NAN, false, false).is_err());
+    assert!(t.insert_point_cloud(&ok, [0.0; 3], f64::NAN, false, false).is_err());
+    // nothing of it reached the tree
+    assert_eq!(t.num_nodes(), 0);
+}
+
+/// The frame paths do not implement OctoMap's bounding-box limit: with a
+/// box set they refuse to run instead of ignoring it; insertPointCloud
+/// honours it.
+#[test]
+fn a_bounding_box_limit_is_refused_by_the_frame_paths() {
+    let mut t = OcTree::new(0.05).unwrap();
+    t.set_bbx_limit(Some(([-0.5; 3], [0.5; 3]))).unwrap();
+    let pts = [1.0f32, 0.0, 0.2, 0.3, 0.1, 0.2];
+    for discretize in [false, true] {
+        let e = t.integrate_frame(&pts, &[], [0.0; 3], 4.5, false, discretize).unwrap_err();
+        assert!(e.to_string().contains("bounding-box"), "{e}");
+    }
+    let mut tracer = octomap_sys::Tracer::new(0.05).unwrap();
+    for deferred in [false, true] {
+        let (_, mut b) = tracer.trace(&pts, &[], [0.0; 3], 4.5, true, t.hit_miss_log_odds()).unwrap();
+        let e = if deferred { t.apply_batch_deferred(&mut b, false) } else { t.apply_batch(&mut b, false) };
+        assert!(e.unwrap_err().to_string().contains("bounding-box"));
+    }
+    assert_eq!(t.num_nodes(), 0);
+    t.insert_point_cloud(&pts, [0.0; 3], 4.5, false, false).unwrap();
+    assert!(t.search([0.3, 0.1, 0.2]).unwrap().log_odds > 0.0, "inside the box: occupied");
+    assert!(!t.search([1.0, 0.0, 0.2]).unwrap().known, "outside the box: not updated");
+    t.set_bbx_limit(None).unwrap();
+    t.integrate_frame(&pts, &[], [0.0; 3], 4.5, false, false).unwrap();
+    assert!(t.search([1.0, 0.0, 0.2]).unwrap().log_odds > 0.0);
 }
