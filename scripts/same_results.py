@@ -3,7 +3,11 @@
 result.json, the run at the same relative path under B must have a byte-identical
 map.bt and the same result.json but for wall times (and what sums them), the
 program and machine that made it and the integration setting that must not
-matter.
+matter. The result.json of each step carries a digest of every leaf's log-odds
+(`map_log_odds_digest`): where both sides have it, it is compared like any
+field, which catches what map.bt's maximum-likelihood states cannot (free-space
+log-odds that flip no state). Fields only one side records (a newer program's)
+are listed, not compared.
 
     scripts/same_results.py BEFORE_DIR AFTER_DIR
 
@@ -11,9 +15,10 @@ Prints one line per run and a summary; exits 1 on any difference or missing run.
 Used to show that a change meant to keep results keeps them."""
 import json
 import os
+import re
 import sys
 
-WALL = {"wall_s", "t_comp_s", "t_nbv_s", "t_total_s", "real_time_factor", "wall_breakdown", "program", "machine"}
+WALL = {"wall_s", "setup_s", "t_comp_s", "t_nbv_s", "t_total_s", "real_time_factor", "wall_breakdown", "program", "machine"}
 
 
 def strip(v):
@@ -34,15 +39,15 @@ def load(path):
 
 
 def first_difference(a, b, where="", added=None):
-    """The first path where a and b differ; settings (under .config) that only
-    one side has, a newer program's, go to `added` instead."""
+    """The first path where a and b differ; fields that only one side has (a
+    newer program's) go to `added` instead."""
     if type(a) is not type(b):
         return where or "."
     if isinstance(a, dict):
         for k in sorted(set(a) | set(b)):
             if k not in a or k not in b:
-                if where.startswith(".config") and added is not None:
-                    added.add(f"{where}.{k}")
+                if added is not None:
+                    added.add(re.sub(r"\[\d+\]", "[]", f"{where}.{k}"))
                     continue
                 return f"{where}.{k}"
             d = first_difference(a[k], b[k], f"{where}.{k}", added)
@@ -64,7 +69,7 @@ def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     a_root, b_root = sys.argv[1:]
-    same = differ = missing = 0
+    same = differ = missing = digests = 0
     added = set()
     for dirpath, _, files in sorted(os.walk(a_root)):
         if "result.json" not in files:
@@ -76,9 +81,11 @@ def main():
             missing += 1
             continue
         problems = []
-        d = first_difference(
-            load(os.path.join(dirpath, "result.json")), load(os.path.join(other, "result.json")), "", added
-        )
+        ra, rb = load(os.path.join(dirpath, "result.json")), load(os.path.join(other, "result.json"))
+        d = first_difference(ra, rb, "", added)
+        steps = list(zip(ra.get("steps", []), rb.get("steps", [])))
+        if steps and all("map_log_odds_digest" in x and "map_log_odds_digest" in y for x, y in steps):
+            digests += 1
         if d:
             problems.append(f"result.json {d}")
         bt = [os.path.join(p, "map.bt") for p in (dirpath, other)]
@@ -94,7 +101,8 @@ def main():
             same += 1
             print(f"same     {rel}")
     if added:
-        print(f"settings only one side records (a newer program's, not compared): {', '.join(sorted(added))}")
+        print(f"fields only one side records (a newer program's, not compared): {', '.join(sorted(added))}")
+    print(f"log-odds digests compared at every step: {digests} of {same + differ} runs")
     print(f"{same} identical, {differ} different, {missing} missing")
     sys.exit(0 if differ == 0 and missing == 0 and same > 0 else 1)
 

@@ -379,10 +379,12 @@ impl EpisodeLog {
         self.metrics.log_with_meta(&bytes, PartialMetadata { log_time: Some(ns(t)) });
     }
 
-    /// Flushes and closes the file (also done on drop).
+    /// Flushes, closes and syncs the file to disk (also done on drop).
     pub fn close(&mut self) -> Result<()> {
         if let Some(w) = self.writer.take() {
-            w.close().map_err(|e| Error::Runtime(format!("closing the MCAP log: {e}")))?;
+            let file = w.close().map_err(|e| Error::Runtime(format!("closing the MCAP log: {e}")))?;
+            let file = file.into_inner().map_err(|e| Error::Runtime(format!("closing the MCAP log: {}", e.error())))?;
+            file.sync_all().map_err(|e| Error::Runtime(format!("syncing the MCAP log: {e}")))?;
         }
         Ok(())
     }

@@ -146,6 +146,7 @@ fn ground_truth(opts: &ScanOptions, object: &objects::Object) -> Result<GroundTr
             if d % 50 == 0 || d == t {
                 eprintln!("[scan] ground truth: reference view {d}/{t}");
             }
+            Ok(())
         },
     )
 }

@@ -168,6 +168,8 @@ impl Video {
                 if !status.success() {
                     return Err(Error::Runtime(format!("ffmpeg failed writing {}: {}", path.display(), err.trim())));
                 }
+                // on disk before a complete result.json vouches for it
+                std::fs::File::open(&path).and_then(|f| f.sync_all()).map_err(|e| Error::io(&path, e))?;
             }
         }
         let bytes = std::fs::metadata(&path).map_err(|e| Error::io(&path, e))?.len();

@@ -117,10 +117,12 @@ fn check_pins(got: &std::collections::BTreeMap<String, Vec<String>>) {
     got.insert(EPOCH.into(), vec![focusnbv::provenance::RESULTS_EPOCH.to_string()]);
     let want: std::collections::BTreeMap<String, Vec<String>> =
         serde_json::from_str(&std::fs::read_to_string(PINS).unwrap()).unwrap();
-    let metrics = |m: &std::collections::BTreeMap<String, Vec<String>>| {
-        m.iter().filter(|(k, _)| k.as_str() != EPOCH).map(|(k, v)| (k.clone(), v.clone())).collect::<Vec<_>>()
-    };
-    let moved = metrics(&got) != metrics(&want);
+    // a method added since the pins were written moves no pinned result
+    let moved = want.iter().any(|(k, v)| k != EPOCH && got.get(k) != Some(v));
+    let unpinned: Vec<&String> = got.keys().filter(|k| !want.contains_key(*k)).collect();
+    if !unpinned.is_empty() {
+        eprintln!("methods without pinned results (FOCUSNBV_REPIN=1 pins them): {unpinned:?}");
+    }
     if std::env::var_os("FOCUSNBV_REPIN").is_some() {
         assert!(
             !moved || want.get(EPOCH) != got.get(EPOCH),
@@ -136,16 +138,15 @@ fn check_pins(got: &std::collections::BTreeMap<String, Vec<String>>) {
             "{method}: the pinned results changed (if meant: bump RESULTS_EPOCH, re-pin with FOCUSNBV_REPIN=1)"
         );
     }
-    assert_eq!(got.len(), want.len());
 }
 
 #[test]
-fn the_five_methods_complete_short_episodes() {
+fn the_built_in_methods_complete_short_episodes() {
     let dir = tempfile::tempdir().unwrap();
     let mut comp = std::collections::BTreeMap::new();
     let mut pins = std::collections::BTreeMap::new();
-    for &m in Method::ALL {
-        let r = small(RobotKind::Wheeled, m, 3, &dir.path().join(m.name()), false);
+    for m in Method::ALL {
+        let r = small(RobotKind::Wheeled, m.clone(), 3, &dir.path().join(m.name()), false);
         check_steps(&r, 3);
         comp.insert(
             m.name(),
@@ -421,7 +422,7 @@ fn deferred_tree_updates_and_threads_give_the_same_episodes() {
         for (deferred, threads) in [(false, 1), (true, 1), (true, 3)] {
             let out = dir.path().join(format!("{}-{deferred}-{threads}", m.name()));
             let set = format!("map.deferred_tree_updates={deferred}");
-            let r = small_on(RobotKind::Wheeled, m, 2, &out, false, &[&set], threads);
+            let r = small_on(RobotKind::Wheeled, m.clone(), 2, &out, false, &[&set], threads);
             check_steps(&r, 2);
             assert_eq!(r.config.map.deferred_tree_updates, deferred);
             got.push((std::fs::read(out.join("map.bt")).unwrap(), results_but_wall_times(&out)));
@@ -441,9 +442,9 @@ fn deferred_tree_updates_and_threads_give_the_same_episodes() {
 fn a_planning_resolution_moves_planning_and_keeps_the_map_of_record() {
     let dir = tempfile::tempdir().unwrap();
     for m in [Method::Focus, Method::Sampling] {
-        let fine = small(RobotKind::Wheeled, m, 2, &dir.path().join(format!("{}-fine", m.name())), false);
+        let fine = small(RobotKind::Wheeled, m.clone(), 2, &dir.path().join(format!("{}-fine", m.name())), false);
         let out = dir.path().join(format!("{}-coarse", m.name()));
-        let coarse = small_with(RobotKind::Wheeled, m, 2, &out, false, &["map.planning_resolution_m=0.24"]);
+        let coarse = small_with(RobotKind::Wheeled, m.clone(), 2, &out, false, &["map.planning_resolution_m=0.24"]);
         check_steps(&coarse, 2);
         assert_eq!(coarse.config.map.planning_resolution_m, 0.24);
         let tree = octomap_sys::OcTree::read_binary(&out.join("map.bt")).unwrap();

@@ -200,7 +200,7 @@ fn the_observable_ground_truth_is_the_surface_the_reference_scan_sees() {
     assert_eq!(scan.heights, vec![0.45, 0.25, 0.70]);
     let dir = tempfile::tempdir().unwrap();
     let gt_cfg = GtConfig::default();
-    let gt = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| {}).unwrap();
+    let gt = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| Ok(())).unwrap();
     let surface = surface_keys(&o, res, 0.01);
     assert_eq!(gt.surface, surface);
     let n = gt.observable_len.unwrap();
@@ -230,7 +230,11 @@ fn the_observable_ground_truth_is_the_surface_the_reference_scan_sees() {
     let f = std::fs::read_dir(dir.path().join("gt")).unwrap().next().unwrap().unwrap().path();
     std::fs::write(&f, b"{ not json").unwrap();
     let mut rendered = 0;
-    let fixed = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| rendered += 1).unwrap();
+    let fixed = GroundTruth::build(&o, res, 0.01, &gt_cfg, &scan, Some(dir.path()), &mut |_, _| {
+        rendered += 1;
+        Ok(())
+    })
+    .unwrap();
     assert_eq!(fixed.observable, gt.observable);
     assert_eq!(rendered, 300, "20 positions x 5 orientations x 3 heights");
     // surface mode counts every surface voxel
@@ -241,7 +245,7 @@ fn the_observable_ground_truth_is_the_surface_the_reference_scan_sees() {
         &GtConfig { mode: GtMode::Surface, ..gt_cfg },
         &scan,
         Some(dir.path()),
-        &mut |_, _| {},
+        &mut |_, _| Ok(()),
     )
     .unwrap();
     assert_eq!(s.len(), surface.len());
@@ -250,7 +254,11 @@ fn the_observable_ground_truth_is_the_surface_the_reference_scan_sees() {
     let scan1 = ReferenceScan::new(&scan.views, 0.25, 0.70, &CameraConfig::default(), &one);
     assert_eq!(scan1.heights, vec![0.45]);
     let mut rendered = 0;
-    let g1 = GroundTruth::build(&o, res, 0.01, &one, &scan1, Some(dir.path()), &mut |_, _| rendered += 1).unwrap();
+    let g1 = GroundTruth::build(&o, res, 0.01, &one, &scan1, Some(dir.path()), &mut |_, _| {
+        rendered += 1;
+        Ok(())
+    })
+    .unwrap();
     assert_eq!(rendered, 100);
     let n1 = g1.observable_len.unwrap();
     assert!((0..surface.len()).all(|i| !g1.counts(i) || gt.counts(i)));

@@ -413,7 +413,7 @@ fn the_authors_past_the_end_gain_is_what_their_compiled_loop_counts() {
     use focusnbv::planning::authors_rsv::{harness_input, parse_harness_output, HarnessRow};
     use focusnbv::planning::rays::{AngleRange, RsvGain};
     // the chair with the floor mapped occupied, a few frames in (their setting)
-    let (mut map, cam, mcfg, all) = chair_with_occupied_floor(&[0, 37, 81]);
+    let (map, cam, mcfg, all) = chair_with_occupied_floor(&[0, 37, 81]);
     let dir = tempfile::tempdir().unwrap();
     map.tree.write_binary(&dir.path().join("map.bt")).unwrap();
     let fov = Fov { h: cam.hfov_deg().to_radians(), v: cam.vfov_deg.to_radians() };

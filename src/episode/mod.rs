@@ -90,7 +90,7 @@ impl Progress for Quiet {}
 pub fn run(opts: &EpisodeOptions, progress: &mut dyn Progress, stop: &AtomicBool) -> Result<EpisodeResult> {
     let started = Instant::now();
     let mut method = opts.method.strategy();
-    let mut ep = setup::setup(opts, method.as_ref(), progress, started)?;
+    let mut ep = setup::setup(opts, method.as_ref(), progress, started, stop)?;
     let outcome = ep.run_steps(method.as_mut(), progress, stop);
     ep.finish(outcome)
 }
@@ -126,6 +126,7 @@ impl Episode {
         let map = self.map.map()?;
         let (cfg, gt, covered) = (&self.cfg, &self.gt, &mut self.covered);
         let m = self.timer.time(Stage::Metrics, || metrics::compute(&map.tree, &cfg.map, gt, covered))?;
+        let digest = map.tree.log_odds_digest();
         let now = self.scene.data.time();
         if let (Some(log), true) = (&self.log, k > 0) {
             log.occupied(now, &occupied_centres(&map, &self.bounds), cfg.map.resolution_m);
@@ -135,6 +136,13 @@ impl Episode {
         self.recorder.result.add_contacts(&seg);
         let mut rec = seg.record(k, nbv.map(|n| (n.view.id, n.gain)), &m, nbv.map_or(0.0, |n| n.t_nbv_s));
         rec.final_q = self.robot.q(&self.scene).iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(",");
+        rec.map_log_odds_digest = digest;
+        if let Some(n) = nbv {
+            // as goto's --target and --direction take them, to the last bit
+            let join = |v: &[f64]| v.iter().map(f64::to_string).collect::<Vec<_>>().join(",");
+            rec.target = join(n.view.pose.position.coords.as_slice());
+            rec.direction = join(n.view.pose.optical_axis().as_slice());
+        }
         (rec.frame_offset_m, rec.frame_offset_deg) =
             self.sensing.offset_from_last_frame(&self.robot.camera_pose(&self.scene));
         self.recorder.step(rec, self.log.as_ref(), now)?;
@@ -149,13 +157,15 @@ impl Episode {
         let send_wait = self.map.send_wait_s.get();
         let waits = send_wait + self.map.flush_wait_s.get();
         let result = &mut self.recorder.result;
-        result.wall_s = wall_s;
+        result.set_wall(wall_s);
         result.wall_breakdown = WallBreakdown::new(&self.timer, wall_s, send_wait, waits);
-        let map_written =
-            self.map.map().and_then(|mut m| Ok(m.tree.write_binary(&self.recorder.dir().join("map.bt"))?));
+        let map_written = self.map.map().and_then(|m| Ok(m.tree.write_binary(&self.recorder.dir().join("map.bt"))?));
         // the overview's last images go into the log before it closes
         let video = self.overview.take().map(|o| o.finish()).transpose().map(Option::flatten);
         let log_closed = self.log.as_mut().map_or(Ok(()), |l| l.close());
+        // on disk before a complete result.json vouches for them (map.bt and
+        // the GIF sync themselves)
+        let synced = self.recorder.sync();
         // result.json comes last: complete means every other output is whole,
         // so a campaign may count it complete even if the process dies after
         let result = &mut self.recorder.result;
@@ -163,12 +173,14 @@ impl Episode {
             && result.steps.len() == self.cfg.nbvs + 1
             && map_written.is_ok()
             && video.is_ok()
-            && log_closed.is_ok();
+            && log_closed.is_ok()
+            && synced.is_ok();
         self.recorder.write()?;
         outcome?;
         map_written?;
         let video = video?;
         log_closed?;
+        synced?;
         let mut result = self.recorder.result;
         result.video = video;
         Ok(result)

@@ -97,6 +97,16 @@ pub struct StepRecord {
     /// the arm), comma-separated as `goto --start` takes them: a segment that
     /// fell short can be driven again from where the one before it ended.
     pub final_q: String,
+    /// The NBV's camera position the step drove to, `x,y,z` (m; empty for
+    /// step 0): `goto --target` of a re-drive from the step before's `final_q`.
+    pub target: String,
+    /// The NBV's optical-axis direction, `dx,dy,dz`: `goto --direction`.
+    pub direction: String,
+    /// A digest of every leaf's log-odds in the map after the step
+    /// ([`octomap_sys::OcTree::log_odds_digest`]): two runs with the same
+    /// digests built the same map, free-space log-odds included, where
+    /// `map.bt`'s maximum-likelihood states cannot tell.
+    pub map_log_odds_digest: String,
 }
 
 /// An episode's results: its settings, every step, and the paper's metrics
@@ -139,9 +149,13 @@ pub struct EpisodeResult {
     pub t_nbv_s: f64,
     /// T_comp + T_exec (s).
     pub t_total_s: f64,
-    /// Wall time since the episode started, setup included (s).
+    /// Wall time since the episode started, set-up included (s).
     pub wall_s: f64,
-    /// T_exec over `wall_s`: simulated seconds per wall second.
+    /// Wall time of the set-up before the first view (s): the scene, the
+    /// map and, on a cold cache, the ground truth's reference scan.
+    pub setup_s: f64,
+    /// T_exec over the episode's own wall time (`wall_s - setup_s`):
+    /// simulated seconds per wall second of the loop.
     pub real_time_factor: f64,
     /// Smallest robot-obstacle geom distance of the episode (m; capped at
     /// [`DISTANCE_CAP_M`]).
@@ -190,6 +204,7 @@ impl EpisodeResult {
             t_nbv_s: 0.0,
             t_total_s: 0.0,
             wall_s: 0.0,
+            setup_s: 0.0,
             real_time_factor: 0.0,
             min_obstacle_distance_m: DISTANCE_CAP_M,
             robot_obstacle_contacts: 0,
@@ -220,8 +235,14 @@ impl EpisodeResult {
         self.t_exec_s = self.steps.iter().map(|s| s.t_exec_s).sum();
         self.t_nbv_s = self.steps.iter().map(|s| s.t_nbv_s).sum();
         self.t_total_s = self.t_comp_s + self.t_exec_s;
+        self.set_wall(wall_s);
+    }
+
+    /// The wall time since the start, and the real-time factor over the
+    /// part after the set-up.
+    pub fn set_wall(&mut self, wall_s: f64) {
         self.wall_s = wall_s;
-        self.real_time_factor = self.t_exec_s / wall_s.max(1e-9);
+        self.real_time_factor = self.t_exec_s / (wall_s - self.setup_s).max(1e-9);
     }
 
     /// Adds a segment's contacts and obstacle distance.
@@ -356,6 +377,9 @@ impl Segment {
             frame_offset_deg: 0.0,
             robot_obstacle_contacts: self.contacts,
             final_q: String::new(),
+            target: String::new(),
+            direction: String::new(),
+            map_log_odds_digest: String::new(),
         }
     }
 }
@@ -372,10 +396,18 @@ pub struct Recorder {
 impl Recorder {
     /// Starts `steps.csv` in `dir` for an episode that began at `started`;
     /// `result.json` is written with the first step.
-    pub fn create(dir: &Path, result: EpisodeResult, started: Instant) -> Result<Self> {
+    /// Its creation ends the set-up (`result.setup_s`).
+    pub fn create(dir: &Path, mut result: EpisodeResult, started: Instant) -> Result<Self> {
         let path = dir.join("steps.csv");
         let file = File::create(&path).map_err(|e| Error::io(&path, e))?;
+        result.setup_s = started.elapsed().as_secs_f64();
         Ok(Self { dir: dir.to_path_buf(), csv: csv::Writer::from_writer(file), started, result })
+    }
+
+    /// `steps.csv` on disk (what a complete `result.json` vouches for).
+    pub fn sync(&self) -> Result<()> {
+        let path = self.dir.join("steps.csv");
+        self.csv.get_ref().sync_all().map_err(|e| Error::io(&path, e))
     }
 
     /// The output folder.

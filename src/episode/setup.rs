@@ -2,11 +2,13 @@
 //! scene, robot, controller, camera, map, ground truth, views, log and the
 //! output files.
 
+use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use super::methods::Strategy;
 use super::overview::Overview;
 use super::record::{EpisodeResult, Recorder};
+use super::segment::check_stop;
 use super::sensing::Sensing;
 use super::timing::StageTimer;
 use super::{EpisodeOptions, Progress};
@@ -73,17 +75,19 @@ pub struct Episode {
 }
 
 /// Builds the episode of `opts` for `method`; `started` is when the episode
-/// began (its wall time counts from there).
+/// began (its wall time counts from there). Bad input (settings, object,
+/// scene) is found before the output folder is created; `stop` is polled
+/// through the ground truth's reference scan, the long part of the set-up,
+/// which also comes before the folder.
 pub fn setup(
     opts: &EpisodeOptions,
     method: &dyn Strategy,
     progress: &mut dyn Progress,
     started: Instant,
+    stop: &AtomicBool,
 ) -> Result<Episode> {
     let cfg = opts.config.clone();
     cfg.validate()?;
-    let out = &opts.out;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let EpisodeScene { object, obstacles, scene, robot } = EpisodeScene::build(opts)?;
     let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
     let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
@@ -96,8 +100,14 @@ pub fn setup(
         &cfg.gt,
         &cfg.reference_scan(),
         opts.cache_dir.as_deref(),
-        &mut |d, t| progress.ground_truth(d, t),
+        &mut |d, t| {
+            progress.ground_truth(d, t);
+            check_stop(stop)
+        },
     )?;
+    // after the reference scan: an episode stopped in it has written nothing
+    let out = &opts.out;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let bounds = KeyBox::from_config(&cfg.map);
     // the authors' RSV test sees the floor layer too
     let rsv_bounds = match cfg.rays.rsv_gain {
@@ -121,7 +131,7 @@ pub fn setup(
         log.as_ref().map(|l| l.overview()),
         opts.video.as_deref(),
     )?;
-    let mut result = EpisodeResult::new(opts.robot.name(), &object.name, opts.method, &opts.scene, &cfg);
+    let mut result = EpisodeResult::new(opts.robot.name(), &object.name, opts.method.clone(), &opts.scene, &cfg);
     result.ground_truth_voxels = gt.len();
     result.surface_voxels = gt.surface.len();
     result.observable_voxels = gt.observable_len;

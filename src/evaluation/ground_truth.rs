@@ -149,7 +149,8 @@ impl GroundTruth {
     /// The ground truth of `gt.mode`. The reference scan comes from the cache
     /// in `cache_dir` when it holds it; otherwise it is computed and stored
     /// there (in surface mode it is skipped).
-    /// `progress(done, total)` is called per rendered view.
+    /// `progress(done, total)` is called per rendered view; an error from it
+    /// (a stop request) ends the scan with that error, nothing cached.
     pub fn build(
         object: &Object,
         resolution: f64,
@@ -157,7 +158,7 @@ impl GroundTruth {
         gt: &GtConfig,
         scan: &ReferenceScan,
         cache_dir: Option<&Path>,
-        progress: &mut dyn FnMut(usize, usize),
+        progress: &mut dyn FnMut(usize, usize) -> Result<()>,
     ) -> Result<Self> {
         let surface = surface_keys(object, resolution, z_min);
         let key = cache_key(object, resolution, z_min, scan);
@@ -218,11 +219,12 @@ impl GroundTruth {
 
 /// Keys of the reference scan's ray end points that lie on the object's
 /// surface voxels' grid (every hit within range, above the floor).
+/// `progress(done, total)` after each view: its error ends the scan.
 pub fn observed_keys(
     object: &Object,
     resolution: f64,
     scan: &ReferenceScan,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &mut dyn FnMut(usize, usize) -> Result<()>,
 ) -> Result<HashSet<Key>> {
     let mut rig = ScanRig::new(object, &scan.camera)?;
     let mut img = rig.camera.placeholder();
@@ -260,7 +262,7 @@ pub fn observed_keys(
                 }
             }
             done += 1;
-            progress(done, total);
+            progress(done, total)?;
         }
     }
     Ok(out)

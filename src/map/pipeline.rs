@@ -335,7 +335,7 @@ mod tests {
             threaded.integrate(&c).unwrap();
             assert!(serial.integrate(&c).unwrap().occupied_updates > 0);
         }
-        let (mut a, mut b) = (threaded.map().unwrap(), serial.map().unwrap());
+        let (a, b) = (threaded.map().unwrap(), serial.map().unwrap());
         assert!(a.tree.num_leaves() > 0);
         let dir = tempfile::tempdir().unwrap();
         let (pa, pb) = (dir.path().join("a.bt"), dir.path().join("b.bt"));

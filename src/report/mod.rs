@@ -51,13 +51,22 @@ pub fn write(dirs: &[std::path::PathBuf], out: &Path, opts: &ReportOptions) -> R
         c.problems.extend(one.problems);
     }
     if !opts.methods.is_empty() {
-        c.runs.retain(|r| opts.methods.contains(&r.method));
-        if c.runs.is_empty() {
+        // a name with no episodes is a mistake to say, not a method to drop
+        let found: std::collections::BTreeSet<&str> = c.runs.iter().map(|r| r.method.as_str()).collect();
+        let missing: Vec<&str> = opts.methods.iter().map(String::as_str).filter(|m| !found.contains(m)).collect();
+        if !missing.is_empty() {
             return Err(Error::Input(format!(
-                "no episodes of the methods {} in these folders",
-                opts.methods.join(", ")
+                "--methods {}: no episodes of {} in these folders (they hold: {})",
+                opts.methods.join(","),
+                missing.join(", "),
+                if found.is_empty() {
+                    "no episodes".to_string()
+                } else {
+                    found.into_iter().collect::<Vec<_>>().join(", ")
+                }
             )));
         }
+        c.runs.retain(|r| opts.methods.contains(&r.method));
     }
     let groups = analysis::analyse(&c, opts);
     let took_s = t0.elapsed().as_secs_f64();

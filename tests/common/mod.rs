@@ -53,6 +53,7 @@ pub fn result_without_wall_times(dir: &Path, ignored: &[&[&str]]) -> serde_json:
         if let Some(o) = v.as_object_mut() {
             for k in [
                 "wall_s",
+                "setup_s",
                 "t_comp_s",
                 "t_nbv_s",
                 "t_total_s",

@@ -3,8 +3,10 @@
 //! The episode loop owns sensing, metrics and recording; a strategy decides
 //! the legs of a segment (the NBV, or intermediate views before it) and what
 //! happens to the task's focus point before each leg and after every control
-//! step. Adding a method: a file here with a type implementing [`Strategy`]
-//! (and its `mod` line), and one line in the `methods!` list below.
+//! step. A method of one's own: a type implementing [`Strategy`], run with
+//! [`Method::custom`]; a built-in one (a name on the command line): a file
+//! here with that type (and its `mod` line), and one line in the `methods!`
+//! list below (docs/episode.md, "Methods, and adding one").
 
 mod focus;
 mod no_path;
@@ -29,32 +31,40 @@ use crate::map::pipeline::PipelinedMap;
 use crate::motion::MotionLimits;
 use crate::planning::rays::{Fov, RayCounters};
 
-/// The list of methods: each line is a variant of [`Method`], its name on the
-/// command line and in results, and the strategy that carries it out.
+/// The list of built-in methods: each line is a variant of [`Method`], its
+/// name on the command line and in results, and the strategy that carries it out.
 macro_rules! methods {
     ($($(#[doc = $doc:literal])* $variant:ident = $name:literal => $strategy:expr;)+) => {
-        /// How the robot moves between NBVs (the name a user gives).
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-        #[serde(rename_all = "snake_case")]
+        /// How the robot moves between NBVs: a built-in method (the name a
+        /// user gives), or a [`Method::custom`] strategy of the caller's own.
+        #[derive(Clone)]
         pub enum Method {
             $($(#[doc = $doc])* $variant,)+
+            /// A strategy the caller supplies ([`Method::custom`]): a method
+            /// of their own, run by the same loop as the built-in ones.
+            Custom(CustomMethod),
         }
 
         impl Method {
-            /// Every method, in the order reports list them.
+            /// Every built-in method, in the order reports list them.
             pub const ALL: &'static [Method] = &[$(Method::$variant),+];
 
+            /// The built-in methods' names, in [`Method::ALL`]'s order.
+            pub const NAMES: &'static [&'static str] = &[$($name),+];
+
             /// The name on the command line and in results.
-            pub fn name(&self) -> &'static str {
+            pub fn name(&self) -> &str {
                 match self {
                     $(Method::$variant => $name,)+
+                    Method::Custom(c) => &c.name,
                 }
             }
 
-            /// The strategy that carries the method out.
+            /// A new strategy that carries the method out (one per episode).
             pub fn strategy(&self) -> Box<dyn Strategy> {
                 match self {
                     $(Method::$variant => Box::new($strategy),)+
+                    Method::Custom(c) => (c.make)(),
                 }
             }
         }
@@ -74,13 +84,58 @@ methods! {
     OnlyVisibility = "only_visibility" => FocusMethod::new(FocusSource::SearchCentre, true);
 }
 
+/// A method of the caller's own: its name (in results) and how to make its
+/// strategy for an episode.
+#[derive(Clone)]
+pub struct CustomMethod {
+    name: String,
+    make: std::sync::Arc<dyn Fn() -> Box<dyn Strategy> + Send + Sync>,
+}
+
 impl Method {
-    /// The method of a name (an input error naming the valid ones otherwise).
+    /// The built-in method of a name (an input error naming the valid ones otherwise).
     pub fn parse(s: &str) -> Result<Self> {
-        Method::ALL.iter().copied().find(|m| m.name() == s).ok_or_else(|| {
-            let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
-            Error::Input(format!("unknown method '{s}': expected one of {}", names.join(", ")))
-        })
+        Method::ALL
+            .iter()
+            .find(|m| m.name() == s)
+            .cloned()
+            .ok_or_else(|| Error::Input(format!("unknown method '{s}': expected one of {}", Method::NAMES.join(", "))))
+    }
+
+    /// A method of the caller's own: `make` gives a fresh strategy for each
+    /// episode; `name` is what results and reports call it (an input error
+    /// for an empty name or a built-in one).
+    pub fn custom(
+        name: impl Into<String>,
+        make: impl Fn() -> Box<dyn Strategy> + Send + Sync + 'static,
+    ) -> Result<Self> {
+        let name = name.into();
+        if name.trim().is_empty() || Method::ALL.iter().any(|m| m.name() == name) {
+            return Err(Error::Input(format!(
+                "a custom method's name must be new and not empty, got '{name}' (built-in: {})",
+                Method::NAMES.join(", ")
+            )));
+        }
+        Ok(Method::Custom(CustomMethod { name, make: std::sync::Arc::new(make) }))
+    }
+}
+
+impl PartialEq for Method {
+    fn eq(&self, other: &Self) -> bool {
+        self.name() == other.name()
+    }
+}
+impl Eq for Method {}
+
+impl std::fmt::Debug for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Method {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -172,8 +227,10 @@ mod tests {
 
     #[test]
     fn names_round_trip_and_unknown_names_list_the_valid_ones() {
-        for &m in Method::ALL {
-            assert_eq!(Method::parse(m.name()).unwrap(), m);
+        assert_eq!(Method::ALL.len(), Method::NAMES.len());
+        for (m, name) in Method::ALL.iter().zip(Method::NAMES) {
+            assert_eq!(m.name(), *name);
+            assert_eq!(&Method::parse(m.name()).unwrap(), m);
         }
         let e = Method::parse("teleport").unwrap_err().to_string();
         assert!(e.contains("teleport") && e.contains("only_visibility"), "{e}");
@@ -181,7 +238,21 @@ mod tests {
 
     #[test]
     fn only_the_visibility_methods_keep_a_focus_point_in_view() {
-        let keeps: Vec<bool> = Method::ALL.iter().map(|m| m.strategy().keeps_focus_in_view()).collect();
-        assert_eq!(keeps, [true, false, false, false, true]);
+        for m in Method::ALL {
+            let keeps = matches!(m, Method::Focus | Method::OnlyVisibility);
+            assert_eq!(m.strategy().keeps_focus_in_view(), keeps, "{}", m.name());
+        }
+    }
+
+    #[test]
+    fn a_custom_method_is_named_by_its_caller_and_never_shadows_a_built_in_one() {
+        let m = Method::custom("wiggle", || Box::new(NoPath)).unwrap();
+        assert_eq!(m.name(), "wiggle");
+        assert!(!m.strategy().keeps_focus_in_view());
+        assert_eq!(serde_json::to_string(&m).unwrap(), "\"wiggle\"");
+        assert_eq!(serde_json::to_string(&Method::NoPath).unwrap(), "\"no_path\"");
+        for bad in ["focus", "", "  "] {
+            assert!(Method::custom(bad, || Box::new(NoPath)).is_err(), "{bad:?}");
+        }
     }
 }
