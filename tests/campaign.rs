@@ -305,3 +305,44 @@ fn a_lock_names_its_process_by_boot_and_start_time_not_by_pid_alone() {
     assert!(!rd.join("run.lock").exists(), "a task's dead lock goes:\n{}", text(&o));
     assert_eq!(c.state(&run), focusnbv::campaign::RunState::Complete);
 }
+
+/// A run whose `run.lock` cannot be written after its episode started: the
+/// campaign returns the error and the episode is killed and reaped, not left
+/// running in no list that would stop or wait for it.
+#[test]
+fn an_episode_whose_lock_cannot_be_written_is_killed_and_reaped() {
+    use focusnbv::campaign::{exec, Campaign, CampaignSpec};
+    let dir = tempfile::tempdir().unwrap();
+    let spec_path = dir.path().join("spec.toml");
+    std::fs::write(&spec_path, format!("objects = [\"builtin:table\"]\nmethods = [\"no_path\"]\n{TINY}")).unwrap();
+    let (spec, _) = CampaignSpec::load_resolved(&spec_path).unwrap();
+    let root = dir.path().join("c");
+    let c = Campaign::create(&root, &spec, false).unwrap();
+    // an "episode" that waits (the shell stays: its command line names the script)
+    let exe = dir.path().join("episode.sh");
+    std::fs::write(&exe, "#!/bin/sh\nsleep 60\n").unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+    // run.lock is a folder with a file in it: the lock's rename onto it fails
+    let run = c.runs[0].dir(&root);
+    std::fs::create_dir_all(run.join("run.lock/in")).unwrap();
+    let stop = focusnbv::stop::StopRequests::default();
+    let Err(e) = exec::execute(&c, &exe, &[0], 1, &stop, &mut exec::Silent) else {
+        panic!("the lock's error was not reported")
+    };
+    assert!(e.to_string().contains("run.lock"), "{e}");
+    // no child of this process runs the script any more (killed and reaped)
+    let script = exe.display().to_string();
+    let ours: Vec<String> = std::fs::read_dir("/proc")
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().to_str()?.parse::<u32>().ok())
+        .filter(|pid| {
+            let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
+            let ppid = stat.rsplit_once(')').and_then(|(_, r)| r.split_whitespace().nth(1)?.parse::<u32>().ok());
+            let cmdline = std::fs::read(format!("/proc/{pid}/cmdline")).unwrap_or_default();
+            ppid == Some(std::process::id()) && String::from_utf8_lossy(&cmdline).contains(&script)
+        })
+        .map(|pid| pid.to_string())
+        .collect();
+    assert!(ours.is_empty(), "the episode is still there (running or a zombie): {ours:?}");
+}

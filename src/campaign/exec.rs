@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
+use super::spawner::spawn_dying_with_process;
 use super::spec::{CampaignSpec, Run};
 use crate::error::{Error, Result};
 use crate::stop::StopRequests;
@@ -377,34 +378,23 @@ fn spawn(c: &Campaign, run: &Run, exe: &Path, threads: usize) -> Result<Running>
     let err = log.try_clone().map_err(|e| Error::io(dir.join(LOG), e))?;
     use std::os::unix::process::CommandExt;
     let mut cmd = Command::new(exe);
-    let parent = std::process::id();
-    // SAFETY: prctl(2), getppid(2) and raise(3) are async-signal-safe and
-    // touch no memory of the parent: all a pre-exec hook may do.
-    unsafe {
-        cmd.pre_exec(move || {
-            // the episode dies with the campaign, even a SIGKILLed one; had
-            // the campaign died before this line, its parent is already another
-            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL) != 0 {
-                return Err(std::io::Error::last_os_error());
-            }
-            if libc::getppid() as u32 != parent {
-                libc::raise(libc::SIGKILL);
-            }
-            Ok(())
-        });
-    }
-    let child = cmd
-        .args(run.episode_args(&c.spec, &dir))
+    cmd.args(run.episode_args(&c.spec, &dir))
         // its share of the cores (never a result: the same episode for any number)
         .args(["--threads".to_string(), threads.to_string()])
         // its own process group: a terminal's Ctrl-C reaches the campaign, which forwards it once
         .process_group(0)
         .stdin(Stdio::null())
         .stdout(log)
-        .stderr(err)
-        .spawn()
-        .map_err(|e| Error::io(exe, e))?;
-    write_json_atomic(&dir.join(LOCK), &Lock::of_process(child.id()))?;
+        .stderr(err);
+    // the episode dies with the campaign, even a SIGKILLed one, whichever thread runs it
+    let mut child = spawn_dying_with_process(cmd).map_err(|e| Error::io(exe, e))?;
+    // the lock names the child, so it comes after it; a child whose lock
+    // cannot be written would be in no list to stop or wait for: it goes now
+    if let Err(e) = write_json_atomic(&dir.join(LOCK), &Lock::of_process(child.id())) {
+        let _ = child.kill();
+        let _ = child.wait();
+        return Err(e);
+    }
     Ok(Running { run: run.clone(), child, started: Instant::now(), dir })
 }
 

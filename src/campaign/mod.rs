@@ -9,6 +9,7 @@
 
 pub mod exec;
 pub mod slurm;
+mod spawner;
 pub mod spec;
 
 pub use exec::{Campaign, Monitor, Outcome, Progress, RunState, Status};

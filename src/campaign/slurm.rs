@@ -115,6 +115,10 @@ pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> 
     if opts.cpus_per_task == 0 {
         return Err(Error::Input("--cpus-per-task: expected at least 1".into()));
     }
+    if todo.is_empty() {
+        // an `#SBATCH --array=` of nothing is a script sbatch refuses
+        return Err(Error::Input(format!("{}: no runs left to submit", c.root.display())));
+    }
     let dir = c.root.join("slurm");
     std::fs::create_dir_all(dir.join("logs")).map_err(|e| Error::io(&dir, e))?;
     let root = std::path::absolute(&c.root).map_err(|e| Error::io(&c.root, e))?;
@@ -154,7 +158,7 @@ pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> 
     text += &format!("{command}\n");
     crate::util::write_atomic(&script, text.as_bytes())?;
     let mut sub = Submission { script: script.clone(), tasks, runs: todo.len(), job_id: None };
-    if opts.dry_run || todo.is_empty() {
+    if opts.dry_run {
         return Ok(sub);
     }
     let out = Command::new("sbatch")

@@ -44,6 +44,14 @@ pub struct CampaignSpec {
     pub log: String,
 }
 
+/// The field of an "unknown field `X`" message when X is an episode
+/// setting's top-level key (what `focusnbv config` prints).
+fn episode_setting(message: &str) -> Option<String> {
+    let key = message.strip_prefix("unknown field `")?.split('`').next()?;
+    let defaults = toml::Value::try_from(crate::episode::EpisodeConfig::default()).ok()?;
+    defaults.as_table()?.contains_key(key).then(|| key.to_string())
+}
+
 impl Default for CampaignSpec {
     fn default() -> Self {
         Self {
@@ -121,7 +129,16 @@ impl CampaignSpec {
     pub fn load(path: &Path) -> Result<Self> {
         let text =
             std::fs::read_to_string(path).map_err(|e| Error::input_file(path, format!("cannot read the spec: {e}")))?;
-        toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid campaign spec: {e}")))
+        toml::from_str(&text).map_err(|e| {
+            let mut msg = format!("invalid campaign spec: {e}");
+            if let Some(key) = episode_setting(e.message()) {
+                msg += &format!(
+                    "`{key}` is an episode setting, not a campaign field: give it in `sets` \
+                     (e.g. sets = [\"{key}=...\"]), or in a variant's list"
+                );
+            }
+            Error::input_file(path, msg)
+        })
     }
 
     /// [`CampaignSpec::load`], then [`CampaignSpec::resolve_with_notes`]: a
