@@ -211,32 +211,31 @@ fn a_hangup_stops_an_episode_cleanly() {
     assert!(std::fs::metadata(out.join("episode.mcap")).unwrap().len() > 0);
 }
 
-/// A second request (more than a second after the first) ends the process at
-/// once, even where the first waits: here the ground truth's reference scan
-/// at its full 640 x 480 with an empty cache, tens of seconds of set-up.
+/// A request during the set-up (here the ground truth's reference scan at
+/// its full 640 x 480 with an empty cache, tens of seconds) stops it at
+/// once (Slurm's KillWait is 30 s), and nothing is written.
 #[test]
-fn a_second_termination_request_exits_at_once() {
+fn a_termination_request_stops_the_set_up_at_once() {
     let dir = tempfile::tempdir().unwrap();
-    let mut args = tiny_episode(&dir.path().join("ep"));
+    let out = dir.path().join("ep");
+    let mut args = tiny_episode(&out);
     args.extend(["--set", "gt.scan_width=640", "--set", "gt.scan_height=480"].map(String::from));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+    let child = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
         .env("FOCUSNBV_CACHE_DIR", dir.path().join("empty-cache"))
         .args(&args)
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1000));
+    assert!(Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap().success());
     let t0 = std::time::Instant::now();
-    std::thread::sleep(std::time::Duration::from_millis(500));
-    let pid = child.id().to_string();
-    let term = || assert!(Command::new("kill").args(["-TERM", &pid]).status().unwrap().success());
-    term();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
-    assert!(child.try_wait().unwrap().is_none(), "the first request waits for the set-up");
-    term();
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(130), "{status:?}");
-    assert!(t0.elapsed().as_secs_f64() < 5.0, "exited {:.1} s after the start", t0.elapsed().as_secs_f64());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(t0.elapsed().as_secs_f64() < 3.0, "exited {:.1} s after the request", t0.elapsed().as_secs_f64());
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("set-up") && err.contains("nothing was written"), "{err}");
+    assert!(!out.exists(), "no output folder");
 }
 
 /// `goto --video` with the camera following the robot writes a GIF of the
@@ -333,4 +332,111 @@ fn a_full_output_disk_ends_an_episode_with_a_clear_error_and_readable_steps() {
         let name = e.unwrap().file_name().to_string_lossy().into_owned();
         assert!(!name.ends_with(".tmp"), "{name} left behind");
     }
+}
+
+/// Bad input found before anything ran: exit 2, the value named, no output
+/// folder, and no "what was done is in DIR" (nothing was).
+#[test]
+fn an_episode_with_bad_input_exits_2_and_creates_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ep");
+    let (code, _, err) = focusnbv(&[
+        "episode",
+        "--robot",
+        "wheeled",
+        "--object",
+        "nonexistent",
+        "--method",
+        "focus",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("nonexistent") && !err.contains("what was done"), "{err}");
+    assert!(!out.exists(), "no output folder for an episode that never started");
+
+    let (code, _, err) = focusnbv(&[
+        "episode",
+        "--robot",
+        "wheeled",
+        "--object",
+        "chair",
+        "--method",
+        "focus",
+        "--set",
+        "nbvs=-1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("nbvs"), "{err}");
+    assert!(!out.exists());
+}
+
+/// What stderr holds when it is not a terminal (a log file, Slurm's output):
+/// whole lines, no progress redrawn with carriage returns, nothing printed
+/// by OctoMap's writer.
+#[test]
+fn an_episode_writes_lines_when_stderr_is_not_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ep");
+    let args = tiny_episode(&out);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (code, _, err) = focusnbv(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains('\r'), "{err:?}");
+    assert!(err.is_empty() || err.ends_with('\n'), "{err:?}");
+    assert!(!err.contains("done.") && !err.contains("Writing"), "OctoMap's debug prints: {err:?}");
+}
+
+/// Names the program does not know are input errors that name them.
+#[test]
+fn unknown_names_in_flags_and_specs_exit_2_and_say_what_is_expected() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let table5 = root.join("results/table5");
+    let (code, _, err) = focusnbv(&[
+        "report",
+        table5.to_str().unwrap(),
+        "--methods",
+        "focus,no-path",
+        "--out",
+        dir.path().join("r").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no-path") && err.contains("they hold"), "names the unknown one and what there is: {err}");
+
+    let obj = dir.path().join("chair.obj");
+    let (code, _, err) =
+        focusnbv(&["objects", "export", "chair", "--object-scale", "bogus:2", "--out", obj.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--object-scale") && err.contains("bogus:2") && !err.contains("--set"), "{err}");
+
+    let spec = dir.path().join("spec.toml");
+    std::fs::write(&spec, "objects = [\"builtin:chair\"]\nmethods = [\"no_path\"]\nnbvs = 1\n").unwrap();
+    let (code, _, err) = focusnbv(&["campaign", spec.to_str().unwrap(), "--print"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("nbvs") && err.contains("sets"), "says where an episode setting goes: {err}");
+}
+
+/// A finished campaign has nothing to submit: no empty `#SBATCH --array=`.
+#[test]
+fn a_finished_campaign_submits_no_empty_job_array() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("spec.toml");
+    std::fs::write(
+        &spec,
+        "objects = [\"builtin:barrier\"]\nmethods = [\"no_path\"]\nlog = \"none\"\nsets = [\"nbvs=1\", \
+         \"map.resolution_m=0.06\", \"camera.width=96\", \"camera.height=74\", \"views.positions=20\", \
+         \"motion.time_limit_s=30\", \"gt.scan_width=160\", \"gt.scan_height=120\"]\n",
+    )
+    .unwrap();
+    let out = dir.path().join("c");
+    let (code, _, err) = focusnbv(&["campaign", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--jobs", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, stdout, err) =
+        focusnbv(&["campaign", spec.to_str().unwrap(), "--out", out.to_str().unwrap(), "--slurm", "--dry-run"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("nothing to submit"), "{stdout}");
+    assert!(!out.join("slurm").exists(), "no batch script");
 }

@@ -28,8 +28,8 @@ pub struct CampaignArgs {
     /// The campaign folder.
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Episodes at once (default: one per core, the fastest measured on 2
-    /// cores: 44, 74 and 76 runs an hour at 1, 2 and 3).
+    /// Episodes at once (default: one per core; docs/campaigns.md has the
+    /// rates measured at 1, 2 and 3 on 2 cores).
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
     jobs: Option<u64>,
     /// Replace the spec of an existing folder that holds another one.
@@ -62,21 +62,27 @@ pub struct CampaignArgs {
 enum CampaignAction {
     /// Counts by state, the failures, time used and left.
     Status {
+        /// The campaign folder.
         dir: PathBuf,
+        /// One JSON object instead of the text.
         #[arg(long)]
         json: bool,
     },
     /// Run one run of a campaign folder (what a Slurm array task does);
     /// a complete run is skipped.
     Run {
+        /// The campaign folder.
         dir: PathBuf,
+        /// The run's position in the run list (Slurm's array index).
         #[arg(long, conflicts_with = "chunk")]
         index: Option<usize>,
         /// With --chunk/--chunks: the pending list of a chunked array.
         #[arg(long, requires = "chunk")]
         pending: Option<PathBuf>,
+        /// This task's chunk of the pending runs (0-based; Slurm's array index).
         #[arg(long, requires = "chunks")]
         chunk: Option<usize>,
+        /// How many chunks the pending runs are split into.
         #[arg(long)]
         chunks: Option<usize>,
     },
@@ -208,6 +214,10 @@ pub fn run(args: CampaignArgs) -> anyhow::Result<()> {
             String::new()
         }
     );
+    if args.slurm && todo.is_empty() {
+        println!("nothing to submit: no job array written");
+        return Ok(());
+    }
     if args.slurm {
         return submit(&c, &todo, &exe, args);
     }

@@ -20,13 +20,19 @@ pub fn parse_vec3(flag: &str, s: &str) -> Result<Vector3<f64>, focusnbv::Error> 
     Ok(Vector3::new(v[0], v[1], v[2]))
 }
 
+/// `--object-scale`'s value, checked where it is given (the settings
+/// would name it `object.scale`).
+fn object_scale(s: &str) -> Result<String, focusnbv::Error> {
+    focusnbv::sim::objects::ObjectScale::parse(s).map(|_| s.to_string())
+}
+
 /// How the object is sized (for commands without a ground truth).
 #[derive(clap::Args, Clone)]
 pub struct ShapeArgs {
     /// diagonal:METRES (bounding-box diagonal, default 5.8 as the authors'),
     /// longest:METRES or factor:F; diagonal and longest shrink to fit inside
     /// the forbidden cylinder and under the metrics box.
-    #[arg(long)]
+    #[arg(long, value_parser = object_scale)]
     object_scale: Option<String>,
     /// Up axis of an imported mesh: auto (the default: y for meshes in a
     /// ShapeNet folder layout, z for others), y or z.
@@ -46,7 +52,7 @@ pub struct ObjectArgs {
     /// diagonal:METRES (bounding-box diagonal, default 5.8 as the authors'),
     /// longest:METRES or factor:F; diagonal and longest shrink to fit inside
     /// the forbidden cylinder and under the metrics box.
-    #[arg(long)]
+    #[arg(long, value_parser = object_scale)]
     object_scale: Option<String>,
     /// Up axis of an imported mesh: auto (the default: y for meshes in a
     /// ShapeNet folder layout, z for others), y or z.

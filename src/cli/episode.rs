@@ -3,7 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context;
 use focusnbv::episode::config::Profile;
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method};
 use focusnbv::sim::scene::RobotKind;
@@ -17,12 +16,14 @@ pub struct EpisodeArgs {
     /// A built-in name, a library name CATEGORY/N or a path to an .obj, .stl or .ply mesh.
     #[arg(long)]
     object: String,
-    /// focus, no_path, sampling, only_focus or only_visibility.
-    #[arg(long)]
+    /// How the robot moves between NBVs.
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(Method::NAMES))]
     method: String,
     /// Number of NBVs (overrides the configuration's `nbvs`).
     #[arg(long)]
     nbvs: Option<usize>,
+    /// The seed of the random streams (the configuration's `seed`, default
+    /// 0): the sampling method's RRT* and sampled views.
     #[arg(long)]
     seed: Option<u64>,
     /// free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.
@@ -52,6 +53,7 @@ pub struct EpisodeArgs {
     /// N shares. The same map and results for any N.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=64))]
     threads: Option<u32>,
+    /// The folder for result.json, steps.csv, map.bt and episode.mcap.
     #[arg(long)]
     out: PathBuf,
 }
@@ -104,7 +106,19 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     let mut bar = Bar::new();
     let r = episode::run(&opts, &mut bar, stop.flag());
     bar.finish();
-    let r = r.with_context(|| format!("episode stopped; what was done is in {}", out.display()))?;
+    let r = r.map_err(|e| {
+        // bad input, and a stop in the set-up, come before the output folder
+        // is made: nothing was done
+        let input = e.is_input();
+        let e = anyhow::Error::new(e);
+        if input {
+            e
+        } else if !out.exists() {
+            e.context("episode stopped in its set-up; nothing was written")
+        } else {
+            e.context(format!("episode stopped; what was done is in {}", out.display()))
+        }
+    })?;
     print_result(&r, &out);
     Ok(())
 }

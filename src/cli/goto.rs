@@ -41,6 +41,7 @@ pub struct GotoArgs {
     /// A time-lapse of the overview camera: FILE.gif, or FILE.mp4 (needs ffmpeg).
     #[arg(long, value_name = "FILE")]
     video: Option<PathBuf>,
+    /// The folder for goto.json and trace.csv.
     #[arg(long)]
     out: PathBuf,
 }

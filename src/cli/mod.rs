@@ -68,3 +68,56 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Bench(args) => bench::run(args),
     }
 }
+
+/// docs/commands.md's flag reference, generated from these definitions so
+/// that it cannot drift from them: every command's `--help`, in the order
+/// `focusnbv --help` lists them.
+#[cfg(test)]
+mod reference {
+    use clap::CommandFactory;
+
+    const BEGIN: &str = "<!-- begin: generated from the clap definitions by src/cli/mod.rs; FOCUSNBV_REPIN=1 cargo test --release --bin focusnbv rewrites it -->\n";
+    const END: &str = "<!-- end: generated -->\n";
+
+    fn section(cmd: &mut clap::Command, out: &mut String) {
+        let name = cmd.get_bin_name().unwrap_or(cmd.get_name()).to_string();
+        out.push_str(&format!("### `{name}`\n\n```text\n"));
+        out.push_str(cmd.render_help().to_string().trim_end());
+        out.push_str("\n```\n\n");
+        for sub in cmd.get_subcommands_mut() {
+            if sub.get_name() != "help" {
+                section(sub, out);
+            }
+        }
+    }
+
+    fn generated() -> String {
+        let mut cli = super::Cli::command();
+        cli.build();
+        let mut out = String::new();
+        for sub in cli.get_subcommands_mut() {
+            if sub.get_name() != "help" {
+                section(sub, &mut out);
+            }
+        }
+        out.trim_end().to_string() + "\n"
+    }
+
+    #[test]
+    fn the_command_reference_matches_the_definitions() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/commands.md");
+        let doc = std::fs::read_to_string(&path).expect("docs/commands.md");
+        let (head, rest) = doc.split_once(BEGIN).expect("docs/commands.md has the generated section's first line");
+        let (_, tail) = rest.split_once(END).expect("docs/commands.md has the generated section's last line");
+        let want = format!("{head}{BEGIN}{}{END}{tail}", generated());
+        if std::env::var_os("FOCUSNBV_REPIN").is_some() {
+            std::fs::write(&path, &want).expect("write docs/commands.md");
+        } else {
+            assert!(
+                doc == want,
+                "docs/commands.md's flag reference differs from the clap definitions: \
+                 rewrite it with FOCUSNBV_REPIN=1 cargo test --release --bin focusnbv"
+            );
+        }
+    }
+}

@@ -28,6 +28,7 @@ enum ObjectsCommand {
         /// Only this category (a library category, or `builtin`).
         #[arg(long)]
         category: Option<String>,
+        /// One JSON array instead of the table.
         #[arg(long)]
         json: bool,
         /// Also the surface voxels on the map's grid (each object voxelized:
@@ -114,15 +115,21 @@ pub fn run(args: ObjectsArgs) -> anyhow::Result<()> {
             let names = if all { procedural::library_names() } else { name.into_iter().collect() };
             let size = size.unwrap_or(if all { 160 } else { 640 });
             let mut tiles = Vec::with_capacity(names.len());
+            // a terminal gets one line redrawn; a log, a line every tenth
+            let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
             for (k, n) in names.iter().enumerate() {
                 let o = objects::resolve(n, &cfg.object, &cfg.fit())?;
                 tiles.push((o.name.clone(), preview::render(&o, size, view)?));
-                if all {
+                if all && terminal {
                     eprint!("\rrendered {} of {}", k + 1, names.len());
+                } else if all && ((k + 1) % 10 == 0 || k + 1 == names.len()) {
+                    eprintln!("rendered {} of {}", k + 1, names.len());
                 }
             }
             if all {
-                eprintln!();
+                if terminal {
+                    eprintln!();
+                }
                 preview::write_contact_sheet(&out, &tiles, columns.unwrap_or(12) as usize)?;
             } else if let Some((_, img)) = tiles.first() {
                 preview::write_png(&out, img)?;

@@ -37,6 +37,7 @@ pub struct ScanArgs {
     gt_width: u32,
     #[arg(long, default_value_t = 480)]
     gt_height: u32,
+    /// The folder for map.bt and scan.json.
     #[arg(long)]
     out: PathBuf,
 }
