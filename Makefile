@@ -68,11 +68,16 @@ demo: setup
 
 test: setup slurm-setup
 	FOCUSNBV_REQUIRE_PYTHON=1 $(CARGO) test --release --workspace -- --test-threads=2
-	@# the OctoMap bridge once more in a debug build, where the shim checks
-	@# every word the tracer writes against its grid (FOCUSNBV_CHECKED)
-	$(CARGO) test -p octomap-sys
-	@# the API docs: a broken intra-doc link fails the tests
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --no-deps --workspace
+	@# the OctoMap bridge's tests once more with the shim checking every word
+	@# the tracer writes against its grid (FOCUSNBV_CHECKED); release and
+	@# --workspace, so that only octomap-sys is compiled again (a debug build,
+	@# or -p alone, resolves other features and compiles its dependencies anew)
+	$(CARGO) test --release --workspace --features octomap-sys/checked --test bridge --test edges
+	@# the API docs: a broken intra-doc link fails the tests (--release: the
+	@# build scripts and proc-macros already built above serve it)
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --release --no-deps --workspace
+	@# the figures the docs quote are the committed runs' (results/builtins)
+	$(PYTHON) scripts/doc_figures.py --check
 	$(MAKE) --no-print-directory test-slurm
 	$(MAKE) --no-print-directory soak
 

@@ -27,7 +27,10 @@ fn embed_commit() {
     }
     let commit = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".into());
     // tracked files only: the campaign and results folders a user writes do not count
-    let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    // without optional locks: a plain `git status` may refresh .git/index,
+    // which is watched above, and every build would then run this again
+    let dirty =
+        git(&["--no-optional-locks", "status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
     println!("cargo::rustc-env=FOCUSNBV_GIT_COMMIT={commit}");
     println!("cargo::rustc-env=FOCUSNBV_GIT_DIRTY={dirty}");
 }
