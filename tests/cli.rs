@@ -440,3 +440,16 @@ fn a_finished_campaign_submits_no_empty_job_array() {
     assert!(stdout.contains("nothing to submit"), "{stdout}");
     assert!(!out.join("slurm").exists(), "no batch script");
 }
+
+/// `objects preview --all` into a log: a progress line every 10 objects and
+/// the last, no carriage returns.
+#[test]
+fn a_preview_of_the_library_reports_progress_in_lines_when_not_on_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("all.png");
+    let (code, _, err) = focusnbv(&["objects", "preview", "--all", "--size", "24", "--out", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains('\r') && err.ends_with('\n'), "{err:?}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert!(lines.len() >= 11 && lines.last() == Some(&"rendered 114 of 114"), "{lines:?}");
+}

@@ -9,25 +9,27 @@
 
 use std::process::{Child, Command};
 use std::sync::mpsc::{channel, Sender};
-use std::sync::{Mutex, OnceLock};
+use std::sync::Mutex;
 
 type Request = (Command, Sender<std::io::Result<Child>>);
 
-fn spawner() -> &'static Mutex<Sender<Request>> {
-    static SPAWNER: OnceLock<Mutex<Sender<Request>>> = OnceLock::new();
-    SPAWNER.get_or_init(|| {
-        let (tx, rx) = channel::<Request>();
-        std::thread::Builder::new()
-            .name("focusnbv-spawner".into())
-            .spawn(move || {
-                // never returns while the process lives: the sender is in a static
-                for (mut cmd, reply) in rx {
-                    let _ = reply.send(cmd.spawn());
-                }
-            })
-            .expect("the spawner thread starts");
-        Mutex::new(tx)
-    })
+/// The spawner thread's queue, the thread started by the first request.
+static SPAWNER: Mutex<Option<Sender<Request>>> = Mutex::new(None);
+
+fn spawner() -> std::io::Result<Sender<Request>> {
+    let mut queue = SPAWNER.lock().map_err(|_| std::io::Error::other("the spawner's lock is poisoned"))?;
+    if let Some(tx) = queue.as_ref() {
+        return Ok(tx.clone());
+    }
+    let (tx, rx) = channel::<Request>();
+    std::thread::Builder::new().name("focusnbv-spawner".into()).spawn(move || {
+        // never returns while the process lives: a sender stays in the static
+        for (mut cmd, reply) in rx {
+            let _ = reply.send(cmd.spawn());
+        }
+    })?;
+    *queue = Some(tx.clone());
+    Ok(tx)
 }
 
 /// Spawns `cmd` so that it is killed (SIGKILL) when this process dies, and
@@ -50,11 +52,7 @@ pub fn spawn_dying_with_process(mut cmd: Command) -> std::io::Result<Child> {
         });
     }
     let (tx, rx) = channel();
-    spawner()
-        .lock()
-        .map_err(|_| std::io::Error::other("the spawner's lock is poisoned"))?
-        .send((cmd, tx))
-        .map_err(|_| std::io::Error::other("the spawner thread is gone"))?;
+    spawner()?.send((cmd, tx)).map_err(|_| std::io::Error::other("the spawner thread is gone"))?;
     rx.recv().map_err(|_| std::io::Error::other("the spawner thread is gone"))?
 }
 
