@@ -80,7 +80,9 @@ sets = ["map.resolution_m=0.06", "camera.width=96", "camera.height=74", "views.p
     // every run is done: a resubmission submits nothing
     let o = focusnbv(&["campaign", spec_s, "--out", out_s, "--slurm", "--time", "00:10:00"]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("0 to run") && text.contains("not submitted"), "{text}");
+    assert!(text.contains("0 to run") && text.contains("nothing to submit"), "{text}");
+    let again = std::fs::read_to_string(out.join("slurm/campaign.sbatch")).unwrap();
+    assert_eq!(again, script, "the first array's script stays: no empty #SBATCH --array= written over it");
     // a task run again finds its run complete
     let o = focusnbv(&["campaign", "run", out_s, "--index", "2"]);
     assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("is complete"));
