@@ -62,7 +62,7 @@ $(PYENV):
 build: setup
 	$(CARGO) build --release
 
-# A short focus episode (3 NBVs, about 20 s on 2 cores once built); prints where its log is.
+# A short focus episode (3 NBVs, 15-22 s on 2 cores once built: README); prints where its log is.
 demo: setup
 	$(CARGO) run --release -- episode --robot wheeled --object chair --method focus --nbvs 3 --out out/demo
 
