@@ -66,11 +66,12 @@ octomap::OcTreeKey checked_key(const octomap::OcTree &t, const octomap::point3d 
 // NaN: OctoMap's DDA then never meets the end key and steps forever, writing
 // past its KeyRay (and the tracer past its grid). Such a ray is refused
 // before OctoMap or the tracer sees it.
-void check_ray_direction(const octomap::point3d &origin, const octomap::point3d &end, size_t point = SIZE_MAX) {
-  octomap::point3d d = end - origin;
-  const float length = (float)d.norm();
-  d /= length;
-  if (length > 0.0f && std::isfinite(d.x()) && std::isfinite(d.y()) && std::isfinite(d.z())) return;
+// `length` and `direction` are computeRayKeys' own (end - origin, its float
+// norm, the quotient); `point` names the cloud's point when there is one.
+void refuse_directionless_ray(const octomap::point3d &origin, const octomap::point3d &end, float length,
+                              const octomap::point3d &direction, size_t point = SIZE_MAX) {
+  if (length > 0.0f && std::isfinite(direction.x()) && std::isfinite(direction.y()) && std::isfinite(direction.z()))
+    return;
   std::ostringstream msg;
   msg.precision(9);
   if (point != SIZE_MAX) msg << "point " << point << ": ";
@@ -78,6 +79,14 @@ void check_ray_direction(const octomap::point3d &origin, const octomap::point3d 
       << end.x() << ", " << end.y() << ", " << end.z()
       << ") crosses voxels but its length is 0 in float: it has no direction to step along";
   throw std::invalid_argument(msg.str());
+}
+
+// The same test where the direction is not computed anyway.
+void check_ray_direction(const octomap::point3d &origin, const octomap::point3d &end, size_t point = SIZE_MAX) {
+  octomap::point3d d = end - origin;
+  const float length = (float)d.norm();
+  d /= length;
+  refuse_directionless_ray(origin, end, length, d, point);
 }
 
 // The most steps a DDA from key a to key b takes: one per key of the
@@ -183,10 +192,10 @@ struct FrameGrid {
 // Returns the ray length.
 double dda_init(const octomap::OcTree &t, const octomap::point3d &origin, const octomap::point3d &end,
                 const octomap::OcTreeKey &key_origin, int step[3], double tMax[3], double tDelta[3]) {
-  check_ray_direction(origin, end);
   octomap::point3d direction = (end - origin);
   float length = (float)direction.norm();
   direction /= length;
+  refuse_directionless_ray(origin, end, length, direction);
   const double resolution = t.getResolution();
   for (unsigned int i = 0; i < 3; ++i) {
     if (direction(i) > 0.0)
@@ -1380,8 +1389,8 @@ RayHit Tree::cast_ray_to(double ox, double oy, double oz, double dx, double dy, 
 bool Tree::compute_ray_keys_into(double ox, double oy, double oz, double ex, double ey, double ez,
                                  rust::Vec<Key> &out) const {
   out.clear();
-  for (double v : {ox, oy, oz, ex, ey, ez}) check_finite(v, "ray end");
-  // computeRayKeys' points are float: keys and direction are those of the rounded ends
+  // the ends are finite (the Rust wrapper checks); computeRayKeys' points are
+  // float: keys and direction are those of the rounded ends
   const octomap::point3d o(ox, oy, oz), e(ex, ey, ez);
   octomap::OcTreeKey ko, ke;
   if (!coordToKeyChecked(o, ko) || !coordToKeyChecked(e, ke)) return false;
