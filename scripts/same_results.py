@@ -6,8 +6,8 @@ program and machine that made it and the integration setting that must not
 matter. The result.json of each step carries a digest of every leaf's log-odds
 (`map_log_odds_digest`): where both sides have it, it is compared like any
 field, which catches what map.bt's maximum-likelihood states cannot (free-space
-log-odds that flip no state). Fields only one side records (a newer program's)
-are listed, not compared.
+log-odds that flip no state). Fields only AFTER records (a newer program's)
+are listed, not compared; a field only BEFORE has is a difference.
 
     scripts/same_results.py BEFORE_DIR AFTER_DIR
 
@@ -39,14 +39,15 @@ def load(path):
 
 
 def first_difference(a, b, where="", added=None):
-    """The first path where a and b differ; fields that only one side has (a
-    newer program's) go to `added` instead."""
+    """The first path where a and b differ; fields that only b (AFTER, a newer
+    program) has, and settings that only one side has, go to `added` instead:
+    a field AFTER lost is a difference."""
     if type(a) is not type(b):
         return where or "."
     if isinstance(a, dict):
         for k in sorted(set(a) | set(b)):
             if k not in a or k not in b:
-                if added is not None:
+                if added is not None and (k not in a or where.startswith(".config")):
                     added.add(re.sub(r"\[\d+\]", "[]", f"{where}.{k}"))
                     continue
                 return f"{where}.{k}"
@@ -101,7 +102,7 @@ def main():
             same += 1
             print(f"same     {rel}")
     if added:
-        print(f"fields only one side records (a newer program's, not compared): {', '.join(sorted(added))}")
+        print(f"fields only AFTER records (a newer program's, not compared): {', '.join(sorted(added))}")
     print(f"log-odds digests compared at every step: {digests} of {same + differ} runs")
     print(f"{same} identical, {differ} different, {missing} missing")
     sys.exit(0 if differ == 0 and missing == 0 and same > 0 else 1)
