@@ -152,21 +152,24 @@ fn a_campaign_with_no_jobs_is_refused() {
     assert!(!out.exists(), "nothing written");
 }
 
-/// A 4-NBV episode of the barrier on a coarse map and a small image, into `out`.
+/// The settings of a tiny episode: a coarse map, a small image, few views.
+const TINY: [&str; 7] = [
+    "map.resolution_m=0.06",
+    "camera.width=96",
+    "camera.height=74",
+    "views.positions=20",
+    "motion.time_limit_s=30",
+    "gt.scan_width=160",
+    "gt.scan_height=120",
+];
+
+/// A 4-NBV episode of the barrier with the [`TINY`] settings, into `out`.
 fn tiny_episode(out: &std::path::Path) -> Vec<String> {
     let mut args: Vec<String> =
         ["episode", "--robot", "wheeled", "--object", "barrier", "--method", "no_path", "--nbvs", "4"]
             .map(String::from)
             .to_vec();
-    for s in [
-        "map.resolution_m=0.06",
-        "camera.width=96",
-        "camera.height=74",
-        "views.positions=20",
-        "motion.time_limit_s=30",
-        "gt.scan_width=160",
-        "gt.scan_height=120",
-    ] {
+    for s in TINY {
         args.extend(["--set".to_string(), s.to_string()]);
     }
     args.extend(["--out".to_string(), out.display().to_string()]);
@@ -424,11 +427,13 @@ fn unknown_names_in_flags_and_specs_exit_2_and_say_what_is_expected() {
 fn a_finished_campaign_submits_no_empty_job_array() {
     let dir = tempfile::tempdir().unwrap();
     let spec = dir.path().join("spec.toml");
+    let sets: Vec<String> = std::iter::once("nbvs=1").chain(TINY).map(|s| format!("{s:?}")).collect();
     std::fs::write(
         &spec,
-        "objects = [\"builtin:barrier\"]\nmethods = [\"no_path\"]\nlog = \"none\"\nsets = [\"nbvs=1\", \
-         \"map.resolution_m=0.06\", \"camera.width=96\", \"camera.height=74\", \"views.positions=20\", \
-         \"motion.time_limit_s=30\", \"gt.scan_width=160\", \"gt.scan_height=120\"]\n",
+        format!(
+            "objects = [\"builtin:barrier\"]\nmethods = [\"no_path\"]\nlog = \"none\"\nsets = [{}]\n",
+            sets.join(", ")
+        ),
     )
     .unwrap();
     let out = dir.path().join("c");
