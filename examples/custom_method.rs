@@ -39,14 +39,14 @@ impl Strategy for HighRoad {
 #[allow(dead_code)]
 fn main() -> anyhow::Result<()> {
     use focusnbv::episode::{self, EpisodeOptions, LoadedConfig, Method, Quiet};
-    use focusnbv::sim::scene::RobotKind;
+    use focusnbv::robot::RobotSpec;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let arg = |name: &str, default: &str| {
         args.iter().position(|a| a == name).and_then(|i| args.get(i + 1)).cloned().unwrap_or(default.into())
     };
-    let robot = RobotKind::parse(&arg("--robot", "wheeled"))?;
+    let robot = RobotSpec::load(&arg("--robot", "wheeled"))?;
     let sets = vec![format!("nbvs={}", arg("--nbvs", "3"))];
-    let config = LoadedConfig::load(None, &sets)?.for_robot(robot.spec())?.config;
+    let config = LoadedConfig::load(None, &sets)?.for_robot(&robot)?.config;
     let opts = EpisodeOptions {
         robot,
         object: arg("--object", "chair"),

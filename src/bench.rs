@@ -165,19 +165,20 @@ pub fn perception(frames: usize) -> Result<BenchResults> {
 pub fn control() -> Result<BenchResults> {
     use crate::control::Task;
     use crate::motion::{controller_for, drive, robot_scene, MotionLimits, Watch};
-    use crate::sim::scene::{cluttered, RobotKind};
+    use crate::sim::scene::cluttered;
     use nalgebra::{Point3, Vector3};
     let mut out = BenchResults::new();
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+    for name in crate::robot::description::builtin_names() {
+        let kind = crate::robot::RobotSpec::load(&name)?;
         let a = 60f64.to_radians();
-        let z = kind.spec().view_height_m;
+        let z = kind.view_height_m;
         let target = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), z);
         let direction = Vector3::new(-a.cos(), -a.sin(), 0.0);
-        let cfg = crate::episode::LoadedConfig::load(None, &[])?.for_robot(kind.spec())?.config;
+        let cfg = crate::episode::LoadedConfig::load(None, &[])?.for_robot(&kind)?.config;
         let obstacles = cluttered();
         let mut ccfg = cfg.controller;
         ccfg.constraints = Default::default(); // every group on
-        let (mut scene, robot) = robot_scene(kind, &obstacles, cfg.camera, None)?;
+        let (mut scene, robot) = robot_scene(&kind, &obstacles, cfg.camera, None)?;
         let solids = obstacles.iter().map(|o| o.solid()).collect();
         let c = controller_for(&robot, ccfg, solids, &cfg.camera)?;
         let mut task = Task { position: target, direction, focus: Some(Point3::new(0.0, 0.0, 1.0)) };
@@ -193,8 +194,8 @@ pub fn control() -> Result<BenchResults> {
             rows.push(o.qp.b.len() as f64);
             Ok(())
         })?;
-        out.insert(format!("qp_{}_ms", kind.name()), median(&times));
-        out.insert(format!("qp_{}_rows", kind.name()), median(&rows));
+        out.insert(format!("qp_{}_ms", kind.name), median(&times));
+        out.insert(format!("qp_{}_rows", kind.name), median(&rows));
     }
     Ok(out)
 }
@@ -323,20 +324,22 @@ pub struct SweepOptions {
 /// its view space, each from the home pose or (`chained`) from where the last
 /// one ended, with the episode's controller and limits, in the given obstacles.
 pub fn sweep(
-    kind: crate::sim::scene::RobotKind,
+    kind: &crate::robot::RobotRef,
     obstacles: Vec<crate::sim::scene::Obstacle>,
     opts: SweepOptions,
     sets: &[String],
     mut progress: impl FnMut(&SweepRow),
 ) -> Result<Vec<SweepRow>> {
     use crate::control::Task;
-    use crate::motion::{controller_for, drive, robot_scene, Watch};
-    let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(kind.spec())?.config;
+    use crate::motion::{controller_for, drive, robot_scene, Termination, Watch};
+    let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(kind)?.config;
     let views = view_space::generate(&cfg.views);
     let (mut scene, robot) = robot_scene(kind, &obstacles, cfg.camera, None)?;
     let solids = obstacles.iter().map(|o| o.solid()).collect();
     let c = controller_for(&robot, cfg.controller, solids, &cfg.camera)?;
     let watch = Watch::new(&scene, obstacles.len());
+    // a view above or below what the camera can reach is unreachable, not a stall
+    let (z_lo, z_hi) = robot.camera_height_range(&mut scene, 4000);
     let mut rows = vec![];
     let focus = opts.focus_center.then(|| nalgebra::Point3::new(0.0, 0.0, cfg.views.height_m));
     let chosen: Vec<_> = views.iter().step_by(opts.every.max(1)).collect();
@@ -353,16 +356,24 @@ pub fn sweep(
         let mut task = Task { position: v.pose.position, direction: v.pose.optical_axis(), focus };
         let st = drive(&mut scene, &robot, &c, &mut task, &cfg.motion, &watch, |_, _, _| Ok(()))?;
         let (p, l) = (task.position, task.direction);
+        let (mut termination, mut unreachable) = (st.termination, st.unreachable);
+        if termination != Termination::Converged && unreachable.is_none() && !(z_lo - TOL..=z_hi + TOL).contains(&p.z) {
+            termination = Termination::Unreachable;
+            unreachable = Some(format!(
+                "the view is at {:.3} m; the camera reaches {z_lo:.3}-{z_hi:.3} m over the arm's joint space",
+                p.z
+            ));
+        }
         let row = SweepRow {
             view: v.id,
             target: [p.x, p.y, p.z],
             direction: [l.x, l.y, l.z],
-            termination: st.termination,
+            termination,
             sim_time_s: st.sim_time_s,
             position_error_m: st.final_position_error_m,
             direction_error: st.final_direction_error,
             contacts: st.robot_obstacle_contacts,
-            unreachable: st.unreachable,
+            unreachable,
             final_q: robot.q(&scene).iter().cloned().collect(),
         };
         progress(&row);
@@ -370,6 +381,10 @@ pub fn sweep(
     }
     Ok(rows)
 }
+
+/// How far (m) past the sampled camera heights a view still counts as
+/// within reach: the sample's extremes are a little inside the true ones.
+const TOL: f64 = 0.01;
 
 fn gcd(a: usize, b: usize) -> usize {
     if b == 0 {

@@ -13,13 +13,14 @@ use crate::episode::overview::Overview;
 use crate::error::{Error, Result};
 use crate::motion::{self, MotionLimits, MotionStats, Watch};
 use crate::robot::Robot;
-use crate::sim::scene::{Obstacle, RobotKind, Scene};
+use crate::robot::RobotRef;
+use crate::sim::scene::{Obstacle, Scene};
 
 /// What a goto runs: the robot, the camera's target and the settings it runs under.
 #[derive(Debug, Clone)]
 pub struct GotoOptions {
     /// Which robot drives.
-    pub robot: RobotKind,
+    pub robot: RobotRef,
     /// Target camera position, world frame (m).
     pub target: Point3<f64>,
     /// Target optical axis (any non-zero length: normalised by `run`).
@@ -44,9 +45,9 @@ pub struct GotoOptions {
 
 impl GotoOptions {
     /// The episode's defaults for this robot: the same controller, limits and camera.
-    pub fn new(robot: RobotKind, target: Point3<f64>, direction: Vector3<f64>) -> Self {
+    pub fn new(robot: RobotRef, target: Point3<f64>, direction: Vector3<f64>) -> Self {
         let cfg = crate::episode::LoadedConfig::load(None, &[])
-            .and_then(|l| l.for_robot(robot.spec()))
+            .and_then(|l| l.for_robot(&robot))
             .map(|l| l.config)
             .unwrap_or_default();
         Self::from_config(robot, target, direction, cfg)
@@ -54,17 +55,17 @@ impl GotoOptions {
 
     /// The episode's settings with `sets` (`KEY=VALUE`, as `episode --set`) applied.
     pub fn with_settings(
-        robot: RobotKind,
+        robot: RobotRef,
         target: Point3<f64>,
         direction: Vector3<f64>,
         sets: &[String],
     ) -> Result<Self> {
-        let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(robot.spec())?.config;
+        let cfg = crate::episode::LoadedConfig::load(None, sets)?.for_robot(&robot)?.config;
         Ok(Self::from_config(robot, target, direction, cfg))
     }
 
     fn from_config(
-        robot: RobotKind,
+        robot: RobotRef,
         target: Point3<f64>,
         direction: Vector3<f64>,
         cfg: crate::episode::EpisodeConfig,
@@ -90,7 +91,7 @@ impl GotoOptions {
 #[derive(Debug, Clone, Serialize)]
 pub struct GotoReport {
     /// The robot's name.
-    pub robot: &'static str,
+    pub robot: String,
     /// Target camera position (m).
     pub target: [f64; 3],
     /// Target optical axis, normalised.
@@ -119,7 +120,7 @@ pub struct GotoReport {
 
 /// The object-free scene of a goto: the robot (at its start) and the obstacles.
 pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
-    motion::robot_scene(opts.robot, &opts.obstacles, opts.camera, opts.start.as_deref())
+    motion::robot_scene(&opts.robot, &opts.obstacles, opts.camera, opts.start.as_deref())
 }
 
 /// One control step of a goto (a row of `trace.csv`).
@@ -242,7 +243,7 @@ pub fn run_traced(
     let l = cam.optical_axis();
     let q = robot.q(&scene);
     let report = GotoReport {
-        robot: opts.robot.name(),
+        robot: opts.robot.name.clone(),
         target: [opts.target.x, opts.target.y, opts.target.z],
         direction: [task.direction.x, task.direction.y, task.direction.z],
         focus: opts.focus.map(|f| [f.x, f.y, f.z]),

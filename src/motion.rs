@@ -11,22 +11,23 @@ use crate::config::CameraConfig;
 use crate::control::{task_error, ControlOutput, Controller, ControllerConfig, Task};
 use crate::error::{Error, Result};
 use crate::geometry::Solid;
+use crate::robot::RobotRef;
 use crate::robot::{KinematicState, Robot};
 use crate::sim::objects::Object;
-use crate::sim::scene::{Obstacle, RobotKind, Scene, SceneSpec, ROBOT_GEOM_GROUP};
+use crate::sim::scene::{Obstacle, Scene, SceneSpec, ROBOT_GEOM_GROUP};
 
 /// A scene of the robot among `obstacles`, without an object (goto, sweeps,
 /// benchmarks), the robot at `start` (base x, y, yaw, arm...) or at home.
 pub fn robot_scene(
-    kind: RobotKind,
+    robot: &RobotRef,
     obstacles: &[Obstacle],
     camera: CameraConfig,
     start: Option<&[f64]>,
 ) -> Result<(Scene, Robot)> {
     let empty = Object { name: "none".into(), parts: vec![] };
-    let spec = SceneSpec { object: &empty, robot: Some(kind), obstacles: obstacles.to_vec(), camera, scan_rig: false };
+    let spec = SceneSpec { object: &empty, robot: Some(robot), obstacles: obstacles.to_vec(), camera, scan_rig: false };
     let mut scene = Scene::build(&spec)?;
-    let robot = Robot::resolve(&scene, kind)?;
+    let robot = Robot::resolve(&scene, robot)?;
     match start {
         Some(q) if q.len() == robot.n => robot.set_q(&mut scene, q),
         Some(q) => {
@@ -47,7 +48,9 @@ pub fn controller_for(
     camera: &CameraConfig,
 ) -> Result<Controller> {
     let (h, v) = (camera.hfov_deg().to_radians(), camera.vfov_deg.to_radians());
-    Ok(Controller::new(cfg, obstacles, h, v, robot.arm_limits.clone())?.with_arm_home(robot.spec.home_arm))
+    Ok(Controller::new(cfg, obstacles, h, v, robot.arm_limits.clone())?
+        .with_arm_home(&robot.spec.home_arm)
+        .with_differential_base(robot.spec.base_kind == crate::robot::BaseKind::Differential))
 }
 
 /// Obstacle distances are measured up to this (m): MuJoCo's geom distance
@@ -307,7 +310,7 @@ pub fn drive(
         let qdot: Vec<f64> = out.qdot.iter().cloned().collect();
         robot.command(scene, &qdot);
         // the legged robot trots in proportion to its base command
-        if let Some(g) = robot.spec.gait {
+        if let Some(g) = &robot.spec.gait {
             moving += (g.amplitude_for(qdot[0], qdot[1], qdot[2]) - moving) * g.ease_per_step;
         }
         for _ in 0..substeps {

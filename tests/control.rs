@@ -9,7 +9,8 @@ use focusnbv::goto::{self, goto_scene, GotoOptions};
 use focusnbv::motion::{self, MotionLimits, Termination, Watch};
 use focusnbv::rng::Rng;
 use focusnbv::robot::Robot;
-use focusnbv::sim::scene::{cluttered, Obstacle, RobotKind, Scene};
+use focusnbv::robot::RobotRef;
+use focusnbv::sim::scene::{cluttered, Obstacle, Scene};
 use nalgebra::{DMatrix, Point3, Vector3};
 
 fn random_q(robot: &Robot, rng: &mut Rng) -> Vec<f64> {
@@ -20,15 +21,15 @@ fn random_q(robot: &Robot, rng: &mut Rng) -> Vec<f64> {
     q
 }
 
-fn scene_for(kind: RobotKind) -> (Scene, Robot) {
-    goto_scene(&GotoOptions::new(kind, Point3::origin(), Vector3::x())).unwrap()
+fn scene_for(kind: &RobotRef) -> (Scene, Robot) {
+    goto_scene(&GotoOptions::new(kind.clone(), Point3::origin(), Vector3::x())).unwrap()
 }
 
 #[test]
 fn jacobians_match_finite_differences() {
     let h = 1e-6;
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
-        let (mut scene, robot) = scene_for(kind);
+    for kind in [wheeled(), legged()] {
+        let (mut scene, robot) = scene_for(&kind);
         let mut rng = Rng::new(5);
         for _ in 0..8 {
             let q = random_q(&robot, &mut rng);
@@ -102,9 +103,9 @@ fn jacobians_match_finite_differences() {
 }
 
 /// A view on the 3 m circle at `deg`, looking at the axis, at the robot's view height.
-fn view(kind: RobotKind, deg: f64) -> (Point3<f64>, Vector3<f64>) {
+fn view(kind: &RobotRef, deg: f64) -> (Point3<f64>, Vector3<f64>) {
     let a = deg.to_radians();
-    let z = kind.spec().view_height_m;
+    let z = kind.view_height_m;
     (Point3::new(3.0 * a.cos(), 3.0 * a.sin(), z), Vector3::new(-a.cos(), -a.sin(), 0.0))
 }
 
@@ -112,8 +113,8 @@ fn view(kind: RobotKind, deg: f64) -> (Point3<f64>, Vector3<f64>) {
 fn qp_answers_satisfy_their_constraints() {
     let hfov = 73.8f64.to_radians();
     let vfov = 60f64.to_radians();
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
-        let (mut scene, robot) = scene_for(kind);
+    for kind in [wheeled(), legged()] {
+        let (mut scene, robot) = scene_for(&kind);
         let solids: Vec<_> = cluttered().iter().map(|o| o.solid()).collect();
         let c = Controller::new(ControllerConfig::default(), solids, hfov, vfov, robot.arm_limits.clone()).unwrap();
         let mut rng = Rng::new(17);
@@ -129,7 +130,7 @@ fn qp_answers_satisfy_their_constraints() {
             q[2] = a + std::f64::consts::PI + 0.4 * (rng.uniform() - 0.5);
             robot.set_q(&mut scene, &q);
             let st = robot.state(&scene);
-            let (p, l) = view(kind, rng.uniform() * 360.0);
+            let (p, l) = view(&kind, rng.uniform() * 360.0);
             let focus = Point3::new(rng.uniform() - 0.5, rng.uniform() - 0.5, 0.5 + rng.uniform());
             let task = Task { position: p, direction: l, focus: Some(focus) };
             let (qp, info) = c.build(&st, &task);
@@ -170,19 +171,19 @@ fn qp_answers_satisfy_their_constraints() {
     }
 }
 
-fn reach(kind: RobotKind, deg: f64, obstacles: Vec<Obstacle>) -> goto::GotoReport {
+fn reach(kind: &RobotRef, deg: f64, obstacles: Vec<Obstacle>) -> goto::GotoReport {
     let (p, l) = view(kind, deg);
-    let mut opts = GotoOptions::new(kind, p, l);
+    let mut opts = GotoOptions::new(kind.clone(), p, l);
     opts.obstacles = obstacles;
     goto::run(&opts).unwrap().0
 }
 
 #[test]
 fn both_robots_reach_targets_in_free_space() {
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+    for kind in [wheeled(), legged()] {
         for deg in [30.0, -25.0] {
-            let r = reach(kind, deg, vec![]);
-            let dist = (Point3::from(r.target) - view(kind, 0.0).0).norm();
+            let r = reach(&kind, deg, vec![]);
+            let dist = (Point3::from(r.target) - view(&kind, 0.0).0).norm();
             assert!((1.0..=2.0).contains(&dist));
             assert!(r.stats.converged, "{kind:?} to {deg} deg: {:?}", r.stats.termination);
             assert!(r.stats.final_position_error_m < 0.01);
@@ -199,12 +200,12 @@ fn both_robots_reach_targets_in_free_space() {
 
 #[test]
 fn both_robots_detour_around_obstacles_without_contact() {
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
-        let home = kind.spec().home_base;
+    for kind in [wheeled(), legged()] {
+        let home = kind.home_base;
         // clockwise round the object
-        let (p, l) = view(kind, -30.0);
+        let (p, l) = view(&kind, -30.0);
         // where the base ends without obstacles
-        let free = goto::run(&GotoOptions::new(kind, p, l)).unwrap();
+        let free = goto::run(&GotoOptions::new(kind.clone(), p, l)).unwrap();
         let end = free.2.q(&free.1);
         // A post on the straight base path, half way. The wheeled base has no
         // room between its path and the forbidden region: the post sits a
@@ -214,13 +215,13 @@ fn both_robots_detour_around_obstacles_without_contact() {
         // inwards (the legged robot circulates round obstacles only).
         let mid = [(home[0] + end[0]) / 2.0, (home[1] + end[1]) / 2.0];
         let r = mid[0].hypot(mid[1]);
-        let shift = if kind == RobotKind::Wheeled { -0.1 } else { 0.1 };
+        let shift = if kind.name == "wheeled" { -0.1 } else { 0.1 };
         let c = [mid[0] * (r + shift) / r, mid[1] * (r + shift) / r];
         let post = Obstacle::Cylinder { center_xy: c, radius: 0.15, height: 1.2 };
-        let sphere = kind.spec().base_spheres[0].radius;
+        let sphere = kind.base_spheres[0].radius;
         let straight = segment_point_distance([home[0], home[1]], [end[0], end[1]], c);
         assert!(straight < 0.15 + sphere, "{kind:?}: the straight path collides");
-        let mut opts = GotoOptions::new(kind, p, l);
+        let mut opts = GotoOptions::new(kind.clone(), p, l);
         opts.obstacles = vec![post];
         let r = goto::run(&opts).unwrap().0;
         assert!(r.stats.converged, "{kind:?}: {:?}, error {}", r.stats.termination, r.stats.final_error);
@@ -234,7 +235,7 @@ fn both_robots_detour_around_obstacles_without_contact() {
         );
         // and views across the built-in cluttered scene, with the defaults
         for deg in [60.0, -60.0] {
-            let r = reach(kind, deg, cluttered());
+            let r = reach(&kind, deg, cluttered());
             assert!(r.stats.converged, "{kind:?} to {deg}: {:?}", r.stats.termination);
             assert_eq!(r.stats.robot_obstacle_contacts, 0, "{kind:?} to {deg}: {:?}", r.stats.contact_pairs);
             assert!(r.stats.min_obstacle_distance_m > 0.0);
@@ -247,7 +248,7 @@ fn circulation_gets_the_base_round_a_wide_obstacle() {
     // a wall across the path, away from the object (no forbidden region)
     let wall = Obstacle::Box { center: [3.4, 1.5, 0.5], half: [1.0, 0.1, 0.5], yaw_rad: 0.0 };
     let run = |circulation: bool| {
-        let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(3.0, 3.0, 0.45), -Vector3::x());
+        let mut opts = GotoOptions::new(wheeled(), Point3::new(3.0, 3.0, 0.45), -Vector3::x());
         opts.obstacles = vec![wall];
         opts.controller.constraints.forbidden_region = false;
         opts.controller.constraints.circulation = circulation;
@@ -270,7 +271,7 @@ fn the_goto_trace_shows_the_circulation_row_the_base_command_keeps() {
     // the wide wall of the test above: the trace names the row's tangent and
     // beta where the base is near it, and the commanded base velocity keeps it
     let wall = Obstacle::Box { center: [3.4, 1.5, 0.5], half: [1.0, 0.1, 0.5], yaw_rad: 0.0 };
-    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(3.0, 3.0, 0.45), -Vector3::x());
+    let mut opts = GotoOptions::new(wheeled(), Point3::new(3.0, 3.0, 0.45), -Vector3::x());
     opts.obstacles = vec![wall];
     opts.controller.constraints.forbidden_region = false;
     opts.controller.circulation_toward_target = false;
@@ -302,9 +303,9 @@ fn visibility_run(with_constraint: bool) -> Vec<(f64, f64)> {
 }
 
 fn visibility_run_to(with_constraint: bool, deg: f64, focus: Point3<f64>) -> Vec<(f64, f64)> {
-    let kind = RobotKind::Wheeled;
-    let (p, l) = view(kind, deg);
-    let mut opts = GotoOptions::new(kind, p, l);
+    let kind = wheeled();
+    let (p, l) = view(&kind, deg);
+    let mut opts = GotoOptions::new(kind.clone(), p, l);
     opts.controller.constraints.visibility = with_constraint;
     let (mut scene, robot) = goto_scene(&opts).unwrap();
     let cam = focusnbv::config::CameraConfig::default();
@@ -344,9 +345,9 @@ fn the_soft_visibility_constraint_keeps_the_focus_point_in_view() {
 
 #[test]
 fn the_legged_trunk_oscillates_and_the_controller_converges() {
-    let kind = RobotKind::Legged;
-    let (p, l) = view(kind, 25.0);
-    let opts = GotoOptions::new(kind, p, l);
+    let kind = legged();
+    let (p, l) = view(&kind, 25.0);
+    let opts = GotoOptions::new(kind.clone(), p, l);
     let (mut scene, robot) = goto_scene(&opts).unwrap();
     let c = Controller::new(opts.controller, vec![], 1.29, 1.047, robot.arm_limits.clone()).unwrap();
     let mut task = Task { position: p, direction: l, focus: None };
@@ -373,12 +374,12 @@ fn the_legged_trunk_oscillates_and_the_controller_converges() {
 }
 
 /// Every 10th candidate view, from home or chained: how each drive ended.
-fn sweep(kind: RobotKind, scene: &str, chained: bool) -> Vec<focusnbv::bench::SweepRow> {
+fn sweep(kind: &RobotRef, scene: &str, chained: bool) -> Vec<focusnbv::bench::SweepRow> {
     let opts = focusnbv::bench::SweepOptions { chained, every: 10, focus_center: false, stride: 1 };
     sweep_with(kind, scene, opts)
 }
 
-fn sweep_with(kind: RobotKind, scene: &str, opts: focusnbv::bench::SweepOptions) -> Vec<focusnbv::bench::SweepRow> {
+fn sweep_with(kind: &RobotRef, scene: &str, opts: focusnbv::bench::SweepOptions) -> Vec<focusnbv::bench::SweepRow> {
     let obstacles = focusnbv::sim::scene::load_obstacles(scene).unwrap();
     focusnbv::bench::sweep(kind, obstacles, opts, &[], |_| {}).unwrap()
 }
@@ -391,8 +392,8 @@ fn with_the_centre_in_view_both_robots_make_long_trips_round_the_cluttered_scene
     // (12 of 20 with the paper's straight position error: it stalled against
     // the forbidden cylinder or circled the wrong way), legged 20 of 20.
     let opts = focusnbv::bench::SweepOptions { chained: true, every: 10, focus_center: true, stride: 7 };
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
-        let rows = sweep_with(kind, "cluttered", opts);
+    for kind in [wheeled(), legged()] {
+        let rows = sweep_with(&kind, "cluttered", opts);
         assert_eq!(rows.len(), 20);
         let reached = rows.iter().filter(|r| r.termination == focusnbv::motion::Termination::Converged).count();
         assert!(reached >= 19, "{kind:?}: {reached} of 20: {rows:?}");
@@ -411,7 +412,7 @@ fn a_view_straight_across_the_object_is_reached_with_the_centre_in_view() {
     // component along it, and the visibility constraint holds the camera's
     // turn; with the paper's error the camera stood pressed against the
     // cylinder (stalled after 17 s, 5.87 m short)
-    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(-3.0, 0.0, 0.45), Vector3::x());
+    let mut opts = GotoOptions::new(wheeled(), Point3::new(-3.0, 0.0, 0.45), Vector3::x());
     opts.focus = Some(Point3::new(0.0, 0.0, 0.45));
     let (r, _, _) = goto::run(&opts).unwrap();
     assert_eq!(r.stats.termination, focusnbv::motion::Termination::Converged, "{:?}", r.stats);
@@ -428,9 +429,9 @@ fn a_view_straight_across_the_object_is_reached_with_the_centre_in_view() {
 
 #[test]
 fn both_robots_reach_every_tenth_view_of_the_free_scene_from_home_and_chained() {
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+    for kind in [wheeled(), legged()] {
         for chained in [false, true] {
-            let rows = sweep(kind, "free", chained);
+            let rows = sweep(&kind, "free", chained);
             assert_eq!(rows.len(), 20);
             for r in &rows {
                 assert_eq!(
@@ -447,9 +448,9 @@ fn both_robots_reach_every_tenth_view_of_the_free_scene_from_home_and_chained() 
 
 #[test]
 fn in_the_cluttered_scene_the_robots_touch_nothing_and_reach_nearly_every_view() {
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+    for kind in [wheeled(), legged()] {
         for chained in [false, true] {
-            let rows = sweep(kind, "cluttered", chained);
+            let rows = sweep(&kind, "cluttered", chained);
             let reached = rows.iter().filter(|r| r.termination == focusnbv::motion::Termination::Converged).count();
             // measured: 19 or 20 of 20 (wheeled view 10 next to the 15 deg box
             // and legged view 90 stall from home); see docs/controller.md
@@ -461,9 +462,9 @@ fn in_the_cluttered_scene_the_robots_touch_nothing_and_reach_nearly_every_view()
 
 #[test]
 fn in_seeded_cluttered_layouts_both_robots_touch_nothing_and_reach_nearly_every_view_chained() {
-    for kind in [RobotKind::Wheeled, RobotKind::Legged] {
+    for kind in [wheeled(), legged()] {
         for scene in ["cluttered:1", "cluttered:2"] {
-            let rows = sweep(kind, scene, true);
+            let rows = sweep(&kind, scene, true);
             let reached = rows.iter().filter(|r| r.termination == focusnbv::motion::Termination::Converged).count();
             // measured over all 200 views chained: wheeled 200 and 200, legged 195 and 195
             assert!(reached >= 18, "{kind:?} {scene}: {reached} of 20: {rows:?}");
@@ -475,7 +476,7 @@ fn in_seeded_cluttered_layouts_both_robots_touch_nothing_and_reach_nearly_every_
 /// A stop request (Ctrl-C, SIGTERM) ends a goto with an error and its trace written, no report.
 #[test]
 fn a_stopped_goto_writes_its_trace_and_no_report() {
-    let opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(2.0, 0.0, 0.45), Vector3::new(-1.0, 0.0, 0.0));
+    let opts = GotoOptions::new(wheeled(), Point3::new(2.0, 0.0, 0.45), Vector3::new(-1.0, 0.0, 0.0));
     let dir = tempfile::tempdir().unwrap();
     let stop = std::sync::atomic::AtomicBool::new(true);
     let e = focusnbv::goto::run_to_dir(&opts, dir.path(), &stop).unwrap_err();
@@ -486,7 +487,7 @@ fn a_stopped_goto_writes_its_trace_and_no_report() {
 
 #[test]
 fn a_target_inside_the_forbidden_cylinder_is_reported_unreachable_with_its_residual() {
-    let mut opts = GotoOptions::new(RobotKind::Wheeled, Point3::new(2.0, 0.0, 0.45), Vector3::new(-1.0, 0.0, 0.0));
+    let mut opts = GotoOptions::new(wheeled(), Point3::new(2.0, 0.0, 0.45), Vector3::new(-1.0, 0.0, 0.0));
     opts.limits.time_limit_s = 30.0;
     let dir = tempfile::tempdir().unwrap();
     let r = focusnbv::goto::run_to_dir(&opts, dir.path(), &Default::default()).unwrap();
@@ -512,7 +513,7 @@ fn a_target_inside_the_forbidden_cylinder_is_reported_unreachable_with_its_resid
 #[test]
 fn a_sweep_stride_must_be_coprime_with_the_views_swept() {
     let opts = focusnbv::bench::SweepOptions { chained: true, every: 10, focus_center: false, stride: 4 };
-    let e = focusnbv::bench::sweep(RobotKind::Wheeled, vec![], opts, &[], |_| {}).unwrap_err().to_string();
+    let e = focusnbv::bench::sweep(&wheeled(), vec![], opts, &[], |_| {}).unwrap_err().to_string();
     assert!(e.contains("--stride 4") && e.contains("coprime with the 20 views"), "{e}");
 }
 
@@ -541,7 +542,7 @@ fn a_qp_made_infeasible_by_the_circulation_is_solved_without_it() {
     // for the rest of the sweep). The yaw is as the sweep left it, 53 turns on.
     let obstacles = focusnbv::sim::scene::load_obstacles("cluttered:1").unwrap();
     let target = Point3::new(2.121, 2.121, 0.45);
-    let mut opts = GotoOptions::new(RobotKind::Wheeled, target, Vector3::new(-1.0, -1.0, 0.0));
+    let mut opts = GotoOptions::new(wheeled(), target, Vector3::new(-1.0, -1.0, 0.0));
     opts.obstacles = obstacles.clone();
     opts.start = Some(vec![0.219, -3.385, 334.495, 0.157, 0.656, 0.706, 0.787, 0.0]);
     let (mut scene, robot) = goto_scene(&opts).unwrap();
@@ -575,7 +576,7 @@ fn the_base_settles_at_a_view_next_to_an_obstacle_as_the_circulation_fades() {
     let target = Point3::new(0.0, -3.0, 0.8);
     let direction = Vector3::new(0.0, 0.866_025_4, 0.5);
     let run = |fades: bool| {
-        let mut opts = GotoOptions::new(RobotKind::Legged, target, direction);
+        let mut opts = GotoOptions::new(legged(), target, direction);
         opts.obstacles = obstacles.clone();
         opts.controller.circulation_fades_near_target = fades;
         opts.limits.time_limit_s = 120.0;
@@ -609,7 +610,7 @@ fn the_legged_arm_is_kept_off_its_yaw_limit_on_chained_trips() {
     let target = Point3::new(-2.673_019_6, 1.361_971_5, 0.8);
     let direction = Vector3::new(0.891_006_5, -0.453_990_5, 0.0);
     let run = |posture: f64| {
-        let mut opts = GotoOptions::new(RobotKind::Legged, target, direction);
+        let mut opts = GotoOptions::new(legged(), target, direction);
         opts.obstacles = obstacles.clone();
         opts.start =
             Some(vec![2.029223, -2.434040, 13.027391, -2.617733, 0.184268, -2.839051, -0.498358, -1.004547, 0.0]);
@@ -617,7 +618,7 @@ fn the_legged_arm_is_kept_off_its_yaw_limit_on_chained_trips() {
         opts.limits.time_limit_s = 150.0;
         goto::run(&opts).unwrap().0
     };
-    let default = GotoOptions::new(RobotKind::Legged, target, direction).controller.posture_weight;
+    let default = GotoOptions::new(legged(), target, direction).controller.posture_weight;
     let held = run(default);
     assert_eq!(held.stats.termination, Termination::Converged, "{:?}", held.stats);
     assert_eq!(held.stats.robot_obstacle_contacts, 0);
@@ -635,7 +636,7 @@ fn a_held_circulation_sense_gets_the_base_past_an_obstacle_straight_in_the_way()
     let target = Point3::new(1.361_971_5, -2.673_019_6, 0.45);
     let direction = Vector3::new(-0.393_167_3, 0.771_634_3, -0.5);
     let run = |hold: f64| {
-        let mut opts = GotoOptions::new(RobotKind::Wheeled, target, direction);
+        let mut opts = GotoOptions::new(wheeled(), target, direction);
         opts.obstacles = obstacles.clone();
         opts.focus = Some(Point3::new(0.0, 0.0, 0.45));
         opts.start = Some(vec![-3.190177, 0.972305, 476.805712, 0.925594, -0.302265, 1.357071, 0.517844, -0.507885]);
@@ -643,7 +644,7 @@ fn a_held_circulation_sense_gets_the_base_past_an_obstacle_straight_in_the_way()
         opts.limits.time_limit_s = 150.0;
         goto::run(&opts).unwrap().0
     };
-    let held = run(GotoOptions::new(RobotKind::Wheeled, target, direction).controller.circulation_sense_hold);
+    let held = run(GotoOptions::new(wheeled(), target, direction).controller.circulation_sense_hold);
     assert_eq!(held.stats.termination, Termination::Converged, "{:?}", held.stats);
     assert_eq!(held.stats.robot_obstacle_contacts, 0);
     let afresh = run(0.0);
@@ -655,8 +656,8 @@ fn a_start_past_a_joint_limit_is_driven_back_by_the_relaxed_qp() {
     // the wheeled arm's second joint 0.35 rad past its upper limit: its limit
     // row asks qdot <= -0.35 rad/s, the velocity limit allows -0.1, so the QP
     // is infeasible and, unrelaxed, commanded zero velocities at every step
-    let (target, direction) = view(RobotKind::Wheeled, 20.0);
-    let mut opts = GotoOptions::new(RobotKind::Wheeled, target, direction);
+    let (target, direction) = view(&wheeled(), 20.0);
+    let mut opts = GotoOptions::new(wheeled(), target, direction);
     let (scene, robot) = goto_scene(&opts).unwrap();
     let hi = robot.arm_limits[1].1;
     let mut start: Vec<f64> = robot.q(&scene).iter().cloned().collect();
@@ -717,4 +718,12 @@ fn the_relaxed_qp_is_feasible_at_rest_and_never_softens_a_row_that_holds() {
     assert!((z[0] - 0.1).abs() < 1e-5 && z[1] <= 0.2 + 1e-6 && z[1] > 0.19, "{z:?}");
     // the slack covers the rest of the violation and no more
     assert!((z[2] - 0.4).abs() < 1e-5, "{z:?}");
+}
+
+fn wheeled() -> RobotRef {
+    focusnbv::robot::RobotSpec::load("wheeled").unwrap()
+}
+
+fn legged() -> RobotRef {
+    focusnbv::robot::RobotSpec::load("legged").unwrap()
 }

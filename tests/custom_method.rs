@@ -12,7 +12,6 @@ use std::sync::Arc;
 
 use focusnbv::episode::methods::{Leg, Planning, Strategy};
 use focusnbv::episode::{self, Method, Quiet};
-use focusnbv::sim::scene::RobotKind;
 
 /// Counts the legs the wrapped strategy hands the loop.
 struct Counted(example::HighRoad, Arc<AtomicUsize>);
@@ -46,7 +45,7 @@ fn the_guides_method_runs_an_episode_through_the_loop() {
     let counter = legs.clone();
     let method =
         Method::custom("high_road", move || Box::new(Counted(example::HighRoad::default(), counter.clone()))).unwrap();
-    let opts = common::small_options(RobotKind::Wheeled, method, dir.path(), &["nbvs=2".to_string()]);
+    let opts = common::small_options(common::wheeled(), method, dir.path(), &["nbvs=2".to_string()]);
     let stop = std::sync::atomic::AtomicBool::new(false);
     let r = episode::run(&opts, &mut Quiet, &stop).unwrap();
     assert!(r.complete);

@@ -7,10 +7,10 @@ use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method, Quiet};
-use focusnbv::sim::scene::RobotKind;
+use focusnbv::robot::RobotRef;
 
 mod common;
-use common::{result_without_wall_times, small_options};
+use common::{legged, result_without_wall_times, small_options, wheeled};
 
 /// Tight skip-if-still thresholds beside the shared small settings: the
 /// frame at each view is taken unless the last one was within 1 mm and
@@ -20,17 +20,17 @@ const STILL: [&str; 2] = ["camera.min_motion_m=0.001", "camera.min_rotation_deg=
 /// The table: its parts are thick enough that later rays do not free the
 /// voxels earlier views occupied (with thin parts OctoMap's misses can lower
 /// coverage between steps, as they do for the barrier with sampling).
-fn small(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool) -> EpisodeResult {
+fn small(kind: RobotRef, method: Method, nbvs: usize, out: &Path, mcap: bool) -> EpisodeResult {
     small_with(kind, method, nbvs, out, mcap, &[])
 }
 
-fn small_with(kind: RobotKind, method: Method, nbvs: usize, out: &Path, mcap: bool, extra: &[&str]) -> EpisodeResult {
+fn small_with(kind: RobotRef, method: Method, nbvs: usize, out: &Path, mcap: bool, extra: &[&str]) -> EpisodeResult {
     small_on(kind, method, nbvs, out, mcap, extra, 1)
 }
 
 /// `small_with` on `threads` cores (frames traced in that many shares).
 fn small_on(
-    kind: RobotKind,
+    kind: RobotRef,
     method: Method,
     nbvs: usize,
     out: &Path,
@@ -146,7 +146,7 @@ fn the_built_in_methods_complete_short_episodes() {
     let mut comp = std::collections::BTreeMap::new();
     let mut pins = std::collections::BTreeMap::new();
     for m in Method::ALL {
-        let r = small(RobotKind::Wheeled, m.clone(), 3, &dir.path().join(m.name()), false);
+        let r = small(wheeled(), m.clone(), 3, &dir.path().join(m.name()), false);
         check_steps(&r, 3);
         comp.insert(
             m.name(),
@@ -186,11 +186,11 @@ fn the_built_in_methods_complete_short_episodes() {
 #[test]
 fn the_legged_robot_completes_a_short_focus_episode() {
     let dir = tempfile::tempdir().unwrap();
-    let r = small(RobotKind::Legged, Method::Focus, 2, dir.path(), true);
+    let r = small(legged(), Method::Focus, 2, dir.path(), true);
     check_steps(&r, 2);
     assert_eq!(r.robot, "legged");
     // a rerun into the same folder replaces every output
-    let again = small(RobotKind::Legged, Method::Focus, 1, dir.path(), true);
+    let again = small(legged(), Method::Focus, 1, dir.path(), true);
     check_steps(&again, 1);
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap()).unwrap();
@@ -200,8 +200,8 @@ fn the_legged_robot_completes_a_short_focus_episode() {
 #[test]
 fn the_same_seed_gives_the_same_metrics_and_the_log_reads_back() {
     let dir = tempfile::tempdir().unwrap();
-    let a = small(RobotKind::Wheeled, Method::Focus, 2, &dir.path().join("a"), true);
-    let b = small(RobotKind::Wheeled, Method::Focus, 2, &dir.path().join("b"), false);
+    let a = small(wheeled(), Method::Focus, 2, &dir.path().join("a"), true);
+    let b = small(wheeled(), Method::Focus, 2, &dir.path().join("b"), false);
     let key = |r: &EpisodeResult| -> Vec<(Option<usize>, u64, u64, String, String)> {
         r.steps
             .iter()
@@ -346,19 +346,15 @@ fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
 fn robot_defaults_apply_where_the_user_set_nothing() {
     let set = |s: &[&str]| s.iter().map(|v| v.to_string()).collect::<Vec<_>>();
     // the legged robot's views sit at 0.8 m: a band from 0.75 m is valid for it
-    let legged =
-        LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(RobotKind::Legged.spec()).unwrap();
-    assert_eq!(legged.config.views.height_m, 0.8);
-    assert_eq!(legged.config.rrt.z_min_m, 0.75);
-    assert!(legged.config.rrt.z_max_m > 0.75);
+    let leg = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(&legged()).unwrap();
+    assert_eq!(leg.config.views.height_m, 0.8);
+    assert_eq!(leg.config.rrt.z_min_m, 0.75);
+    assert!(leg.config.rrt.z_max_m > 0.75);
     // the legged trunk circulates round obstacles, not round the forbidden cylinder
-    assert!(legged.config.controller.constraints.circulation);
-    assert!(!legged.config.controller.circulate_forbidden);
+    assert!(leg.config.controller.constraints.circulation);
+    assert!(!leg.config.controller.circulate_forbidden);
     // and not for the wheeled one (0.45 m views: the band ends at 0.7 m)
-    let e = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"]))
-        .unwrap()
-        .for_robot(RobotKind::Wheeled.spec())
-        .unwrap_err();
+    let e = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(&wheeled()).unwrap_err();
     assert!(e.is_input() && e.to_string().contains("z_min_m"), "{e}");
     // user values win over robot defaults
     let w = LoadedConfig::load(
@@ -366,20 +362,18 @@ fn robot_defaults_apply_where_the_user_set_nothing() {
         &set(&["rrt.clearance_m=0.3", "views.height_m=0.5", "controller.constraints.circulation=false"]),
     )
     .unwrap()
-    .for_robot(RobotKind::Wheeled.spec())
+    .for_robot(&wheeled())
     .unwrap();
     assert_eq!(w.config.rrt.clearance_m, 0.3);
     assert_eq!(w.config.views.height_m, 0.5);
     assert!(!w.config.controller.constraints.circulation);
-    let w = LoadedConfig::load(None, &[]).unwrap().for_robot(RobotKind::Wheeled.spec()).unwrap();
-    assert_eq!(w.config.rrt.clearance_m, RobotKind::Wheeled.spec().ee_sphere.radius);
+    let w = LoadedConfig::load(None, &[]).unwrap().for_robot(&wheeled()).unwrap();
+    assert_eq!(w.config.rrt.clearance_m, wheeled().ee_sphere.radius);
     assert!(w.config.controller.constraints.circulation);
     assert!(w.config.controller.circulate_forbidden);
     // a user's value wins for the legged robot too
-    let l = LoadedConfig::load(None, &set(&["controller.circulate_forbidden=true"]))
-        .unwrap()
-        .for_robot(RobotKind::Legged.spec())
-        .unwrap();
+    let l =
+        LoadedConfig::load(None, &set(&["controller.circulate_forbidden=true"])).unwrap().for_robot(&legged()).unwrap();
     assert!(l.config.controller.circulate_forbidden);
 }
 
@@ -422,7 +416,7 @@ fn deferred_tree_updates_and_threads_give_the_same_episodes() {
         for (deferred, threads) in [(false, 1), (true, 1), (true, 3)] {
             let out = dir.path().join(format!("{}-{deferred}-{threads}", m.name()));
             let set = format!("map.deferred_tree_updates={deferred}");
-            let r = small_on(RobotKind::Wheeled, m.clone(), 2, &out, false, &[&set], threads);
+            let r = small_on(wheeled(), m.clone(), 2, &out, false, &[&set], threads);
             check_steps(&r, 2);
             assert_eq!(r.config.map.deferred_tree_updates, deferred);
             got.push((std::fs::read(out.join("map.bt")).unwrap(), results_but_wall_times(&out)));
@@ -442,9 +436,9 @@ fn deferred_tree_updates_and_threads_give_the_same_episodes() {
 fn a_planning_resolution_moves_planning_and_keeps_the_map_of_record() {
     let dir = tempfile::tempdir().unwrap();
     for m in [Method::Focus, Method::Sampling] {
-        let fine = small(RobotKind::Wheeled, m.clone(), 2, &dir.path().join(format!("{}-fine", m.name())), false);
+        let fine = small(wheeled(), m.clone(), 2, &dir.path().join(format!("{}-fine", m.name())), false);
         let out = dir.path().join(format!("{}-coarse", m.name()));
-        let coarse = small_with(RobotKind::Wheeled, m.clone(), 2, &out, false, &["map.planning_resolution_m=0.24"]);
+        let coarse = small_with(wheeled(), m.clone(), 2, &out, false, &["map.planning_resolution_m=0.24"]);
         check_steps(&coarse, 2);
         assert_eq!(coarse.config.map.planning_resolution_m, 0.24);
         let tree = octomap_sys::OcTree::read_binary(&out.join("map.bt")).unwrap();

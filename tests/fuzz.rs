@@ -12,7 +12,7 @@ use std::path::Path;
 use focusnbv::campaign::CampaignSpec;
 use focusnbv::episode::LoadedConfig;
 use focusnbv::sim::mesh_io;
-use focusnbv::sim::scene::{load_obstacles, Obstacle, RobotKind};
+use focusnbv::sim::scene::{load_obstacles, Obstacle};
 
 /// Cases per parser (each a fresh mutation of one of its seeds).
 const CASES: usize = 2000;
@@ -284,7 +284,7 @@ fn scene_files_parse_to_finite_obstacles_or_name_the_file() {
 fn configuration_files_and_set_values_parse_or_say_what_is_wrong() {
     let seed = "nbvs = 6\nseed = 3\n\n[camera]\nwidth = 320\nheight = 240\nmax_range_m = 4.5\n\n\
                 [map]\nresolution_m = 0.05\n\n[motion]\ntime_limit_s = 40.0\n";
-    let spec = RobotKind::Wheeled.spec();
+    let spec = &*wheeled();
     let (ok, err) = fuzz("case.toml", &[seed.as_bytes().to_vec()], 5, |p| {
         match LoadedConfig::load(Some(p), &[]).and_then(|c| c.for_robot(spec)) {
             Ok(_) => Ok(()),
@@ -342,4 +342,45 @@ fn scene_values_at_their_limits_are_refused_with_the_entry_named() {
         let e = load_obstacles(p.to_str().unwrap()).unwrap_err().to_string();
         assert!(e.contains("limits.toml") && e.contains(what), "{e}");
     }
+}
+
+fn wheeled() -> focusnbv::robot::RobotRef {
+    focusnbv::robot::RobotSpec::load("wheeled").unwrap()
+}
+
+/// The fenced block of `docs/robots.md` whose first line is `first`.
+fn robots_docs_block(first: &str) -> String {
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/robots.md")).unwrap();
+    docs.split("```")
+        .skip(1)
+        .step_by(2)
+        .find_map(|b| b.split_once('\n').map(|(_, body)| body).filter(|body| body.starts_with(first)))
+        .unwrap_or_else(|| panic!("docs/robots.md has no block starting with {first}"))
+        .to_string()
+}
+
+#[test]
+fn robot_descriptions_load_or_name_the_file() {
+    // the docs' robot and the built-in legged one, their models by absolute path
+    let models = tempfile::tempdir().unwrap();
+    let tiny = models.path().join("tiny_robot.xml");
+    std::fs::write(&tiny, robots_docs_block("<!-- tiny_robot.xml -->")).unwrap();
+    let docs = robots_docs_block("# tiny_robot.toml").replace("\"tiny_robot.xml\"", &format!("{:?}", tiny));
+    let root = env!("CARGO_MANIFEST_DIR");
+    let legged = std::fs::read_to_string(format!("{root}/models/robots/legged.toml"))
+        .unwrap()
+        .replace("\"../legged_manipulator.xml\"", &format!("\"{root}/models/legged_manipulator.xml\""));
+    let camera = focusnbv::config::CameraConfig::default();
+    let (ok, err) = fuzz("robot.toml", &[docs.into_bytes(), legged.into_bytes()], 7, |p| {
+        let spec = match focusnbv::robot::RobotSpec::from_file(p) {
+            Ok(s) => std::sync::Arc::new(s),
+            Err(e) => return Err(names_file(e, p)),
+        };
+        match focusnbv::motion::robot_scene(&spec, &[], camera, None) {
+            Ok(_) => Ok(()),
+            // what the model refuses names the description too
+            Err(e) => Err(names_file(e, p)),
+        }
+    });
+    assert!(ok > 0 && err > 0, "{ok} accepted, {err} refused");
 }

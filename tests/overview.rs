@@ -9,14 +9,13 @@ use std::process::Command;
 use std::sync::atomic::AtomicBool;
 
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method, Quiet};
-use focusnbv::sim::scene::RobotKind;
 
 mod common;
-use common::{result_without_wall_times, small_options};
+use common::{legged, result_without_wall_times, small_options, wheeled};
 
 fn options(method: Method, out: &Path, extra: &[&str], video: Option<PathBuf>) -> EpisodeOptions {
     let sets: Vec<String> = ["nbvs=2"].iter().chain(extra).map(|s| s.to_string()).collect();
-    EpisodeOptions { video, ..small_options(RobotKind::Wheeled, method, out, &sets) }
+    EpisodeOptions { video, ..small_options(wheeled(), method, out, &sets) }
 }
 
 fn run(opts: &EpisodeOptions) -> EpisodeResult {
@@ -188,7 +187,7 @@ fn an_mp4_needs_ffmpeg_and_says_which_package() {
         [["log.video_speed=100", "log.overview_period_s=1"], ["log.video_speed=1", "log.overview_period_s=0.05"]]
     {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        let e = LoadedConfig::load(None, &sets).and_then(|c| c.for_robot(RobotKind::Wheeled.spec())).err().unwrap();
+        let e = LoadedConfig::load(None, &sets).and_then(|c| c.for_robot(&wheeled())).err().unwrap();
         assert!(e.to_string().contains("log."), "{e}");
     }
 }
@@ -212,15 +211,13 @@ fn an_exported_scene_loads_and_steps_in_mujocos_python_package() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    for (robot, object, scene) in
-        [(RobotKind::Wheeled, "table", "cluttered"), (RobotKind::Legged, "airplane/0", "free")]
-    {
+    for (robot, object, scene) in [(wheeled(), "table", "cluttered"), (legged(), "airplane/0", "free")] {
         let mut opts = options(Method::Focus, &dir.path().join("ep"), &[], None);
-        opts.robot = robot;
+        opts.robot = robot.clone();
         opts.object = object.into();
         opts.scene = scene.into();
-        opts.config = LoadedConfig::load(None, &[]).unwrap().for_robot(robot.spec()).unwrap().config;
-        let out = dir.path().join(format!("{}-{}", robot.name(), object.replace('/', "-")));
+        opts.config = LoadedConfig::load(None, &[]).unwrap().for_robot(&robot).unwrap().config;
+        let out = dir.path().join(format!("{}-{}", robot.name, object.replace('/', "-")));
         let path = episode::export_scene(&opts, &out).unwrap();
         // the scene the episode itself runs in, the robot at home
         let own = episode::EpisodeScene::build(&opts).unwrap();

@@ -7,7 +7,7 @@ use focusnbv::map::Cloud;
 use focusnbv::sim::camera::{depth_to_cloud, DepthCamera};
 use focusnbv::sim::objects::{Object, Part};
 use focusnbv::sim::scan_rig::ScanRig;
-use focusnbv::sim::scene::{RobotKind, Scene, SceneSpec};
+use focusnbv::sim::scene::{Scene, SceneSpec};
 use nalgebra::{Point3, Vector3};
 
 fn wall_object(half_width: f64, half_height: f64, center_z: f64) -> Object {
@@ -106,10 +106,10 @@ fn the_robot_does_not_see_itself() {
     // nothing between them and the teleported camera
     let object = wall_object(0.2, 0.2, 0.2);
     let cam = CameraConfig::default();
-    let spec =
-        SceneSpec { object: &object, robot: Some(RobotKind::Wheeled), obstacles: vec![], camera: cam, scan_rig: true };
+    let robot = wheeled();
+    let spec = SceneSpec { object: &object, robot: Some(&robot), obstacles: vec![], camera: cam, scan_rig: true };
     let mut scene = Scene::build(&spec).unwrap();
-    let robot = focusnbv::robot::Robot::resolve(&scene, RobotKind::Wheeled).unwrap();
+    let robot = focusnbv::robot::Robot::resolve(&scene, &robot).unwrap();
     robot.set_home(&mut scene);
     let base = robot.spec.home_base;
     let mut cam_rig = DepthCamera::new(&scene, focusnbv::sim::scene::SCAN_CAMERA, &cam).unwrap();
@@ -153,4 +153,8 @@ fn floor_returns_and_no_returns_only_clear_space() {
     depth_to_cloud(&img, cam.max_range_m, cam.floor_z_m, &mut cloud);
     assert_eq!(cloud.num_hits(), 0);
     assert_eq!(cloud.num_free(), img.width * img.height);
+}
+
+fn wheeled() -> focusnbv::robot::RobotRef {
+    focusnbv::robot::RobotSpec::load("wheeled").unwrap()
 }

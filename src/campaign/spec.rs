@@ -10,7 +10,6 @@ use serde::{Deserialize, Serialize};
 use crate::episode::Method;
 use crate::error::{Error, Result};
 use crate::sim::objects::BUILTIN;
-use crate::sim::scene::RobotKind;
 
 /// What a campaign runs: every combination of its lists, per variant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -173,7 +172,7 @@ impl CampaignSpec {
             return Err(Error::Input(format!("list '{}': expected all or authors", r.list)));
         }
         for robot in &r.robots {
-            RobotKind::parse(robot)?;
+            crate::robot::RobotSpec::load(robot)?;
         }
         for m in &r.methods {
             Method::parse(m)?;
@@ -237,8 +236,8 @@ impl CampaignSpec {
         for sets in r.variants.values() {
             let all = [self.log_sets(), r.sets.clone(), sets.clone()].concat();
             for robot in &r.robots {
-                let kind = RobotKind::parse(robot)?;
-                crate::episode::LoadedConfig::load_profile(profile, None, &all)?.for_robot(kind.spec())?;
+                let spec = crate::robot::RobotSpec::load(robot)?;
+                crate::episode::LoadedConfig::load_profile(profile, None, &all)?.for_robot(&spec)?;
             }
         }
         Ok((r, notes))
@@ -330,11 +329,12 @@ pub fn label(s: &str) -> String {
 }
 
 impl Run {
-    /// `runs/<variant>/<robot>/<scene>/<object>/<method>/seed-<s>` under the campaign folder.
+    /// `runs/<variant>/<robot>/<scene>/<object>/<method>/seed-<s>` under the
+    /// campaign folder (a robot given as a description file by its file's stem).
     pub fn dir(&self, root: &Path) -> PathBuf {
         root.join("runs")
             .join(&self.variant)
-            .join(&self.robot)
+            .join(label(&self.robot))
             .join(label(&self.scene))
             .join(label(&self.object))
             .join(&self.method)
@@ -343,7 +343,14 @@ impl Run {
 
     /// A short name for progress lines.
     pub fn short(&self) -> String {
-        format!("{}/{}/{}/{}/{}", self.variant, self.robot, label(&self.scene), label(&self.object), self.method)
+        format!(
+            "{}/{}/{}/{}/{}",
+            self.variant,
+            label(&self.robot),
+            label(&self.scene),
+            label(&self.object),
+            self.method
+        )
     }
 
     /// The `focusnbv episode` arguments of this run.

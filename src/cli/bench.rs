@@ -2,7 +2,8 @@
 //! control) and the sweep to the candidate views.
 
 use anyhow::Context;
-use focusnbv::sim::scene::{load_obstacles, RobotKind};
+use focusnbv::robot::RobotSpec;
+use focusnbv::sim::scene::load_obstacles;
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 enum BenchWhat {
@@ -24,8 +25,8 @@ pub struct BenchArgs {
     /// Frames per measurement.
     #[arg(long, default_value_t = 24)]
     frames: usize,
-    /// sweep: the robot.
-    #[arg(long, value_parser = ["wheeled", "legged"], default_value = "wheeled")]
+    /// sweep: the robot, a built-in's name (wheeled, legged) or a description file (.toml; docs/robots.md).
+    #[arg(long, default_value = "wheeled")]
     robot: String,
     /// sweep: free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.
     #[arg(long, default_value = "free")]
@@ -82,9 +83,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
 /// Drives to the candidate views and prints a line per view and the counts.
 fn sweep(args: BenchArgs) -> anyhow::Result<()> {
     let BenchArgs { json, robot, scene, chained, every, focus_center, stride, sets, .. } = args;
-    let kind = RobotKind::parse(&robot)?;
+    let kind = RobotSpec::load(&robot)?;
     let opts = focusnbv::bench::SweepOptions { chained, every, focus_center, stride };
-    let rows = focusnbv::bench::sweep(kind, load_obstacles(&scene)?, opts, &sets, |r| {
+    let rows = focusnbv::bench::sweep(&kind, load_obstacles(&scene)?, opts, &sets, |r| {
         if !json {
             println!(
                 "view {:>3}  {:<11} {:>6.1} s  position {:.4} m  direction {:.4}  contacts {}{}",

@@ -5,13 +5,14 @@ use std::path::{Path, PathBuf};
 
 use focusnbv::episode::config::Profile;
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method};
-use focusnbv::sim::scene::RobotKind;
+use focusnbv::robot::RobotSpec;
 
 use super::common::{print_video, stop_requests, Bar, ObjectArgs};
 
 #[derive(clap::Args)]
 pub struct EpisodeArgs {
-    #[arg(long, value_parser = ["wheeled", "legged"])]
+    /// The robot: a built-in's name (wheeled, legged) or a robot description file (.toml; docs/robots.md).
+    #[arg(long)]
     robot: String,
     /// A built-in name, a library name CATEGORY/N or a path to an .obj, .stl or .ply mesh.
     #[arg(long)]
@@ -75,7 +76,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
         threads,
         out,
     } = args;
-    let kind = RobotKind::parse(&robot)?;
+    let kind = RobotSpec::load(&robot)?;
     let method = Method::parse(&method)?;
     let mut sets = [object_args.sets(), sets].concat();
     if let Some(n) = nbvs {
@@ -84,8 +85,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     if let Some(s) = seed {
         sets.push(format!("seed={s}"));
     }
-    let loaded =
-        LoadedConfig::load_profile(Profile::parse(&profile)?, config.as_deref(), &sets)?.for_robot(kind.spec())?;
+    let loaded = LoadedConfig::load_profile(Profile::parse(&profile)?, config.as_deref(), &sets)?.for_robot(&kind)?;
     let opts = EpisodeOptions {
         robot: kind,
         object,

@@ -4,14 +4,16 @@
 use std::path::PathBuf;
 
 use focusnbv::goto::{self, GotoOptions};
-use focusnbv::sim::scene::{load_obstacles, RobotKind};
+use focusnbv::robot::RobotSpec;
+use focusnbv::sim::scene::load_obstacles;
 use nalgebra::Point3;
 
 use super::common::{parse_vec3, print_video, stop_requests};
 
 #[derive(clap::Args)]
 pub struct GotoArgs {
-    #[arg(long, value_parser = ["wheeled", "legged"])]
+    /// The robot: a built-in's name (wheeled, legged) or a robot description file (.toml; docs/robots.md).
+    #[arg(long)]
     robot: String,
     /// Target camera position X,Y,Z (m).
     #[arg(long, allow_hyphen_values = true)]
@@ -48,7 +50,7 @@ pub struct GotoArgs {
 
 pub fn run(args: GotoArgs) -> anyhow::Result<()> {
     let GotoArgs { robot, target, direction, focus, scene, without, time_limit, start, sets, video, out } = args;
-    let kind = RobotKind::parse(&robot)?;
+    let kind = RobotSpec::load(&robot)?;
     let (p, d) = (parse_vec3("--target", &target)?.into(), parse_vec3("--direction", &direction)?);
     let mut opts = GotoOptions::with_settings(kind, p, d, &sets)?;
     opts.start = start;

@@ -11,6 +11,7 @@ mod episode;
 mod goto;
 mod objects;
 mod report;
+mod robot;
 mod scan;
 mod scene;
 
@@ -50,6 +51,9 @@ enum Command {
     Config(config::ConfigArgs),
     /// The object library: list, export, preview.
     Objects(objects::ObjectsArgs),
+    /// The robots: list the built-ins, check a description against its
+    /// model, propose collision spheres from a model's geoms.
+    Robot(robot::RobotArgs),
     /// Benchmarks of the hot paths (medians in milliseconds).
     Bench(bench::BenchArgs),
 }
@@ -65,6 +69,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Scene(args) => scene::run(args),
         Command::Config(args) => config::run(args),
         Command::Objects(args) => objects::run(args),
+        Command::Robot(args) => robot::run(args),
         Command::Bench(args) => bench::run(args),
     }
 }

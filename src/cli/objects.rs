@@ -7,7 +7,7 @@ use anyhow::Context;
 use clap::Subcommand;
 use focusnbv::episode::{EpisodeConfig, LoadedConfig};
 use focusnbv::evaluation::ground_truth::{surface_keys, GroundTruth};
-use focusnbv::sim::scene::RobotKind;
+use focusnbv::robot::RobotSpec;
 use focusnbv::sim::{mesh_io, objects, preview, procedural};
 use serde::Serialize;
 
@@ -80,7 +80,7 @@ enum ObjectsCommand {
 
 /// The episode configuration the objects are sized with (the wheeled robot's).
 fn object_cfg(sets: Vec<String>) -> anyhow::Result<EpisodeConfig> {
-    Ok(LoadedConfig::load(None, &sets)?.for_robot(RobotKind::Wheeled.spec())?.config)
+    Ok(LoadedConfig::load(None, &sets)?.for_robot(&*RobotSpec::load("wheeled")?)?.config)
 }
 
 pub fn run(args: ObjectsArgs) -> anyhow::Result<()> {

@@ -4,13 +4,14 @@
 use std::path::PathBuf;
 
 use focusnbv::episode::{self, EpisodeOptions, LoadedConfig, Method};
-use focusnbv::sim::scene::RobotKind;
+use focusnbv::robot::RobotSpec;
 
 use super::common::ObjectArgs;
 
 #[derive(clap::Args)]
 pub struct SceneArgs {
-    #[arg(long, value_parser = ["wheeled", "legged"])]
+    /// The robot: a built-in's name (wheeled, legged) or a robot description file (.toml; docs/robots.md).
+    #[arg(long)]
     robot: String,
     /// A built-in name, a library name CATEGORY/N or a path to an .obj, .stl or .ply mesh.
     #[arg(long)]
@@ -30,9 +31,9 @@ pub struct SceneArgs {
 
 pub fn run(args: SceneArgs) -> anyhow::Result<()> {
     let SceneArgs { robot, object, scene, sets, object_args, out } = args;
-    let kind = RobotKind::parse(&robot)?;
+    let kind = RobotSpec::load(&robot)?;
     let sets = [object_args.sets(), sets].concat();
-    let loaded = LoadedConfig::load(None, &sets)?.for_robot(kind.spec())?;
+    let loaded = LoadedConfig::load(None, &sets)?.for_robot(&kind)?;
     let opts = EpisodeOptions {
         robot: kind,
         object,

@@ -10,6 +10,7 @@
 //!       |qdot|                    <= qdot_lim            velocity limits
 //!       -lambda_phi (q - q_l) <= qdot_arm <= -lambda_phi (q - q_u)
 //!       -J_v qdot - kappa         <= lambda_v d~_v       soft visibility, kappa >= 0
+//!       n_yaw^T qdot_base         =  0                   differential base only
 //! ```
 //! with `lambda_kappa = alpha ||p~||^gamma`. Every group can be switched off;
 //! each has its file: [`task`] (the objective and its reference),
@@ -27,6 +28,7 @@ pub mod circulation;
 pub mod config;
 pub mod forbidden;
 pub mod limits;
+pub mod nonholonomic;
 pub mod posture;
 pub mod qp;
 pub mod task;
@@ -157,6 +159,8 @@ pub struct Controller {
     pub arm_limits: Vec<(f64, f64)>,
     /// The arm's home posture, for the posture term (empty: no term).
     pub arm_home: Vec<f64>,
+    /// The base cannot move sideways (a differential base): an equality row.
+    pub differential_base: bool,
     /// The circulation's sense at the last step built while the base was
     /// within D_0 of something (`circulation_sense_hold`); None otherwise.
     circulation_sense: Cell<Option<f64>>,
@@ -173,7 +177,16 @@ impl Controller {
         arm_limits: Vec<(f64, f64)>,
     ) -> Result<Self> {
         cfg.validate()?;
-        Ok(Self { cfg, obstacles, hfov, vfov, arm_limits, arm_home: vec![], circulation_sense: Cell::new(None) })
+        Ok(Self {
+            cfg,
+            obstacles,
+            hfov,
+            vfov,
+            arm_limits,
+            arm_home: vec![],
+            differential_base: false,
+            circulation_sense: Cell::new(None),
+        })
     }
 
     /// Forgets the circulation's held sense: a new motion chooses afresh.
@@ -184,6 +197,12 @@ impl Controller {
     /// Sets the arm posture the posture term pulls towards.
     pub fn with_arm_home(mut self, home: &[f64]) -> Self {
         self.arm_home = home.to_vec();
+        self
+    }
+
+    /// Makes the base differential (no sideways velocity) or not.
+    pub fn with_differential_base(mut self, differential: bool) -> Self {
+        self.differential_base = differential;
         self
     }
 
@@ -235,6 +254,9 @@ impl Controller {
         circulation::row(&mut qp, c, near, forbidden, reference.heading, reference.p_err, &self.circulation_sense);
         limits::velocity(&mut qp, c, st);
         limits::position(&mut qp, c, st, &self.arm_limits);
+        if self.differential_base {
+            nonholonomic::row(&mut qp, st);
+        }
         if let Some(f) = focus {
             info.visibility = Some(visibility::rows(&mut qp, c, st, &f, self.hfov, self.vfov));
         }

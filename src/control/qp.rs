@@ -1,9 +1,9 @@
-//! A small dense QP `min 1/2 z^T P z + q^T z  s.t.  A z <= b`, solved with
+//! A small dense QP `min 1/2 z^T P z + q^T z  s.t.  E z = 0, A z <= b`, solved with
 //! clarabel. Only finite rows are ever added: clarabel misbehaves with
 //! infinite bounds (its issues 216-218), so inactive constraints are left out.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT};
 use nalgebra::{DMatrix, DVector};
 
 use super::Constraint;
@@ -70,12 +70,23 @@ pub struct Qp {
     pub groups: Vec<Constraint>,
     /// Rows left out by [`Qp::push`] for a non-finite entry or bound.
     pub dropped: usize,
+    /// Equality rows `row . z = 0` (a differential base's no-sideways
+    /// velocity); never relaxed or left out.
+    pub eq: Vec<Vec<f64>>,
 }
 
 impl Qp {
     /// An empty QP over `n` variables: P = 0, q = 0, no rows.
     pub fn new(n: usize) -> Self {
-        Self { p: DMatrix::zeros(n, n), q: DVector::zeros(n), a: vec![], b: vec![], groups: vec![], dropped: 0 }
+        Self {
+            p: DMatrix::zeros(n, n),
+            q: DVector::zeros(n),
+            a: vec![],
+            b: vec![],
+            groups: vec![],
+            dropped: 0,
+            eq: vec![],
+        }
     }
 
     /// Number of variables.
@@ -91,6 +102,17 @@ impl Qp {
             self.a.push(row);
             self.b.push(bound);
             self.groups.push(group);
+        } else {
+            self.dropped += 1;
+        }
+    }
+
+    /// Adds `row . z = 0` (a row with a non-finite entry is left out and
+    /// counted in `dropped`).
+    pub fn push_eq(&mut self, row: Vec<f64>) {
+        debug_assert_eq!(row.len(), self.n());
+        if row.iter().all(|v| v.is_finite()) {
+            self.eq.push(row);
         } else {
             self.dropped += 1;
         }
@@ -113,6 +135,7 @@ impl Qp {
         r.p.view_mut((0, 0), (n, n)).copy_from(&self.p);
         r.q.rows_mut(0, n).copy_from(&self.q);
         r.dropped = self.dropped;
+        r.eq = self.eq.iter().map(|e| [e.as_slice(), &vec![0.0; k]].concat()).collect();
         for (i, (row, &b)) in self.a.iter().zip(&self.b).enumerate() {
             let mut long = row.clone();
             long.resize(n + k, 0.0);
@@ -143,16 +166,17 @@ impl Qp {
             b: keep.iter().map(|&i| self.b[i]).collect(),
             groups: keep.iter().map(|&i| self.groups[i]).collect(),
             dropped: self.dropped,
+            eq: self.eq.clone(),
         }
     }
 
-    /// Largest violation `row . z - bound` over the rows (<= 0 when all hold).
+    /// Largest violation `row . z - bound` over the rows, and `|row . z|`
+    /// over the equality rows (<= 0 when all hold).
     pub fn max_violation(&self, z: &[f64]) -> f64 {
-        self.a
-            .iter()
-            .zip(&self.b)
-            .map(|(r, b)| r.iter().zip(z).map(|(a, x)| a * x).sum::<f64>() - b)
-            .fold(f64::NEG_INFINITY, f64::max)
+        let dot = |r: &[f64]| r.iter().zip(z).map(|(a, x)| a * x).sum::<f64>();
+        let ineq = self.a.iter().zip(&self.b).map(|(r, b)| dot(r) - b);
+        let eq = self.eq.iter().map(|r| dot(r).abs());
+        ineq.chain(eq).fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Solves with clarabel (at most 100 iterations): the solution `z` and the status,
@@ -163,14 +187,28 @@ impl Qp {
         let sym: Vec<Vec<f64>> =
             (0..n).map(|i| (0..n).map(|j| 0.5 * (self.p[(i, j)] + self.p[(j, i)])).collect()).collect();
         let p = CscMatrix::from(&sym).to_triu();
-        let m = self.a.len();
+        let (me, m) = (self.eq.len(), self.a.len());
+        // the equality rows first (clarabel's zero cone), then the inequalities
+        let stacked: Vec<Vec<f64>>;
+        let (rows, b) = if me == 0 {
+            (&self.a, std::borrow::Cow::Borrowed(&self.b))
+        } else {
+            stacked = self.eq.iter().chain(&self.a).cloned().collect();
+            (&stacked, std::borrow::Cow::Owned(std::iter::repeat_n(0.0, me).chain(self.b.iter().cloned()).collect()))
+        };
         // (from rows, an empty A would lose its column count)
-        let a = if m > 0 { CscMatrix::from(&self.a) } else { CscMatrix::zeros((0, n)) };
+        let a = if me + m > 0 { CscMatrix::from(rows) } else { CscMatrix::zeros((0, n)) };
         let settings =
             DefaultSettingsBuilder::default().verbose(false).max_iter(100).build().map_err(|e| format!("{e:?}"))?;
-        let cones = if m > 0 { vec![NonnegativeConeT(m)] } else { vec![] };
+        let mut cones = vec![];
+        if me > 0 {
+            cones.push(ZeroConeT(me));
+        }
+        if m > 0 {
+            cones.push(NonnegativeConeT(m));
+        }
         let q: Vec<f64> = self.q.iter().cloned().collect();
-        let mut solver = DefaultSolver::new(&p, &q, &a, &self.b, &cones, settings).map_err(|e| format!("{e:?}"))?;
+        let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| format!("{e:?}"))?;
         solver.solve();
         Ok((solver.solution.x.clone(), QpStatus::from_clarabel(solver.solution.status)))
     }

@@ -187,6 +187,28 @@ fn merge(
     Ok(())
 }
 
+/// `table` without the leaves whose dotted key is in `keys` (and without
+/// sections left empty).
+fn without_keys(table: toml::Table, prefix: &str, keys: &BTreeSet<String>) -> toml::Table {
+    let mut out = toml::Table::new();
+    for (k, v) in table {
+        let path = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+        match v {
+            toml::Value::Table(t) => {
+                let t = without_keys(t, &path, keys);
+                if !t.is_empty() {
+                    out.insert(k, toml::Value::Table(t));
+                }
+            }
+            v if !keys.contains(&path) => {
+                out.insert(k, v);
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 /// Parses `KEY=VALUE` (VALUE as TOML; a bare word is a string).
 fn parse_set(s: &str) -> Result<(Vec<String>, toml::Value)> {
     let (k, v) = s.split_once('=').ok_or_else(|| bad(format!("--set '{s}': expected KEY=VALUE")))?;
@@ -324,40 +346,55 @@ impl LoadedConfig {
         Ok(Self { config, user_keys: user, file: from_file })
     }
 
-    /// Robot-specific defaults for what the user did not set: view height,
-    /// RRT* height band and clearances, circulation (and whether round the
-    /// forbidden cylinder) and task speed limit; then validated.
+    /// Robot-specific defaults for what the user did not set: the
+    /// description's `[defaults]` (circulation, task speed limit, ...), its
+    /// view height, and what follows from them where neither set it: the
+    /// RRT* height band round the view height, the RRT*'s forbidden radius
+    /// and clearance (the controller's and the end effector's sphere); then
+    /// validated.
     pub fn for_robot(mut self, spec: &RobotSpec) -> Result<Self> {
+        // keys the robot's defaults set keep their value as the user's do
+        let mut robot_keys = BTreeSet::new();
+        if !spec.defaults.is_empty() {
+            let origin = spec.description.display().to_string();
+            let mut table =
+                toml::Table::try_from(&self.config).map_err(|e| Error::Runtime(format!("configuration: {e}")))?;
+            let unset = without_keys(spec.defaults.clone(), "", &self.user_keys);
+            merge(&mut table, unset, "", &mut robot_keys, &origin)?;
+            self.config = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+                Error::input_file(&spec.description, format!("defaults: {}", e.message()))
+            })?;
+        }
+        let set = |k: &str| self.user_keys.contains(k) || robot_keys.contains(k);
         let c = &mut self.config;
-        if !self.user_keys.contains("views.height_m") {
+        if !set("views.height_m") {
             c.views.height_m = spec.view_height_m;
         }
-        if !self.user_keys.contains("rrt.z_min_m") {
+        if !set("rrt.z_min_m") {
             c.rrt.z_min_m = c.views.height_m - 0.2;
         }
-        if !self.user_keys.contains("rrt.z_max_m") {
+        if !set("rrt.z_max_m") {
             c.rrt.z_max_m = c.views.height_m + 0.25;
         }
-        if !self.user_keys.contains("controller.constraints.circulation") {
-            c.controller.constraints.circulation = spec.circulation;
-        }
-        if !self.user_keys.contains("controller.circulate_forbidden") {
-            c.controller.circulate_forbidden = spec.circulate_forbidden;
-        }
-        if !self.user_keys.contains("controller.task_speed_limit_m_s") {
-            c.controller.task_speed_limit_m_s = spec.task_speed_limit_m_s;
-        }
         // the camera keeps out of the controller's forbidden region by its sphere
-        if !self.user_keys.contains("rrt.forbidden_radius_m") {
+        if !set("rrt.forbidden_radius_m") {
             c.rrt.forbidden_radius_m = c.controller.forbidden_radius_m;
         }
-        if !self.user_keys.contains("rrt.clearance_m") {
+        if !set("rrt.clearance_m") {
             c.rrt.clearance_m = spec.ee_sphere.radius;
         }
         if let Err(e) = c.validate() {
             return Err(self.name_the_file(e));
         }
         Ok(self)
+    }
+
+    /// Checks a robot's `[defaults]`: keys of the configuration, with values of their type.
+    pub fn check_defaults(defaults: &toml::Table) -> Result<()> {
+        let mut table = toml::Table::try_from(EpisodeConfig::default()).map_err(|e| Error::Runtime(e.to_string()))?;
+        merge(&mut table, defaults.clone(), "", &mut BTreeSet::new(), "the robot's defaults")?;
+        EpisodeConfig::deserialize(toml::Value::Table(table)).map_err(|e| bad(e.message().to_string()))?;
+        Ok(())
     }
 
     /// A validation error about a key (`camera.width = ...`, or
@@ -545,7 +582,7 @@ mod tests {
     /// replaced by `--set` names only the key.
     #[test]
     fn out_of_range_values_from_a_file_name_the_file() {
-        let spec = crate::sim::scene::RobotKind::Wheeled.spec();
+        let spec = &crate::robot::RobotSpec::load("wheeled").unwrap();
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("lab.toml");
         std::fs::write(&path, "[camera]\nheight = 4\n\n[map]\nresolution_m = 0.05\n").unwrap();
@@ -567,7 +604,7 @@ mod tests {
 
     #[test]
     fn robot_defaults_fill_only_what_the_user_left_unset() {
-        let spec = crate::sim::scene::RobotKind::Legged.spec();
+        let spec = &crate::robot::RobotSpec::load("legged").unwrap();
         let l = LoadedConfig::load(None, &[]).unwrap().for_robot(spec).unwrap();
         assert_eq!(l.config.views.height_m, spec.view_height_m);
         assert!((l.config.rrt.z_min_m - (spec.view_height_m - 0.2)).abs() < 1e-12);

@@ -28,7 +28,7 @@ use crate::error::Result;
 use crate::evaluation::metrics;
 use crate::map::grid::KeyBox;
 use crate::map::Map;
-use crate::sim::scene::RobotKind;
+use crate::robot::RobotRef;
 pub use config::{EpisodeConfig, LoadedConfig};
 pub use methods::{Method, Strategy};
 use record::Segment;
@@ -42,7 +42,7 @@ use timing::{Stage, WallBreakdown};
 #[derive(Debug, Clone)]
 pub struct EpisodeOptions {
     /// Which robot reconstructs the object.
-    pub robot: RobotKind,
+    pub robot: RobotRef,
     /// Built-in object name or a path to an .obj / .stl mesh.
     pub object: String,
     /// How the robot moves between NBVs.

@@ -122,7 +122,7 @@ pub struct StepRecord {
 #[derive(Debug, Clone, Serialize)]
 pub struct EpisodeResult {
     /// The robot's name (`wheeled` or `legged`).
-    pub robot: &'static str,
+    pub robot: String,
     /// The object's name (a built-in name or the mesh file's stem).
     pub object: String,
     /// How the robot moved between NBVs.
@@ -187,9 +187,9 @@ pub struct EpisodeResult {
 
 impl EpisodeResult {
     /// An empty result for an episode about to start.
-    pub fn new(robot: &'static str, object: &str, method: Method, scene: &str, config: &EpisodeConfig) -> Self {
+    pub fn new(robot: &str, object: &str, method: Method, scene: &str, config: &EpisodeConfig) -> Self {
         Self {
-            robot,
+            robot: robot.to_string(),
             object: object.to_string(),
             method,
             seed: config.seed,

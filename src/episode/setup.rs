@@ -90,7 +90,7 @@ pub fn setup(
     cfg.validate()?;
     let EpisodeScene { object, obstacles, scene, robot } = EpisodeScene::build(opts)?;
     let solids: Vec<Solid> = obstacles.iter().map(|o| o.solid()).collect();
-    let camera = DepthCamera::new(&scene, robot.spec.camera, &cfg.camera)?;
+    let camera = DepthCamera::new(&scene, robot.spec.camera_name(), &cfg.camera)?;
     let mut map = PipelinedMap::new(Map::new(&cfg.map, &cfg.camera)?, cfg.threaded_integration)?;
     map.set_trace_threads(opts.threads)?;
     let gt = GroundTruth::build(
@@ -131,7 +131,7 @@ pub fn setup(
         log.as_ref().map(|l| l.overview()),
         opts.video.as_deref(),
     )?;
-    let mut result = EpisodeResult::new(opts.robot.name(), &object.name, opts.method.clone(), &opts.scene, &cfg);
+    let mut result = EpisodeResult::new(&opts.robot.name, &object.name, opts.method.clone(), &opts.scene, &cfg);
     result.ground_truth_voxels = gt.len();
     result.surface_voxels = gt.surface.len();
     result.observable_voxels = gt.observable_len;
@@ -179,15 +179,15 @@ impl EpisodeScene {
         let object = objects::resolve(&opts.object, &cfg.object, &cfg.fit())?;
         let obstacles = load_obstacles(&opts.scene)?;
         let mut scene = Scene::build(&Self::spec(opts, &object, &obstacles))?;
-        let robot = Robot::resolve(&scene, opts.robot)?;
+        let robot = Robot::resolve(&scene, &opts.robot)?;
         robot.set_home(&mut scene);
         Ok(Self { object, obstacles, scene, robot })
     }
 
-    fn spec<'a>(opts: &EpisodeOptions, object: &'a Object, obstacles: &[Obstacle]) -> SceneSpec<'a> {
+    fn spec<'a>(opts: &'a EpisodeOptions, object: &'a Object, obstacles: &[Obstacle]) -> SceneSpec<'a> {
         SceneSpec {
             object,
-            robot: Some(opts.robot),
+            robot: Some(&opts.robot),
             obstacles: obstacles.to_vec(),
             camera: opts.config.camera,
             scan_rig: false,

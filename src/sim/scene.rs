@@ -9,6 +9,7 @@ use mujoco_rs::prelude::*;
 
 use crate::config::CameraConfig;
 use crate::error::{Error, Result};
+use crate::robot::{CameraMount, RobotSpec};
 use crate::sim::objects::Object;
 
 /// Geom group of robot geoms: not rendered into depth images.
@@ -18,42 +19,6 @@ pub const ROBOT_GEOM_GROUP: usize = 2;
 pub const SCAN_RIG_BODY: &str = "scan_rig";
 /// Name of the scan rig's camera.
 pub const SCAN_CAMERA: &str = "scan_camera";
-
-/// Which robot model to put in the scene.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RobotKind {
-    /// The wheeled mobile manipulator.
-    Wheeled,
-    /// The legged manipulator (quadruped with an arm).
-    Legged,
-}
-
-impl RobotKind {
-    /// The robot's MJCF file in [`models_dir`].
-    pub fn model_file(&self) -> &'static str {
-        match self {
-            RobotKind::Wheeled => "wheeled_manipulator.xml",
-            RobotKind::Legged => "legged_manipulator.xml",
-        }
-    }
-
-    /// The robot's name on the command line and in results.
-    pub fn name(&self) -> &'static str {
-        match self {
-            RobotKind::Wheeled => "wheeled",
-            RobotKind::Legged => "legged",
-        }
-    }
-
-    /// The robot of a name (`wheeled` or `legged`); an input error otherwise.
-    pub fn parse(s: &str) -> Result<Self> {
-        match s {
-            "wheeled" => Ok(RobotKind::Wheeled),
-            "legged" => Ok(RobotKind::Legged),
-            _ => Err(Error::Input(format!("unknown robot '{s}': expected wheeled or legged"))),
-        }
-    }
-}
 
 /// A static obstacle (a box or a vertical cylinder standing on the floor).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,7 +49,7 @@ pub struct SceneSpec<'a> {
     /// The object to reconstruct.
     pub object: &'a Object,
     /// The robot, if any.
-    pub robot: Option<RobotKind>,
+    pub robot: Option<&'a RobotSpec>,
     /// Static obstacles.
     pub obstacles: Vec<Obstacle>,
     /// The depth camera's settings: its vertical FoV goes to the robot's and the
@@ -137,7 +102,11 @@ fn set_camera_fovy(xml: &str, vfov_deg: f64) -> String {
                 let b = tag[a + 6..].find('"').map(|b| a + 6 + b + 1).unwrap_or(tag.len());
                 format!("{}fovy=\"{vfov_deg}\"{}", &tag[..a], &tag[b..])
             }
-            None => format!("{tag} fovy=\"{vfov_deg}\""),
+            // before a self-closing tag's '/'
+            None => match tag.strip_suffix('/') {
+                Some(open) => format!("{} fovy=\"{vfov_deg}\"/", open.trim_end()),
+                None => format!("{tag} fovy=\"{vfov_deg}\""),
+            },
         };
         out.push_str(&rest[..i]);
         out.push_str(&tag);
@@ -145,6 +114,69 @@ fn set_camera_fovy(xml: &str, vfov_deg: f64) -> String {
     }
     out.push_str(rest);
     out
+}
+
+/// The opening tag of the body `name` in an MJCF fragment: its byte range.
+fn body_tag(xml: &str, name: &str) -> Option<(usize, usize)> {
+    let mut from = 0;
+    while let Some(i) = xml[from..].find("<body").map(|i| from + i) {
+        let end = xml[i..].find('>').map(|j| i + j)?;
+        let tag = &xml[i..end];
+        if tag.contains(&format!("name=\"{name}\"")) || tag.contains(&format!("name='{name}'")) {
+            return Some((i, end + 1));
+        }
+        from = end;
+    }
+    None
+}
+
+/// The fragment with the depth camera a [`CameraMount::Body`] adds, as the
+/// mount body's first child.
+fn add_camera(xml: &str, r: &RobotSpec) -> Result<String> {
+    let CameraMount::Body { body, pos, xyaxes } = &r.camera else { return Ok(xml.to_string()) };
+    let Some((start, end)) = body_tag(xml, body) else {
+        return Err(r.error("camera.body", format!("the model {} has no body named '{body}'", r.model.display())));
+    };
+    if xml[start..end].ends_with("/>") {
+        return Err(r.error(
+            "camera.body",
+            format!("the body '{body}' is an empty element (<body .../>): the camera cannot go inside"),
+        ));
+    }
+    let v = |a: &[f64]| a.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(" ");
+    let camera = format!(
+        "<camera name=\"{}\" pos=\"{}\" xyaxes=\"{}\"/>",
+        crate::robot::description::ADDED_CAMERA,
+        v(pos),
+        v(xyaxes)
+    );
+    Ok(format!("{}{camera}{}", &xml[..end], &xml[end..]))
+}
+
+/// Velocity actuators for the controlled joints of a group whose gains the
+/// description gives (`base.kv`, `arm.kv`: for models without actuators on
+/// those joints; [`crate::robot::Robot::resolve`] refuses a joint driven twice).
+fn added_actuators(xml: &str, r: &RobotSpec) -> String {
+    let mut out = String::new();
+    let groups = [
+        (r.base_joints.as_slice(), r.base_kv.as_ref().map(|k| k.as_slice())),
+        (r.arm_joints.as_slice(), r.arm_kv.as_deref()),
+    ];
+    for (joints, kv) in groups {
+        for (j, k) in joints.iter().zip(kv.unwrap_or_default()) {
+            // a joint the model does not have gets none: the robot's
+            // resolution then names it, with the model's nearest names
+            if !xml.contains(&format!("name=\"{j}\"")) && !xml.contains(&format!("name='{j}'")) {
+                continue;
+            }
+            let _ = write!(out, "<velocity name=\"{j}_vel_added\" joint=\"{j}\" kv=\"{k}\"/>");
+        }
+    }
+    if out.is_empty() {
+        out
+    } else {
+        format!("<actuator>{out}</actuator>\n")
+    }
 }
 
 fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
@@ -183,8 +215,9 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     spec.camera.validate()?;
     let (robot, compiler) = match spec.robot {
         Some(r) => {
-            let (body, compiler) = robot_fragment(&models_dir().join(r.model_file()))?;
-            (set_camera_fovy(&body, spec.camera.vfov_deg), compiler)
+            let (body, compiler) = robot_fragment(&r.model).map_err(|e| r.error("model", e))?;
+            let body = add_camera(&body, r)?;
+            (set_camera_fovy(&body, spec.camera.vfov_deg) + &added_actuators(&body, r), compiler)
         }
         None => (String::new(), None),
     };
@@ -249,6 +282,35 @@ pub fn export(spec: &SceneSpec, state: &Scene, dir: &Path) -> Result<PathBuf> {
     Ok(path)
 }
 
+/// Every geom of the robot (the bodies under the base's first joint's root
+/// body) into [`ROBOT_GEOM_GROUP`], which the depth camera does not render,
+/// and its colliding geoms into the robot's collision classes (contype 2,
+/// conaffinity 1: with obstacles and the object, not with itself or the
+/// floor), whatever the model's own groups. Returns how many values changed.
+/// A model without the base joint is left as it is (the robot's resolution
+/// reports the missing name).
+fn mark_robot_geoms(model: &mut MjModel, robot: &RobotSpec) -> usize {
+    let Some(joint) = model.name_to_id(MjtObjBase::mjOBJ_JOINT, &robot.base_joints[0]) else { return 0 };
+    let root = model.body_rootid()[model.jnt_bodyid()[joint] as usize];
+    let ngeom = model.ffi().ngeom as usize;
+    let robot_geoms: Vec<usize> =
+        (0..ngeom).filter(|&g| model.body_rootid()[model.geom_bodyid()[g] as usize] == root).collect();
+    let mut changed = 0;
+    for &g in &robot_geoms {
+        let collides = model.geom_contype()[g] != 0 || model.geom_conaffinity()[g] != 0;
+        let mut set = |v: &mut i32, to: i32| {
+            changed += (*v != to) as usize;
+            *v = to;
+        };
+        set(&mut model.geom_group_mut()[g], ROBOT_GEOM_GROUP as i32);
+        if collides {
+            set(&mut model.geom_contype_mut()[g], 2);
+            set(&mut model.geom_conaffinity_mut()[g], 1);
+        }
+    }
+    changed
+}
+
 /// A loaded scene: the MuJoCo model and its data.
 pub struct Scene {
     /// The compiled MuJoCo model.
@@ -261,7 +323,16 @@ impl Scene {
     /// Composes and loads the scene of `spec`, kinematics computed.
     pub fn build(spec: &SceneSpec) -> Result<Self> {
         let xml = scene_xml(spec)?;
-        let model = MjModel::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not load: {e:?}")))?;
+        let mut model = MjModel::from_xml_string(&xml).map_err(|e| match spec.robot {
+            Some(r) => Error::input_file(
+                &r.description,
+                format!("the scene with this robot (model {}) does not load: {e:?}", r.model.display()),
+            ),
+            None => Error::Mujoco(format!("scene does not load: {e:?}")),
+        })?;
+        if let Some(r) = spec.robot {
+            mark_robot_geoms(&mut model, r);
+        }
         let model = Rc::new(model);
         let mut data = MjData::new(model.clone());
         data.forward();
@@ -475,6 +546,36 @@ mod tests {
         match o {
             Obstacle::Box { center, .. } => [center[0], center[1]],
             Obstacle::Cylinder { center_xy, .. } => *center_xy,
+        }
+    }
+
+    #[test]
+    fn the_field_of_view_goes_into_every_camera_tag() {
+        let xml = r#"<camera name="a" fovy="45"/><camera name="b"/><camera name="c" ></camera>"#;
+        assert_eq!(
+            set_camera_fovy(xml, 60.0),
+            r#"<camera name="a" fovy="60"/><camera name="b" fovy="60"/><camera name="c"  fovy="60"></camera>"#
+        );
+    }
+
+    /// The built-in robots' models already put their geoms in the robot's
+    /// group and collision classes: marking them changes nothing.
+    #[test]
+    fn marking_the_built_in_robots_geoms_changes_nothing() {
+        let empty = Object { name: "none".into(), parts: vec![] };
+        for name in ["wheeled", "legged"] {
+            let robot = crate::robot::RobotSpec::load(name).unwrap();
+            let spec = SceneSpec {
+                object: &empty,
+                robot: Some(&robot),
+                obstacles: vec![],
+                camera: CameraConfig::default(),
+                scan_rig: false,
+            };
+            let mut model = MjModel::from_xml_string(&scene_xml(&spec).unwrap()).unwrap();
+            assert_eq!(mark_robot_geoms(&mut model, &robot), 0, "{name}");
+            let n = (0..model.ffi().ngeom as usize).filter(|&g| model.geom_group()[g] as usize == ROBOT_GEOM_GROUP);
+            assert!(n.count() > 5, "{name}: the robot's geoms were found");
         }
     }
 

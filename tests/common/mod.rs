@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use focusnbv::episode::{EpisodeOptions, LoadedConfig, Method};
-use focusnbv::sim::scene::RobotKind;
+use focusnbv::robot::RobotRef;
 
 /// A coarse map, a small depth image, 20 view positions, a short time limit
 /// and a small reference scan: episodes of a few seconds.
@@ -29,9 +29,9 @@ pub fn cache_dir() -> PathBuf {
 
 /// The table with `robot` and `method` in the free scene, [`SMALL`] and
 /// then `sets`, on one thread, no video.
-pub fn small_options(robot: RobotKind, method: Method, out: &Path, sets: &[String]) -> EpisodeOptions {
+pub fn small_options(robot: RobotRef, method: Method, out: &Path, sets: &[String]) -> EpisodeOptions {
     let sets: Vec<String> = SMALL.iter().map(|s| s.to_string()).chain(sets.iter().cloned()).collect();
-    let config = LoadedConfig::load(None, &sets).unwrap().for_robot(robot.spec()).unwrap().config;
+    let config = LoadedConfig::load(None, &sets).unwrap().for_robot(&robot).unwrap().config;
     EpisodeOptions {
         robot,
         object: "table".into(),
@@ -79,4 +79,12 @@ pub fn result_without_wall_times(dir: &Path, ignored: &[&[&str]]) -> serde_json:
         parent.as_object_mut().unwrap_or_else(|| panic!("no object at {parents:?}")).remove(*last);
     }
     v
+}
+
+pub fn wheeled() -> RobotRef {
+    focusnbv::robot::RobotSpec::load("wheeled").unwrap()
+}
+
+pub fn legged() -> RobotRef {
+    focusnbv::robot::RobotSpec::load("legged").unwrap()
 }

@@ -1,0 +1,210 @@
+//! Robots as description files: the docs' example robot (a holonomic base,
+//! a torso lift and a pan/tilt head whose camera focusnbv adds) runs an
+//! episode; made differential, its non-holonomic row holds in simulation; the built-ins'
+//! descriptions load; bad descriptions name the file, the field and what the
+//! model has instead.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+use focusnbv::control::nonholonomic::sideways_velocity;
+use focusnbv::control::Task;
+use focusnbv::episode::{self, Method, Quiet};
+use focusnbv::motion::{self, Watch};
+use focusnbv::robot::{BaseKind, RobotSpec};
+use nalgebra::Point3;
+
+/// The fenced block of `docs/robots.md` whose first line is `first`.
+fn docs_block(first: &str) -> String {
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/robots.md")).unwrap();
+    let mut blocks = docs.split("```").skip(1).step_by(2);
+    let block = blocks
+        .find_map(|b| {
+            let body = b.split_once('\n').map(|(_, rest)| rest).unwrap_or("");
+            body.starts_with(first).then(|| body.to_string())
+        })
+        .unwrap_or_else(|| panic!("docs/robots.md has no block starting with {first}"));
+    block
+}
+
+/// The docs' example robot written into `dir` (its description, edited by
+/// `edit`): the description's path.
+fn tiny_robot(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    std::fs::write(dir.join("tiny_robot.xml"), docs_block("<!-- tiny_robot.xml -->")).unwrap();
+    let path = dir.join("tiny_robot.toml");
+    std::fs::write(&path, edit(docs_block("# tiny_robot.toml"))).unwrap();
+    path
+}
+
+#[test]
+fn the_docs_example_robot_runs_an_episode() {
+    let dir = tempfile::tempdir().unwrap();
+    let robot = RobotSpec::load(tiny_robot(dir.path(), |s| s).to_str().unwrap()).unwrap();
+    assert_eq!(robot.name, "tiny");
+    assert_eq!(robot.base_kind, BaseKind::Holonomic);
+    let out = dir.path().join("ep");
+    let opts = common::small_options(robot, Method::Focus, &out, &["nbvs=2".to_string()]);
+    let r = episode::run(&opts, &mut Quiet, &AtomicBool::new(false)).unwrap();
+    assert_eq!(r.robot, "tiny");
+    assert_eq!(r.steps.len(), 3, "the initial view and two NBVs");
+    assert!(r.coverage > r.steps[0].coverage, "the robot's moves added to the map: {:?}", r.steps);
+    assert_eq!(r.robot_obstacle_contacts, 0);
+    let converged = r.terminations.get("converged").copied().unwrap_or(0);
+    assert!(converged >= 1, "segments: {:?}", r.terminations);
+    assert!(out.join("result.json").is_file() && out.join("map.bt").is_file());
+}
+
+/// The differential base's row holds in MuJoCo: the base's measured
+/// sideways velocity stays below 1 mm/s at every control step of a motion
+/// towards a view 20 deg round the ring, where the same robot with a
+/// holonomic base moves sideways.
+#[test]
+fn a_differential_base_never_moves_sideways() {
+    let dir = tempfile::tempdir().unwrap();
+    let differential = |s: String| s.replace("kind = \"holonomic\"", "kind = \"differential\"");
+    let spec = RobotSpec::load(tiny_robot(dir.path(), differential).to_str().unwrap()).unwrap();
+    assert_eq!(spec.base_kind, BaseKind::Differential);
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+    let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
+    let a = 20f64.to_radians();
+    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
+    let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+    let limits = focusnbv::motion::MotionLimits { time_limit_s: 40.0, ..cfg.motion };
+    let watch = Watch::new(&scene, 0);
+    let start = robot.camera_pose(&scene).position;
+    let (mut worst, mut steps) = (0.0f64, 0);
+    motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
+        let qvel = scene.data.qvel();
+        let v = [qvel[robot.dof_adr[0]], qvel[robot.dof_adr[1]]];
+        let yaw = robot.q(scene)[2];
+        worst = worst.max(sideways_velocity(yaw, &v).abs());
+        steps += 1;
+        Ok(())
+    })
+    .unwrap();
+    assert!(steps > 20, "{steps} control steps");
+    assert!(worst < 1e-3, "sideways base velocity up to {worst} m/s");
+    let end = robot.camera_pose(&scene).position;
+    assert!((end - start).norm() > 0.1, "the camera moved: {start} -> {end}");
+    // the same task with the holonomic base moves sideways: the row is what held it
+    let holo = RobotSpec::load(tiny_robot(dir.path(), |s| s).to_str().unwrap()).unwrap();
+    let (mut scene, robot) = motion::robot_scene(&holo, &[], cfg.camera, None).unwrap();
+    let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
+    let mut task = Task { position, direction: task.direction, focus: None };
+    let mut sideways = 0.0f64;
+    motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
+        let qvel = scene.data.qvel();
+        let yaw = robot.q(scene)[2];
+        sideways = sideways.max(sideways_velocity(yaw, &[qvel[robot.dof_adr[0]], qvel[robot.dof_adr[1]]]).abs());
+        Ok(())
+    })
+    .unwrap();
+    assert!(sideways > 0.01, "a holonomic base moves sideways on the same task ({sideways} m/s)");
+}
+
+#[test]
+fn the_built_in_descriptions_load_and_resolve() {
+    for name in focusnbv::robot::description::builtin_names() {
+        let spec = RobotSpec::load(&name).unwrap();
+        let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+        let (_, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+        assert_eq!(robot.n, 3 + spec.arm_joints.len(), "{name}");
+    }
+    let e = RobotSpec::load("wheelie").unwrap_err().to_string();
+    assert!(e.contains("unknown robot 'wheelie'") && e.contains("wheeled") && e.contains("legged"), "{e}");
+    let e = RobotSpec::load("no/such/robot.toml").unwrap_err().to_string();
+    assert!(e.contains("no such description file"), "{e}");
+}
+
+/// A description error: the message of loading and resolving the docs'
+/// robot with `from` replaced by `to` in its description.
+fn error_with(from: &str, to: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tiny_robot(dir.path(), |s| {
+        assert!(s.contains(from), "the docs' example has no {from}");
+        s.replacen(from, to, 1)
+    });
+    let e = RobotSpec::load(path.to_str().unwrap()).and_then(|spec| {
+        let cfg = focusnbv::episode::LoadedConfig::load(None, &[])?.for_robot(&spec)?.config;
+        motion::robot_scene(&spec, &[], cfg.camera, None).map(|_| ())
+    });
+    let m = e.expect_err(&format!("{from} -> {to} was accepted")).to_string();
+    assert!(m.contains("tiny_robot.toml"), "the error does not name the description: {m}");
+    m
+}
+
+#[test]
+fn bad_descriptions_name_the_file_the_field_and_what_the_model_has() {
+    let m = error_with("\"lift\", \"pan\"", "\"lfit\", \"pan\"");
+    assert!(m.contains("arm.joints") && m.contains("'lfit'") && m.contains("nearest joints in the model: lift"), "{m}");
+    let m = error_with("joints = [\"x\", \"y\", \"yaw\"]", "joints = [\"x\", \"yaw\", \"y\"]");
+    assert!(m.contains("base.joints") && m.contains("'yaw'") && m.contains("slide"), "{m}");
+    let m = error_with("joints = [\"x\", \"y\", \"yaw\"]", "joints = [\"y\", \"x\", \"yaw\"]");
+    assert!(m.contains("base.joints") && m.contains("world axis"), "{m}");
+    let m = error_with("body = \"head\"  ", "body = \"chassis_top\"  ");
+    assert!(m.contains("camera.body") && m.contains("'chassis_top'"), "{m}");
+    // a camera on the torso is not moved by the head's joints
+    let m = error_with("body = \"head\"  ", "body = \"torso\"  ");
+    assert!(m.contains("not moved by the controlled joint 'pan'"), "{m}");
+    let m = error_with("radius = 0.12", "radius = 0.0");
+    assert!(m.contains("camera.sphere.radius") && m.contains("> 0"), "{m}");
+    let m = error_with("offset = [0.05, 0.0, 0.0], radius", "offset = [0.05, 0.0, 0.0], site = \"tip\", radius");
+    assert!(m.contains("camera.sphere"), "{m}");
+    let m = error_with(
+        "home = [0.15, 0.0, 0.0]",
+        "home = [0.15, 0.0, 0.0]\nlimits = [[0.0, 0.4], [1.0, -1.0], [-1.0, 1.0]]",
+    );
+    assert!(m.contains("arm.limits") && m.contains("'pan'") && m.contains("lower < upper"), "{m}");
+    let m = error_with("home = [0.15, 0.0, 0.0]", "home = [0.6, 0.0, 0.0]");
+    assert!(m.contains("arm.home") && m.contains("'lift'") && m.contains("outside its limits"), "{m}");
+    let m = error_with("kv = [400.0, 5.0, 5.0]\n", "");
+    assert!(m.contains("'lift' has no actuator") && m.contains("arm.kv"), "{m}");
+    let m = error_with("spheres = [{ body = \"base\"", "spheres = [{ body = \"head\"");
+    assert!(m.contains("base.spheres[0]") && m.contains("moves with the arm joint"), "{m}");
+    let m = error_with("kind = \"holonomic\"", "kind = \"tracked\"");
+    assert!(m.contains("kind") && m.contains("holonomic"), "{m}");
+    let m = error_with("[defaults.controller]", "[defaults.controler]");
+    assert!(m.contains("defaults") && m.contains("controler"), "{m}");
+    let m = error_with("kind = \"holonomic\"", "kind = \"legged\"");
+    assert!(m.contains("[gait]"), "{m}");
+    let m = error_with("view_height_m = 0.7", "view_height_m = 0.7\ncolour = \"red\"");
+    assert!(m.contains("colour"), "{m}");
+}
+
+/// A scene with a built-in robot: marking the robot's geoms changes nothing
+/// in the built-in models (they are written that way), and the docs' robot's
+/// geoms end up in the robot's group (the depth camera does not render them).
+#[test]
+fn the_robots_geoms_are_the_robots_group_whatever_the_model_says() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = RobotSpec::load(tiny_robot(dir.path(), |s| s).to_str().unwrap()).unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let (scene, _) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+    let m = &*scene.model;
+    for name in ["chassis", "mast", "neck", "head_box"] {
+        let g = m.name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_GEOM, name).unwrap();
+        assert_eq!(m.geom_group()[g] as usize, focusnbv::sim::scene::ROBOT_GEOM_GROUP, "{name}");
+        assert_eq!((m.geom_contype()[g], m.geom_conaffinity()[g]), (2, 1), "{name}");
+    }
+}
+
+/// A view above what the camera can reach is unreachable with the reason,
+/// never a stall; the same robot reaches a view at its own height.
+#[test]
+fn a_view_out_of_the_cameras_reach_is_unreachable_not_a_stall() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = RobotSpec::load(tiny_robot(dir.path(), |s| s).to_str().unwrap()).unwrap();
+    let opts = focusnbv::bench::SweepOptions { every: 100, ..Default::default() };
+    let rows = focusnbv::bench::sweep(&spec, vec![], opts, &["views.height_m=1.3".into()], |_| {}).unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r.termination, focusnbv::motion::Termination::Unreachable, "{r:?}");
+        let why = r.unreachable.as_deref().unwrap();
+        assert!(why.contains("the view is at 1.300 m") && why.contains("the camera reaches"), "{why}");
+    }
+    let rows = focusnbv::bench::sweep(&spec, vec![], opts, &[], |_| {}).unwrap();
+    assert!(rows.iter().all(|r| r.termination == focusnbv::motion::Termination::Converged), "{rows:?}");
+}
