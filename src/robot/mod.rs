@@ -325,8 +325,15 @@ impl Robot {
         let mut gait_actuators = vec![];
         let mut gait_qpos = vec![];
         if let Some(g) = &spec.gait {
-            for j in g.joints() {
+            for (j, stand) in g.joints().zip(g.standing()) {
                 let jid = names.joint("gait", j)?;
+                let r = m.jnt_range()[jid];
+                if m.jnt_limited()[jid] && !(r[0]..=r[1]).contains(&stand) {
+                    return Err(spec.error(
+                        "gait.stand",
+                        format!("'{j}' would stand at {stand}, outside its range [{}, {}]", r[0], r[1]),
+                    ));
+                }
                 gait_qpos.push(m.jnt_qposadr()[jid] as usize);
                 gait_actuators.push(match names.actuators_of(jid)[..] {
                     [a] => a,
