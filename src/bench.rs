@@ -61,6 +61,13 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
     let (mut render, mut convert, mut integrate, mut voxels) = (vec![], vec![], vec![], vec![]);
     let (mut trace, mut apply, mut steps) = (vec![], vec![], vec![]);
     let (mut render_cpu, mut integrate_cpu, mut frame_cpu) = (vec![], vec![], vec![]);
+    use crate::sim::depth_noise::{NoiseConfig, NoiseModel};
+    let models = [NoiseModel::KinectV1, NoiseModel::D435, NoiseModel::Tof];
+    let mut noise: Vec<Vec<f64>> = vec![vec![]; models.len()];
+    let mut appliers: Vec<_> = models
+        .iter()
+        .map(|&model| crate::sim::depth_noise::DepthNoise::new(NoiseConfig { model, ..Default::default() }))
+        .collect();
     for i in 0..frames {
         // forward views, stepping round the circle
         let v = &views[(i * 5 * 3) % views.len() / 5 * 5];
@@ -69,6 +76,14 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
         let (w, c) = time_wall_cpu_ms(|| rig.camera.render_into(&mut rig.scene, &mut img))?;
         render.push(w);
         render_cpu.push(c);
+        // each noise model on a copy of the frame (the cloud below is the ideal one's)
+        for (k, applier) in appliers.iter_mut().enumerate() {
+            let mut noisy = img.clone();
+            noise[k].push(time_ms(|| {
+                applier.apply(&mut noisy, i as u64);
+                Ok(())
+            })?);
+        }
         convert.push(time_ms(|| {
             depth_to_cloud(&img, camera.max_range_m, camera.floor_z_m, &mut cloud);
             Ok(())
@@ -83,6 +98,9 @@ fn perception_at(camera: &CameraConfig, frames: usize, suffix: &str, out: &mut B
         trace.push(st.trace_us * 1e-3);
         apply.push(st.update_us * 1e-3);
         steps.push(st.ray_voxels as f64);
+    }
+    for (k, name) in ["kinect_v1", "d435", "tof"].iter().enumerate() {
+        out.insert(format!("noise_{name}{suffix}_ms"), median(&noise[k]));
     }
     out.insert(format!("render{suffix}_ms"), median(&render));
     out.insert(format!("render{suffix}_cpu_ms"), median(&render_cpu));

@@ -29,6 +29,9 @@ pub struct CameraConfig {
     pub min_motion_m: f64,
     /// Rotation (degrees) above which a due frame is integrated even without `min_motion_m`.
     pub min_rotation_deg: f64,
+    /// The depth-noise model applied to every frame of an episode before it
+    /// becomes a cloud (`none`: the ideal image; docs/sensors.md).
+    pub noise: crate::sim::depth_noise::NoiseConfig,
 }
 
 impl Default for CameraConfig {
@@ -42,6 +45,7 @@ impl Default for CameraConfig {
             integration_period_s: 0.5,
             min_motion_m: 0.01,
             min_rotation_deg: 0.5,
+            noise: Default::default(),
         }
     }
 }
@@ -77,7 +81,7 @@ impl CameraConfig {
                 self.integration_period_s
             )));
         }
-        Ok(())
+        self.noise.validate()
     }
 }
 

@@ -44,6 +44,11 @@ pub struct StepRecord {
     pub free: u64,
     /// Unknown cells in the metrics box.
     pub unknown: u64,
+    /// Accuracy: the fraction of the box's occupied cells within one voxel
+    /// of the object's true surface (1 when none is occupied).
+    pub accuracy: f64,
+    /// Occupied cells in the box farther than one voxel from the surface.
+    pub stray_occupied: u64,
     /// The paper's T_comp: the method's planning wall time in the step (s).
     pub t_comp_s: f64,
     /// T_exec: simulated time of the step's motions (s).
@@ -354,6 +359,8 @@ impl Segment {
             occupied: m.occupied,
             free: m.free,
             unknown: m.unknown,
+            accuracy: m.accuracy,
+            stray_occupied: m.stray_occupied,
             t_comp_s: self.cost.t_comp_s,
             t_exec_s: self.t_exec,
             t_nbv_s: t_nbv,

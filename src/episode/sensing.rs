@@ -38,6 +38,9 @@ pub struct Sensing {
     log_depth: bool,
     log_cloud: bool,
     log_stride: usize,
+    /// The episode's seed: each frame's noise draws from it and the frame's number.
+    seed: u64,
+    noise: crate::sim::depth_noise::DepthNoise,
 }
 
 impl Sensing {
@@ -59,6 +62,8 @@ impl Sensing {
             log_depth: cfg.log.depth_images,
             log_cloud: cfg.log.clouds,
             log_stride: cfg.log.pixel_stride as usize,
+            seed: cfg.seed,
+            noise: crate::sim::depth_noise::DepthNoise::new(cfg.camera.noise),
         }
     }
 
@@ -138,6 +143,8 @@ impl Sensing {
     ) -> Result<()> {
         timer.time(Stage::Render, || self.camera.render_into(scene, &mut self.img))?;
         let c = *self.camera.config();
+        let seed = crate::sim::depth_noise::frame_seed(self.seed, self.frames as u64);
+        timer.time(Stage::Render, || self.noise.apply(&mut self.img, seed));
         timer.time(Stage::Integrate, || depth_to_cloud(&self.img, c.max_range_m, c.floor_z_m, &mut self.cloud));
         // the logged points first: the cloud's buffers go to the map thread
         let k = self.log_stride.max(1);

@@ -29,6 +29,43 @@ pub struct Metrics {
     pub free: u64,
     /// Unknown cells in the box.
     pub unknown: u64,
+    /// Accuracy (precision): the fraction of the box's occupied cells within
+    /// one voxel (their 26-neighbourhood) of the object's true surface; 1
+    /// when none is occupied. Completeness's companion: with a perfect
+    /// camera it is what the map's discretisation costs.
+    pub accuracy: f64,
+    /// Occupied cells in the box farther than one voxel from the surface.
+    pub stray_occupied: u64,
+}
+
+/// The cells of a leaf (centre key `key`, `half` and `size` as in
+/// [`compute`]) inside the box that lie farther than one voxel from every
+/// key of `surface` (sorted).
+fn stray_cells(key: &[i64; 3], half: i64, size: i64, kb: &KeyBox, surface: &[octomap_sys::Key]) -> u64 {
+    let lo: Vec<i64> = (0..3).map(|i| (key[i] - half).max(kb.min[i])).collect();
+    let hi: Vec<i64> = (0..3).map(|i| (key[i] - half + size - 1).min(kb.max[i])).collect();
+    let near = |x: i64, y: i64, z: i64| {
+        (-1..=1).any(|dx| {
+            (-1..=1).any(|dy| {
+                (-1..=1).any(|dz| {
+                    let k = [x + dx, y + dy, z + dz];
+                    k.iter().all(|v| (0..=u16::MAX as i64).contains(v))
+                        && surface
+                            .binary_search(&octomap_sys::Key { x: k[0] as u16, y: k[1] as u16, z: k[2] as u16 })
+                            .is_ok()
+                })
+            })
+        })
+    };
+    let mut stray = 0;
+    for x in lo[0]..=hi[0] {
+        for y in lo[1]..=hi[1] {
+            for z in lo[2]..=hi[2] {
+                stray += u64::from(!near(x, y, z));
+            }
+        }
+    }
+    stray
 }
 
 /// Computes the metrics. Coarse (pruned) leaves are clipped to the box and
@@ -41,7 +78,7 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth, covered: &mut C
     let mut leaves = Vec::new();
     tree.leaves_in_box(lo, hi, &mut leaves)?;
     let occ_thres = octomap_sys::logodds(tree.sensor_model().occupancy_threshold) as f32;
-    let (mut occupied, mut free, mut entropy_known) = (0u64, 0u64, 0.0f64);
+    let (mut occupied, mut free, mut entropy_known, mut stray) = (0u64, 0u64, 0.0f64, 0u64);
     for leaf in &leaves {
         let half =
             if leaf.depth >= octomap_sys::TREE_DEPTH { 0 } else { 1i64 << (octomap_sys::TREE_DEPTH - leaf.depth - 1) };
@@ -60,6 +97,7 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth, covered: &mut C
         entropy_known += n as f64 * voxel_entropy(p);
         if leaf.log_odds >= occ_thres {
             occupied += n;
+            stray += stray_cells(&key, half, size, &kb, &gt.surface);
         } else {
             free += n;
         }
@@ -77,6 +115,8 @@ pub fn compute(tree: &OcTree, cfg: &MapConfig, gt: &GroundTruth, covered: &mut C
         occupied,
         free,
         unknown,
+        accuracy: if occupied == 0 { 1.0 } else { (occupied - stray) as f64 / occupied as f64 },
+        stray_occupied: stray,
     })
 }
 
@@ -129,5 +169,26 @@ impl Covered {
             map_coverage: frac(now, gt.len()),
             surface_coverage: frac(cum_surface, gt.surface.len()),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cell_is_stray_beyond_one_voxel_of_the_surface() {
+        let kb = KeyBox { min: [0, 0, 0], max: [100, 100, 100] };
+        let surface = vec![octomap_sys::Key { x: 50, y: 50, z: 50 }];
+        // a finest leaf (half 0, size 1) on, beside (diagonally) and two cells off the surface
+        assert_eq!(stray_cells(&[50, 50, 50], 0, 1, &kb, &surface), 0);
+        assert_eq!(stray_cells(&[51, 49, 51], 0, 1, &kb, &surface), 0);
+        assert_eq!(stray_cells(&[52, 50, 50], 0, 1, &kb, &surface), 1);
+        // a pruned leaf of 4 x 4 x 4 cells from (48, 48, 48): the 3 x 3 x 3 cells
+        // round the surface voxel that it holds are near, the other 37 stray
+        assert_eq!(stray_cells(&[50, 50, 50], 2, 4, &kb, &surface), 64 - 27);
+        // cells outside the box do not count
+        let small = KeyBox { min: [50, 50, 50], max: [51, 51, 51] };
+        assert_eq!(stray_cells(&[50, 50, 50], 2, 4, &small, &surface), 0);
     }
 }

@@ -80,6 +80,10 @@ pub fn depth_to_cloud(img: &DepthImage, max_range: f64, floor_z: f64, out: &mut 
         for (&col_term, &d) in col_terms.iter().zip(depths) {
             let d = d as f64;
             let ray = (col_term + row_term) + z_term;
+            // NaN: no measurement (a noise model's dropout): neither hit nor free space
+            if d.is_nan() {
+                continue;
+            }
             if !d.is_finite() || d >= no_return {
                 let p = o + ray.normalize() * (max_range + 1.0);
                 out.free_ends.extend_from_slice(&[p.x as f32, p.y as f32, p.z as f32]);

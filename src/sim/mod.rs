@@ -1,6 +1,7 @@
 //! Simulation: scene assembly (MuJoCo), objects, and the depth camera.
 
 pub mod camera;
+pub mod depth_noise;
 pub mod mesh_io;
 pub mod objects;
 pub mod overview;
