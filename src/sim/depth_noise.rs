@@ -338,13 +338,18 @@ impl DepthNoise {
             seed,
         };
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 4).min(h.max(1));
-        let rows_each = h.div_ceil(threads).max(1);
+        // rows dealt out in turn, so that every core gets as much of the
+        // object (and of the empty sky) as the others
+        let mut shares: Vec<Vec<(usize, &mut [f32])>> = (0..threads).map(|_| vec![]).collect();
+        for (r, row) in self.out.chunks_mut(w).enumerate() {
+            shares[r % threads].push((r, row));
+        }
         std::thread::scope(|s| {
-            for (k, chunk) in self.out.chunks_mut(rows_each * w).enumerate() {
+            for share in shares {
                 let frame = &frame;
                 s.spawn(move || {
-                    for (j, row) in chunk.chunks_mut(w).enumerate() {
-                        frame.row(k * rows_each + j, row);
+                    for (r, row) in share {
+                        frame.row(r, row);
                     }
                 });
             }
@@ -407,8 +412,10 @@ impl Frame<'_> {
                     let (ye, yf) = (self.ray_y[(ri + e) as usize], self.ray_y[(ri + f) as usize]);
                     let tu = [xb * zb - xa * za, y * (zb - za), za - zb];
                     let tv = [x * (zf - ze), yf * zf - ye * ze, ze - zf];
-                    gu = (zb - za) / (b - a) as f64;
-                    gv = (zf - ze) / (f - e) as f64;
+                    // per pixel: the pairs are one or two pixels apart
+                    let per_px = |span: isize| if span == 2 { 0.5 } else { 1.0 };
+                    gu = (zb - za) * per_px(b - a);
+                    gv = (zf - ze) * per_px(f - e);
                     let n =
                         [tu[1] * tv[2] - tu[2] * tv[1], tu[2] * tv[0] - tu[0] * tv[2], tu[0] * tv[1] - tu[1] * tv[0]];
                     let dot = n[0] * x + n[1] * y - n[2];
