@@ -555,6 +555,27 @@ mod tests {
         assert!(CampaignSpec::preset("table9").unwrap_err().to_string().contains("table2"));
     }
 
+    /// Every campaign spec in `scripts/` loads and resolves (its `--set`
+    /// values validate for its robots); the noise campaign is its 180 runs.
+    #[test]
+    fn the_scripts_campaign_specs_resolve() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts");
+        let mut specs = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            if path.extension().is_some_and(|e| e == "toml") && text.lines().any(|l| l.starts_with("methods")) {
+                let (spec, _) =
+                    CampaignSpec::load_resolved(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                if path.ends_with("noise.toml") {
+                    assert_eq!(spec.runs().len(), 20 * 3 * 3);
+                }
+                specs += 1;
+            }
+        }
+        assert!(specs >= 8, "{specs} specs");
+    }
+
     #[test]
     fn fov_variants_give_the_requested_angles_with_square_pixels() {
         for (h, v) in [(60.0, 48.0), (45.0, 36.0)] {
