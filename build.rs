@@ -13,7 +13,12 @@ fn git(args: &[&str]) -> Option<String> {
 }
 
 fn embed_commit() {
-    // rebuild the stamp when HEAD moves (a commit, a checkout) or the index changes
+    // rebuild the stamp when HEAD moves (a commit, a checkout) or the index changes,
+    // and when a tracked source changes (an edit makes the tree dirty without
+    // touching the index)
+    for path in ["src", "sys", "models", "examples", "Cargo.toml", "Cargo.lock"] {
+        println!("cargo::rerun-if-changed={path}");
+    }
     if let Some(dir) = git(&["rev-parse", "--git-dir"]) {
         let dir = PathBuf::from(dir);
         println!("cargo::rerun-if-changed={}", dir.join("HEAD").display());
