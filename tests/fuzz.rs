@@ -6,6 +6,8 @@
 //! vertices, indices in range, finite obstacles) or an error that names the
 //! file, and never panic.
 
+mod common;
+
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::Path;
 
@@ -348,24 +350,13 @@ fn wheeled() -> focusnbv::robot::RobotRef {
     focusnbv::robot::RobotSpec::load("wheeled").unwrap()
 }
 
-/// The fenced block of `docs/robots.md` whose first line is `first`.
-fn robots_docs_block(first: &str) -> String {
-    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/robots.md")).unwrap();
-    docs.split("```")
-        .skip(1)
-        .step_by(2)
-        .find_map(|b| b.split_once('\n').map(|(_, body)| body).filter(|body| body.starts_with(first)))
-        .unwrap_or_else(|| panic!("docs/robots.md has no block starting with {first}"))
-        .to_string()
-}
-
 #[test]
 fn robot_descriptions_load_or_name_the_file() {
     // the docs' robot and the built-in legged one, their models by absolute path
     let models = tempfile::tempdir().unwrap();
     let tiny = models.path().join("tiny_robot.xml");
-    std::fs::write(&tiny, robots_docs_block("<!-- tiny_robot.xml -->")).unwrap();
-    let docs = robots_docs_block("# tiny_robot.toml").replace("\"tiny_robot.xml\"", &format!("{:?}", tiny));
+    std::fs::write(&tiny, common::robots_docs_block("<!-- tiny_robot.xml -->")).unwrap();
+    let docs = common::robots_docs_block("# tiny_robot.toml").replace("\"tiny_robot.xml\"", &format!("{:?}", tiny));
     let root = env!("CARGO_MANIFEST_DIR");
     let legged = std::fs::read_to_string(format!("{root}/models/robots/legged.toml"))
         .unwrap()

@@ -16,25 +16,12 @@ use focusnbv::motion::{self, Watch};
 use focusnbv::robot::{BaseKind, RobotSpec};
 use nalgebra::Point3;
 
-/// The fenced block of `docs/robots.md` whose first line is `first`.
-fn docs_block(first: &str) -> String {
-    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/robots.md")).unwrap();
-    let mut blocks = docs.split("```").skip(1).step_by(2);
-    let block = blocks
-        .find_map(|b| {
-            let body = b.split_once('\n').map(|(_, rest)| rest).unwrap_or("");
-            body.starts_with(first).then(|| body.to_string())
-        })
-        .unwrap_or_else(|| panic!("docs/robots.md has no block starting with {first}"));
-    block
-}
-
 /// The docs' example robot written into `dir` (its description, edited by
 /// `edit`): the description's path.
 fn tiny_robot(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
-    std::fs::write(dir.join("tiny_robot.xml"), docs_block("<!-- tiny_robot.xml -->")).unwrap();
+    std::fs::write(dir.join("tiny_robot.xml"), common::robots_docs_block("<!-- tiny_robot.xml -->")).unwrap();
     let path = dir.join("tiny_robot.toml");
-    std::fs::write(&path, edit(docs_block("# tiny_robot.toml"))).unwrap();
+    std::fs::write(&path, edit(common::robots_docs_block("# tiny_robot.toml"))).unwrap();
     path
 }
 

@@ -88,3 +88,15 @@ pub fn wheeled() -> RobotRef {
 pub fn legged() -> RobotRef {
     focusnbv::robot::RobotSpec::load("legged").unwrap()
 }
+
+/// The fenced block of `docs/robots.md` whose first line is `first` (the
+/// docs' example robot: its MJCF and its description).
+pub fn robots_docs_block(first: &str) -> String {
+    let docs = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/robots.md")).unwrap();
+    docs.split("```")
+        .skip(1)
+        .step_by(2)
+        .find_map(|b| b.split_once('\n').map(|(_, body)| body).filter(|body| body.starts_with(first)))
+        .unwrap_or_else(|| panic!("docs/robots.md has no block starting with {first}"))
+        .to_string()
+}
