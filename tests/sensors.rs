@@ -96,8 +96,9 @@ fn each_model_spreads_as_its_formula_on_a_flat_wall() {
         let (mean, spread, holes) = z_scores(&ideal, &img, |r, c| {
             let z = ideal.at(r, c) as f64;
             let (theta, gu, gv) = incidence(&ideal, r, c);
-            let s = NoiseConfig::kinect_sigma_lateral_px(theta) * fx(&ideal) / k.kinect_focal_px;
-            let var = NoiseConfig::kinect_sigma_z(z, theta).powi(2) + s * s * (gu * gu + gv * gv);
+            let s = NoiseConfig::kinect_sigma_lateral_px(theta as f32) as f64 * fx(&ideal) / k.kinect_focal_px;
+            let var =
+                (NoiseConfig::kinect_sigma_z(z as f32, theta as f32) as f64).powi(2) + s * s * (gu * gu + gv * gv);
             (var * TRUNCATED_VAR).sqrt()
         });
         println!("kinect_v1 {d} m {deg} deg: z-score mean {mean:.4} spread {spread:.4} holes {holes:.4}");
@@ -119,7 +120,7 @@ fn each_model_spreads_as_its_formula_on_a_flat_wall() {
         let t = NoiseConfig { model: NoiseModel::Tof, ..base };
         let img = noisy(&ideal, &t, 7);
         let (mean, spread, holes) = z_scores(&ideal, &img, |r, c| {
-            (NoiseConfig::tof_sigma(ideal.at(r, c) as f64).powi(2) * TRUNCATED_VAR).sqrt()
+            ((NoiseConfig::tof_sigma(ideal.at(r, c)) as f64).powi(2) * TRUNCATED_VAR).sqrt()
         });
         println!("tof       {d} m {deg} deg: z-score mean {mean:.4} spread {spread:.4} holes {holes:.4}");
         assert!((spread - 1.0).abs() < 0.1 && mean.abs() < 0.1, "tof at {d} m, {deg} deg: {mean} {spread}");
@@ -170,7 +171,8 @@ fn grazing_rays_far_walls_and_dropouts_return_nothing() {
     for model in [NoiseModel::D435, NoiseModel::Tof] {
         let cfg = NoiseConfig { model, ..Default::default() };
         let img = noisy(&ideal, &cfg, 5);
-        let sigma = |z: f64| if model == NoiseModel::Tof { NoiseConfig::tof_sigma(z) } else { cfg.d435_sigma(z) };
+        let sigma =
+            |z: f64| if model == NoiseModel::Tof { NoiseConfig::tof_sigma(z as f32) as f64 } else { cfg.d435_sigma(z) };
         let worst = (0..img.depth.len())
             .filter(|&i| !img.depth[i].is_nan())
             .map(|i| (img.depth[i] as f64 - ideal.depth[i] as f64) / sigma(ideal.depth[i] as f64))
@@ -208,7 +210,7 @@ fn a_depth_discontinuity_gives_flying_pixels_between_the_surfaces() {
                 .collect();
             let nearest = around.iter().cloned().fold(f64::INFINITY, f64::min);
             assert!(z - nearest > 0.5, "pixel ({r}, {c}) flew ({z} -> {v}) away from any step");
-            let tail = 3.0 * NoiseConfig::tof_sigma(z);
+            let tail = 3.0 * NoiseConfig::tof_sigma(z as f32) as f64;
             assert!(v >= nearest - tail && v <= z + tail, "pixel ({r}, {c}): {v} outside [{nearest}, {z}]");
         }
     }
@@ -229,6 +231,36 @@ fn one_seed_gives_the_same_image_and_another_seed_another() {
     }
     let none = noisy(&ideal, &NoiseConfig::default(), 42);
     assert_eq!(none.depth, ideal.depth, "none leaves the image as rendered");
+}
+
+/// The AVX2 build of the kernel and the baseline build give the same bits,
+/// on an image with discontinuities, holes and sky (the chair from above).
+#[test]
+fn the_vector_kernel_gives_the_baseline_kernels_image() {
+    use focusnbv::sim::depth_noise::DepthNoise;
+    let cfg = focusnbv::episode::EpisodeConfig::default();
+    let chair = focusnbv::sim::objects::resolve("chair", &cfg.object, &cfg.fit()).unwrap();
+    let mut rig = ScanRig::new(&chair, &CameraConfig::default()).unwrap();
+    let pose = CameraPose {
+        position: Point3::new(1.4, 0.4, 0.9),
+        rotation: look_rotation(&Vector3::new(-1.0, -0.3, -0.45), &Vector3::z()),
+    };
+    rig.place(&pose);
+    let ideal = rig.camera.render(&mut rig.scene).unwrap();
+    let seen = ideal.depth.iter().filter(|v| (**v as f64) < ideal.far_m * 0.99).count();
+    assert!(seen > ideal.depth.len() / 4 && seen < ideal.depth.len(), "{seen} pixels see something");
+    for model in [NoiseModel::KinectV1, NoiseModel::D435, NoiseModel::Tof] {
+        let mut noise = DepthNoise::new(NoiseConfig { model, ..Default::default() });
+        #[cfg(target_arch = "x86_64")]
+        assert_eq!(noise.vectorised(), std::arch::is_x86_feature_detected!("avx2"));
+        let (mut a, mut b) = (ideal.clone(), ideal.clone());
+        noise.apply(&mut a, 9);
+        noise.apply_baseline(&mut b, 9);
+        let bits = |img: &DepthImage| img.depth.iter().map(|v| v.to_bits()).collect::<Vec<u32>>();
+        let differ = bits(&a).iter().zip(&bits(&b)).filter(|(x, y)| x != y).count();
+        assert_eq!(differ, 0, "{model:?}: {differ} pixels differ");
+        assert_ne!(bits(&a), bits(&ideal), "{model:?} changed nothing");
+    }
 }
 
 mod common;

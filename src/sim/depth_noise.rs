@@ -6,7 +6,9 @@
 //!   "Modeling Kinect Sensor Noise for Improved 3D Reconstruction and
 //!   Tracking": axial `sigma_z = 0.0012 + 0.0019 (z - 0.4)^2` m, plus
 //!   `0.0001 theta^2 / (sqrt(z) (pi/2 - theta)^2)` beyond 60 deg; lateral
-//!   `sigma_L = 0.8 + 0.035 theta / (pi/2 - theta)` Kinect pixels.
+//!   `sigma_L = 0.8 + 0.035 theta / (pi/2 - theta)` Kinect pixels, which to
+//!   first order moves the depth by the image gradient's dot with the shift:
+//!   one normal of variance `sigma_z^2 + sigma_L^2 |grad z|^2`.
 //! - `d435`, active stereo: Intel's depth RMS error, `z^2 subpixel / (f_px
 //!   baseline)`, as Gaussian noise on the disparity `f_px baseline / z`
 //!   (sigma `subpixel` pixels), which is then quantised.
@@ -22,6 +24,11 @@
 //! normal, comes from a central difference of the ideal depth image (the
 //! side with the smaller jump at a discontinuity). The standard deviations
 //! above are standard deviations (not variances: a known slip of ports).
+//!
+//! The kernel is f32 and branch-free per pixel (selects), so a row
+//! vectorises; a pixel's draws are a hash of its index and the frame's
+//! seed, so the image does not depend on how rows are shared among cores,
+//! and the AVX2 build computes the same bits as the baseline one.
 //!
 //! A pixel without a measurement is NaN in the image: the cloud leaves it
 //! out (no hit, no free space), unlike a pixel that saw nothing within the
@@ -132,18 +139,18 @@ impl NoiseConfig {
     }
 
     /// Kinect v1's axial standard deviation (m) at depth `z` (m) and incidence `theta` (rad).
-    pub fn kinect_sigma_z(z: f64, theta: f64) -> f64 {
-        let base = 0.0012 + 0.0019 * (z - 0.4).powi(2);
-        if theta > 60f64.to_radians() {
-            base + 0.0001 * theta * theta / (z.sqrt() * (std::f64::consts::FRAC_PI_2 - theta).powi(2))
-        } else {
-            base
-        }
+    #[inline(always)]
+    pub fn kinect_sigma_z(z: f32, theta: f32) -> f32 {
+        let base = 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+        let off = std::f32::consts::FRAC_PI_2 - theta;
+        let steep = 0.0001 * theta * theta / (z.sqrt() * off * off);
+        base + if theta > 60f32.to_radians() { steep } else { 0.0 }
     }
 
     /// Kinect v1's lateral standard deviation (Kinect pixels) at incidence `theta` (rad).
-    pub fn kinect_sigma_lateral_px(theta: f64) -> f64 {
-        0.8 + 0.035 * theta / (std::f64::consts::FRAC_PI_2 - theta)
+    #[inline(always)]
+    pub fn kinect_sigma_lateral_px(theta: f32) -> f32 {
+        0.8 + 0.035 * theta / (std::f32::consts::FRAC_PI_2 - theta)
     }
 
     /// The D435's depth RMS error (m) at depth `z` (m): Intel's formula.
@@ -152,43 +159,81 @@ impl NoiseConfig {
     }
 
     /// The time-of-flight camera's standard deviation (m) at depth `z` (m).
-    pub fn tof_sigma(z: f64) -> f64 {
+    #[inline(always)]
+    pub fn tof_sigma(z: f32) -> f32 {
         0.0005 + 0.001 * (z - 0.5).max(0.0)
     }
 }
 
-/// Quantiles of the standard normal truncated at `tail` sigma, at
-/// `TABLE` + 1 evenly spaced probabilities: a sample is one linear
-/// interpolation between them at 32 random bits (inverse-CDF sampling).
-const TABLE: usize = 4096;
+/// Bits of a draw that pick the quantile table's interval.
+const TABLE_BITS: u32 = 12;
+const TABLE: usize = 1 << TABLE_BITS;
 
-fn quantile_table(tail: f64) -> Vec<f64> {
-    let lo = normal_cdf(-tail);
-    (0..=TABLE)
-        .map(|k| {
-            let p = lo + (1.0 - 2.0 * lo) * k as f64 / TABLE as f64;
-            normal_quantile(p.clamp(1e-300, 1.0 - 1e-16)).clamp(-tail, tail)
-        })
-        .collect()
+/// The standard normal truncated at `tail` sigma, sampled by its inverse
+/// CDF: quantiles at `TABLE` + 1 evenly spaced probabilities, a sample one
+/// linear interpolation between two of them at 32 random bits. (A
+/// polynomial inverse, Giles' erfinv, was six times slower: two Horner
+/// chains after a logarithm leave a core waiting on latency.)
+#[derive(Debug, Clone)]
+struct Truncated {
+    q: Box<[f32; TABLE + 1]>,
 }
 
-/// The table for `tail` (the default tail's built once).
-fn table_for(tail: f64) -> std::borrow::Cow<'static, [f64]> {
-    static DEFAULT: std::sync::OnceLock<Vec<f64>> = std::sync::OnceLock::new();
-    if tail == 3.0 {
-        std::borrow::Cow::Borrowed(DEFAULT.get_or_init(|| quantile_table(3.0)).as_slice())
-    } else {
-        std::borrow::Cow::Owned(quantile_table(tail))
+impl Truncated {
+    fn new(tail: f64) -> Self {
+        let lo = normal_cdf(-tail);
+        let mut q = Box::new([0f32; TABLE + 1]);
+        for (k, v) in q.iter_mut().enumerate() {
+            let p = lo + (1.0 - 2.0 * lo) * k as f64 / TABLE as f64;
+            *v = normal_quantile(p.clamp(1e-300, 1.0 - 1e-16)).clamp(-tail, tail) as f32;
+        }
+        Self { q }
+    }
+
+    /// A sample from 32 uniform bits: the top `TABLE_BITS` pick the
+    /// interval, the others the point in it.
+    #[cfg(test)]
+    fn sample(&self, bits: u32) -> f32 {
+        Self::interpolate(&self.q, bits)
+    }
+
+    #[inline(always)]
+    fn interpolate(q: &[f32; TABLE + 1], bits: u32) -> f32 {
+        const FRAC: u32 = 32 - TABLE_BITS;
+        let i = (bits >> FRAC) as usize;
+        let t = (bits & ((1 << FRAC) - 1)) as f32 * (1.0 / (1u32 << FRAC) as f32);
+        q[i] + t * (q[i + 1] - q[i])
     }
 }
 
-/// A truncated standard normal sample from 32 uniform bits.
-#[inline]
-fn sample(q: &[f64], bits: u32) -> f64 {
-    let x = bits as f64 * (TABLE as f64 / 4_294_967_296.0);
-    let i = x as usize;
-    q[i] + (x - i as f64) * (q[i + 1] - q[i])
+/// Uniform in [0, 1) from 32 bits (24 of them: an f32's mantissa).
+#[inline(always)]
+fn unit(bits: u32) -> f32 {
+    (bits >> 8) as f32 * (1.0 / 16_777_216.0)
 }
+
+/// A 32-bit integer hash (Wellons' lowbias32, bias 0.17): a pixel's draws
+/// are the hash of their counter, so that every pixel draws the same
+/// numbers whichever core takes it, and a row of them vectorises.
+#[inline(always)]
+fn mix32(mut x: u32) -> u32 {
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x7feb_352d);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x846c_a68b);
+    x ^ (x >> 16)
+}
+
+/// Draw `ctr` of the frame keyed by `key`: two keyed rounds, so that two
+/// frames' streams are not shifts of one another.
+#[inline(always)]
+fn draw(key: (u32, u32), ctr: u32) -> u32 {
+    mix32(mix32(ctr ^ key.0).wrapping_add(key.1))
+}
+
+/// Draws per pixel: the normal sample, the dropout, the flying pixel's
+/// place, and one spare.
+const DRAWS: u32 = 4;
 
 /// The standard normal CDF (erfc of Numerical Recipes, relative error < 1.2e-7).
 fn normal_cdf(x: f64) -> f64 {
@@ -249,8 +294,8 @@ fn normal_quantile(p: f64) -> f64 {
 
 /// acos on [0, 1] to 7e-5 rad (Abramowitz and Stegun 4.4.45): the
 /// incidence angle per pixel without libm's cost.
-#[inline]
-fn fast_acos(x: f64) -> f64 {
+#[inline(always)]
+fn fast_acos(x: f32) -> f32 {
     let x = x.clamp(0.0, 1.0);
     (1.0 - x).sqrt() * (1.5707288 + x * (-0.2121144 + x * (0.0742610 - 0.0187293 * x)))
 }
@@ -260,24 +305,6 @@ fn fast_acos(x: f64) -> f64 {
 pub fn frame_seed(seed: u64, frame: u64) -> u64 {
     let mut r = Rng::new(seed ^ frame.wrapping_mul(0xD1B5_4A32_D192_ED03));
     r.next_u64()
-}
-
-/// What every pixel of a frame shares.
-struct Frame<'a> {
-    cfg: &'a NoiseConfig,
-    ideal: &'a [f32],
-    /// The ideal depths in f64 with a border of one pixel, NaN where a pixel
-    /// saw nothing (and on the border): neighbours without bounds checks.
-    padded: &'a [f64],
-    w: usize,
-    far: f32,
-    ray_x: Vec<f64>,
-    ray_y: Vec<f64>,
-    /// Our image's focal length (px).
-    fx: f64,
-    q: &'a [f64],
-    cos2_grazing: f64,
-    seed: u64,
 }
 
 /// Applies `cfg`'s model to `img` in place, drawing from `seed` (see
@@ -290,207 +317,339 @@ pub fn apply(cfg: &NoiseConfig, img: &mut DepthImage, seed: u64) {
 #[derive(Debug, Clone)]
 pub struct DepthNoise {
     cfg: NoiseConfig,
-    padded: Vec<f64>,
+    normal: Truncated,
     out: Vec<f32>,
+    /// Whether rows go to the AVX2 build of the kernel (the same
+    /// arithmetic, so the same image, as the baseline build).
+    wide: bool,
 }
 
 impl DepthNoise {
     /// The model of `cfg`.
     pub fn new(cfg: NoiseConfig) -> Self {
-        Self { cfg, padded: vec![], out: vec![] }
+        Self { cfg, normal: Truncated::new(cfg.tail_sigma), out: vec![], wide: wide_kernel() }
     }
 
     /// Applies the model to `img` in place, drawing from `seed` (see
     /// [`frame_seed`]). `none` leaves the image as it is. Rows are shared
-    /// out among the cores; each row draws its own stream, so the image does
-    /// not depend on how many.
+    /// out among the cores; a pixel's draws depend on its place alone, so
+    /// the image does not depend on how many.
     pub fn apply(&mut self, img: &mut DepthImage, seed: u64) {
         let cfg = &self.cfg;
         if cfg.model == NoiseModel::None {
             return;
         }
         let (w, h) = (img.width, img.height);
-        let far = (img.far_m * 0.999) as f32;
-        self.padded.clear();
-        self.padded.resize((w + 2) * (h + 2), f64::NAN);
-        for r in 0..h {
-            let dst = &mut self.padded[(r + 1) * (w + 2) + 1..(r + 1) * (w + 2) + 1 + w];
-            for (d, &v) in dst.iter_mut().zip(&img.depth[r * w..(r + 1) * w]) {
-                if v.is_finite() && v < far {
-                    *d = v as f64;
-                }
-            }
-        }
-        let table = table_for(cfg.tail_sigma);
-        self.out.clear();
+        // every pixel is written below
         self.out.resize(w * h, 0.0);
+        let ray = |i: isize, n: usize, tan: f64| ((2.0 * (i as f64 + 0.5) / n as f64 - 1.0) * tan) as f32;
+        let mixed = Rng::new(seed).next_u64();
         let frame = Frame {
             cfg,
             ideal: &img.depth,
-            padded: &self.padded,
+            far: (img.far_m * 0.999) as f32,
             w,
-            far,
-            ray_x: (0..w).map(|c| (2.0 * (c as f64 + 0.5) / w as f64 - 1.0) * img.tan_half_h).collect(),
-            ray_y: (0..h).map(|r| (1.0 - 2.0 * (r as f64 + 0.5) / h as f64) * img.tan_half_v).collect(),
-            fx: w as f64 / (2.0 * img.tan_half_h),
-            q: &table,
-            cos2_grazing: cfg.grazing_limit_deg.to_radians().cos().powi(2),
-            seed,
+            h,
+            ray_x: (-1..=w as isize).map(|c| ray(c, w, img.tan_half_h)).collect(),
+            ray_y: (-1..=h as isize).map(|r| -ray(r, h, img.tan_half_v)).collect(),
+            lateral_scale: (w as f64 / (2.0 * img.tan_half_h) / cfg.kinect_focal_px) as f32,
+            normal: &self.normal,
+            cos2_grazing: cfg.grazing_limit_deg.to_radians().cos().powi(2) as f32,
+            key: (mixed as u32, (mixed >> 32) as u32),
+            wide: self.wide,
         };
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 4).min(h.max(1));
+        // a thread for every 100 000 pixels, up to the cores (or 4): starting
+        // one costs about a tenth of a millisecond
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 4);
+        let threads = (w * h / 100_000).clamp(1, cores).min(h.max(1));
         // rows dealt out in turn, so that every core gets as much of the
         // object (and of the empty sky) as the others
         let mut shares: Vec<Vec<(usize, &mut [f32])>> = (0..threads).map(|_| vec![]).collect();
-        for (r, row) in self.out.chunks_mut(w).enumerate() {
+        for (r, row) in self.out.chunks_mut(w.max(1)).enumerate() {
             shares[r % threads].push((r, row));
         }
+        let run = |share: Vec<(usize, &mut [f32])>| {
+            let mut scratch = Scratch::new(w);
+            for (r, row) in share {
+                frame.row(r, row, &mut scratch);
+            }
+        };
+        // the first share on this thread: one thread fewer to start
+        let mut shares = shares.into_iter();
+        let mine = shares.next().unwrap_or_default();
         std::thread::scope(|s| {
             for share in shares {
-                let frame = &frame;
-                s.spawn(move || {
-                    for (r, row) in share {
-                        frame.row(r, row);
-                    }
-                });
+                s.spawn(|| run(share));
             }
+            run(mine);
         });
         // the noisy image out, the ideal one's buffer kept for the next frame
         std::mem::swap(&mut img.depth, &mut self.out);
     }
+
+    /// Whether rows go to the AVX2 build of the kernel (this processor has AVX2).
+    pub fn vectorised(&self) -> bool {
+        self.wide
+    }
+
+    /// The image of `apply` computed by the baseline build of the kernel,
+    /// for the test that the AVX2 build gives the same bytes.
+    #[doc(hidden)]
+    pub fn apply_baseline(&mut self, img: &mut DepthImage, seed: u64) {
+        let wide = std::mem::replace(&mut self.wide, false);
+        self.apply(img, seed);
+        self.wide = wide;
+    }
 }
 
+/// Whether this processor runs the AVX2 build of the row kernel.
+fn wide_kernel() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// What every row of a frame shares.
+struct Frame<'a> {
+    cfg: &'a NoiseConfig,
+    ideal: &'a [f32],
+    /// Nearer than this a pixel saw something.
+    far: f32,
+    w: usize,
+    h: usize,
+    /// The rays' x per column and y per row (tangent of the angle off the
+    /// axis), one more on either side, as the rows of [`Scratch::window`].
+    ray_x: Vec<f32>,
+    ray_y: Vec<f32>,
+    /// Our pixels per Kinect pixel.
+    lateral_scale: f32,
+    normal: &'a Truncated,
+    cos2_grazing: f32,
+    key: (u32, u32),
+    wide: bool,
+}
+
+const KINECT: u8 = 0;
+const D435: u8 = 1;
+const TOF: u8 = 2;
+
 impl Frame<'_> {
-    #[inline]
-    fn seen(&self, d: f32) -> bool {
-        d.is_finite() && d < self.far
+    fn row(&self, r: usize, out: &mut [f32], scratch: &mut Scratch) {
+        let m = match self.cfg.model {
+            NoiseModel::None => return,
+            NoiseModel::KinectV1 => KINECT,
+            NoiseModel::D435 => D435,
+            NoiseModel::Tof => TOF,
+        };
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where the processor has AVX2
+            unsafe { self.row_avx2(m, r, out, scratch) };
+            return;
+        }
+        self.row_any(m, r, out, scratch);
     }
 
-    /// A pixel's depth (row `r`, column `c`, either -1 or one past the
-    /// image's end), NaN where it saw nothing or is off the image.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn row_avx2(&self, m: u8, r: usize, out: &mut [f32], scratch: &mut Scratch) {
+        self.row_any(m, r, out, scratch)
+    }
+
     #[inline(always)]
-    fn depth(&self, r: isize, c: isize) -> f64 {
-        self.padded[((r + 1) as usize) * (self.w + 2) + (c + 1) as usize]
-    }
-
-    /// The pair of samples along one image axis for the tangent: the
-    /// neighbours on both sides, or the pixel and the side with the smaller
-    /// jump at a discontinuity; (offset a, depth a, offset b, depth b).
-    #[inline]
-    fn pair(z: f64, before: f64, after: f64) -> Option<(isize, f64, isize, f64)> {
-        let (jb, ja) = ((before - z).abs(), (after - z).abs());
-        match (before.is_nan(), after.is_nan()) {
-            (false, false) if jb.max(ja) < 0.1 * z => Some((-1, before, 1, after)),
-            (false, false) if jb <= ja => Some((-1, before, 0, z)),
-            (false, false) => Some((0, z, 1, after)),
-            (false, true) => Some((-1, before, 0, z)),
-            (true, false) => Some((0, z, 1, after)),
-            (true, true) => None,
+    fn row_any(&self, m: u8, r: usize, out: &mut [f32], scratch: &mut Scratch) {
+        match m {
+            KINECT => self.row_model::<KINECT>(r, out, scratch),
+            D435 => self.row_model::<D435>(r, out, scratch),
+            _ => self.row_model::<TOF>(r, out, scratch),
         }
     }
 
-    fn row(&self, r: usize, out: &mut [f32]) {
-        let cfg = self.cfg;
-        let mut rng = Rng::new(self.seed ^ (r as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-        let y = self.ray_y[r];
-        let (ri, w) = (r as isize, self.w);
-        for (c, o) in out.iter_mut().enumerate() {
-            let raw = self.ideal[r * w + c];
-            if !self.seen(raw) {
-                *o = raw;
-                continue;
+    /// Row `r` of the noisy image into `out`, in three passes over the row
+    /// (the surface, the normal samples, the model), each one loop of
+    /// selects and no branches, so that each vectorises; a pixel that saw
+    /// nothing keeps its ideal value.
+    #[inline(always)]
+    fn row_model<const M: u8>(&self, r: usize, out: &mut [f32], scratch: &mut Scratch) {
+        let (cfg, w) = (self.cfg, self.w);
+        let pw = w + 2;
+        let Scratch { window, cos2, gu, gv, g1 } = scratch;
+        // rows r - 1, r, r + 1, NaN where a pixel saw nothing and around the image
+        for (k, rr) in (r as isize - 1..=r as isize + 1).enumerate() {
+            let dst = &mut window[k * pw + 1..k * pw + 1 + w];
+            if rr < 0 || rr >= self.h as isize {
+                dst.fill(f32::NAN);
+            } else {
+                let src = &self.ideal[rr as usize * w..(rr as usize + 1) * w];
+                for (d, &v) in dst.iter_mut().zip(src) {
+                    *d = if v < self.far { v } else { f32::NAN };
+                }
             }
-            let z = raw as f64;
-            let ci = c as isize;
-            let x = self.ray_x[c];
-            // the surface's tangents along the row and the column, their normal
-            let hor = Self::pair(z, self.depth(ri, ci - 1), self.depth(ri, ci + 1));
-            let ver = Self::pair(z, self.depth(ri - 1, ci), self.depth(ri + 1, ci));
-            let (mut gu, mut gv) = (0.0, 0.0);
-            let cos2 = match (hor, ver) {
-                (Some((a, za, b, zb)), Some((e, ze, f, zf))) => {
-                    let (xa, xb) = (self.ray_x[(ci + a) as usize], self.ray_x[(ci + b) as usize]);
-                    let (ye, yf) = (self.ray_y[(ri + e) as usize], self.ray_y[(ri + f) as usize]);
-                    let tu = [xb * zb - xa * za, y * (zb - za), za - zb];
-                    let tv = [x * (zf - ze), yf * zf - ye * ze, ze - zf];
-                    // per pixel: the pairs are one or two pixels apart
-                    let per_px = |span: isize| if span == 2 { 0.5 } else { 1.0 };
-                    gu = (zb - za) * per_px(b - a);
-                    gv = (zf - ze) * per_px(f - e);
-                    let n =
-                        [tu[1] * tv[2] - tu[2] * tv[1], tu[2] * tv[0] - tu[0] * tv[2], tu[0] * tv[1] - tu[1] * tv[0]];
-                    let dot = n[0] * x + n[1] * y - n[2];
-                    let nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-                    if nn > 0.0 {
-                        (dot * dot / (nn * (x * x + y * y + 1.0))).min(1.0)
-                    } else {
-                        1.0
-                    }
+        }
+        let (up, mid, down) = (&window[..pw], &window[pw..2 * pw], &window[2 * pw..3 * pw]);
+        // the pixel, its neighbours and their rays, as slices of one length
+        let (zl, zc, zr) = (&mid[..w], &mid[1..w + 1], &mid[2..w + 2]);
+        let (zu, zd) = (&up[1..w + 1], &down[1..w + 1]);
+        let xc = &self.ray_x[1..w + 1];
+        let y = self.ray_y[r + 1];
+        // the rays' slopes step by these per pixel (y falls down the image)
+        let (per_x, per_y) = (1.0 / (self.ray_x[1] - self.ray_x[0]), 1.0 / (self.ray_y[0] - self.ray_y[1]));
+        let (cos2, gu, gv) = (&mut cos2[..w], &mut gu[..w], &mut gv[..w]);
+        for c in 0..w {
+            let (z, x) = (zc[c], xc[c]);
+            // the depth's change per pixel along the row and the column: both
+            // neighbours, or the pixel and the side with the smaller jump
+            let (du, hn) = slope(z, zl[c], zr[c]);
+            let (dv, vn) = slope(z, zu[c], zd[c]);
+            let surface = hn & vn;
+            // the depth as a function z(x, y) of the ray's slopes: the surface
+            // z (x, y, 1) has normal (-z_x, -z_y, z + x z_x + y z_y), whose dot
+            // with the ray (x, y, 1) is z
+            let (zx, zy) = (du * per_x, -dv * per_y);
+            let t = z + x * zx + y * zy;
+            let nn = zx * zx + zy * zy + t * t;
+            // a lone pixel: no surface to speak of, taken as seen head-on
+            cos2[c] = if surface { (z * z / (nn * (x * x + y * y + 1.0))).min(1.0) } else { 1.0 };
+            gu[c] = if surface { du } else { 0.0 };
+            gv[c] = if surface { dv } else { 0.0 };
+        }
+
+        // draw k of pixel i is the hash of counter DRAWS i + k: 0 the normal
+        // sample, 1 the dropout, 2 the flying pixel's place
+        let key = self.key;
+        let first = (r * w) as u32;
+        let ctr = |c: usize| (first + c as u32).wrapping_mul(DRAWS);
+        let g1 = &mut g1[..w];
+        self.samples(first, 0, g1);
+
+        let (ul, ur, dl, dr) = (&up[..w], &up[2..w + 2], &down[..w], &down[2..w + 2]);
+        let ideal = &self.ideal[r * w..(r + 1) * w];
+        let out = &mut out[..w];
+        let (cos2, gu, gv) = (&cos2[..w], &gu[..w], &gv[..w]);
+        let g1 = &g1[..w];
+        let (dropout, cos2_grazing) = (cfg.dropout as f32, self.cos2_grazing);
+        let (min_range, max_range) = (cfg.min_range_m as f32, cfg.max_range_m as f32);
+        let fb = (cfg.d435_focal_px * cfg.d435_baseline_m) as f32;
+        let (subpixel, step) = (cfg.d435_subpixel as f32, cfg.d435_disparity_step_px as f32);
+        let jump = cfg.tof_flying_jump_m as f32;
+        for c in 0..w {
+            let z = zc[c];
+            let noisy = match M {
+                KINECT => {
+                    let theta = fast_acos(cos2[c].sqrt());
+                    // lateral: the pixel's ray shifted by sigma_L Kinect pixels in
+                    // both image axes changes its depth, to first order, by the
+                    // gradient's dot with the shift: one normal with the
+                    // gradient's length, independent of the axial one
+                    let s = NoiseConfig::kinect_sigma_lateral_px(theta) * self.lateral_scale;
+                    let axial = NoiseConfig::kinect_sigma_z(z, theta);
+                    let var = axial * axial + s * s * (gu[c] * gu[c] + gv[c] * gv[c]);
+                    z + var.sqrt() * g1[c]
                 }
-                // a lone pixel: no surface to speak of, taken as seen head-on
-                _ => 1.0,
-            };
-            let bits = rng.next_u64();
-            let (g1, dropout_draw) = (sample(self.q, bits as u32), (bits >> 32) as f64 / 4_294_967_296.0);
-            let noisy = match cfg.model {
-                NoiseModel::None => z,
-                NoiseModel::KinectV1 => {
-                    let theta = fast_acos(cos2.sqrt());
-                    // lateral: the depth where the shifted ray meets the pixel's own
-                    // surface (first order), in Kinect pixels
-                    let s = NoiseConfig::kinect_sigma_lateral_px(theta) * self.fx / cfg.kinect_focal_px;
-                    let more = rng.next_u64();
-                    let (du, dv) = (s * sample(self.q, more as u32), s * sample(self.q, (more >> 32) as u32));
-                    let shifted = z + gu * du + gv * dv;
-                    shifted + NoiseConfig::kinect_sigma_z(shifted, theta) * g1
-                }
-                NoiseModel::D435 => {
-                    let fb = cfg.d435_focal_px * cfg.d435_baseline_m;
-                    let step = cfg.d435_disparity_step_px;
+                D435 => {
                     // rounded to the nearest step (positive here: a cast, not libm's round)
-                    let steps = (fb / z + cfg.d435_subpixel * g1) / step;
-                    let q = if steps > 0.0 { (steps + 0.5) as i64 as f64 * step } else { 0.0 };
-                    if q > 0.0 {
-                        fb / q
+                    let steps = (fb / z + subpixel * g1[c]) / step;
+                    let quantised = if steps > 0.0 { (steps + 0.5) as i32 as f32 * step } else { 0.0 };
+                    if quantised > 0.0 {
+                        fb / quantised
                     } else {
-                        f64::NAN
+                        f32::NAN
                     }
                 }
-                NoiseModel::Tof => {
+                _ => {
                     // flying pixel: where the depth's slope breaks along the row or
                     // the column (a tilted plane keeps its slope), the return lands
                     // between its surface and the nearest of its 3 x 3 neighbourhood
-                    let breaks = |a: f64, b: f64| {
+                    let breaks = |a: f32, b: f32| {
                         let (d1, d2) = (z - a, b - z);
                         let change = (d2 - d1).abs();
-                        change > cfg.tof_flying_jump_m && change > 0.5 * d1.abs().max(d2.abs())
+                        (change > jump) & (change > 0.5 * d1.abs().max(d2.abs()))
                     };
-                    let mut z = z;
-                    let (l, rt) = (self.depth(ri, ci - 1), self.depth(ri, ci + 1));
-                    let (u, d) = (self.depth(ri - 1, ci), self.depth(ri + 1, ci));
-                    if breaks(l, rt) || breaks(u, d) {
-                        let mut lo = z;
-                        for dr in -1..=1 {
-                            for dc in -1..=1 {
-                                let v = self.depth(ri + dr, ci + dc);
-                                if v < lo {
-                                    lo = v;
-                                }
-                            }
-                        }
-                        if z > lo {
-                            z = lo + (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * (z - lo);
-                        }
-                    }
-                    z + NoiseConfig::tof_sigma(z) * g1
+                    let lo = [zl[c], zr[c], zu[c], zd[c], ul[c], ur[c], dl[c], dr[c]].iter().fold(z, |m, &v| m.min(v));
+                    let flies = (breaks(zl[c], zr[c]) | breaks(zu[c], zd[c])) & (z > lo);
+                    let z = if flies { lo + unit(draw(key, ctr(c) + 2)) * (z - lo) } else { z };
+                    z + NoiseConfig::tof_sigma(z) * g1[c]
                 }
             };
-            let keep = dropout_draw >= cfg.dropout
-                && cos2 >= self.cos2_grazing
-                && noisy >= cfg.min_range_m
-                && noisy <= cfg.max_range_m;
-            *o = if keep { noisy as f32 } else { f32::NAN };
+            let dropped = unit(draw(key, ctr(c) + 1)) < dropout;
+            let keep = !dropped & (cos2[c] >= cos2_grazing) & (noisy >= min_range) & (noisy <= max_range);
+            out[c] = if z.is_nan() {
+                ideal[c]
+            } else if keep {
+                noisy
+            } else {
+                f32::NAN
+            };
         }
     }
+}
+
+impl Frame<'_> {
+    /// Draw `k` of the pixels from number `first` on, as truncated normal
+    /// samples, into `out`.
+    #[inline(always)]
+    fn samples(&self, first: u32, k: u32, out: &mut [f32]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only where the processor has AVX2
+            unsafe { samples_avx2(&self.normal.q, self.key, first, k, out) };
+            return;
+        }
+        samples(&self.normal.q, self.key, first, k, out);
+    }
+}
+
+/// [`Frame::samples`]: one loop of its own, which the compiler vectorises
+/// (inlined into the row, it stayed scalar).
+#[inline(always)]
+fn samples(q: &[f32; TABLE + 1], key: (u32, u32), first: u32, k: u32, out: &mut [f32]) {
+    for (c, g) in out.iter_mut().enumerate() {
+        *g = Truncated::interpolate(q, draw(key, (first + c as u32).wrapping_mul(DRAWS) + k));
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+unsafe fn samples_avx2(q: &[f32; TABLE + 1], key: (u32, u32), first: u32, k: u32, out: &mut [f32]) {
+    samples(q, key, first, k, out)
+}
+
+/// A row's intermediate values, one buffer of each per thread.
+struct Scratch {
+    /// Three rows of the ideal image with a border of one pixel (NaN):
+    /// neighbours without bounds checks.
+    window: Vec<f32>,
+    cos2: Vec<f32>,
+    gu: Vec<f32>,
+    gv: Vec<f32>,
+    g1: Vec<f32>,
+}
+
+impl Scratch {
+    fn new(w: usize) -> Self {
+        let v = || vec![0f32; w];
+        Self { window: vec![f32::NAN; 3 * (w + 2)], cos2: v(), gu: v(), gv: v(), g1: v() }
+    }
+}
+
+/// The depth's change per pixel at a pixel of depth `z` between `before`
+/// and `after` (NaN where they saw nothing): half the difference of both
+/// neighbours, or at a discontinuity (a jump of a tenth of the depth) the
+/// difference to the side with the smaller jump; and whether there is one.
+#[inline(always)]
+fn slope(z: f32, before: f32, after: f32) -> (f32, bool) {
+    let (bv, av) = (!before.is_nan(), !after.is_nan());
+    let (jb, ja) = ((before - z).abs(), (after - z).abs());
+    let both = bv & av & (jb.max(ja) < 0.1 * z);
+    let take_before = bv & (!av | (jb <= ja));
+    let (a, b) = (if both | take_before { before } else { z }, if both | (!take_before & av) { after } else { z });
+    ((b - a) * if both { 0.5 } else { 1.0 }, bv | av)
 }
 
 #[cfg(test)]
@@ -500,24 +659,25 @@ mod tests {
     #[test]
     fn the_formulas_give_the_papers_numbers() {
         // Nguyen et al.: about 1.2 mm at 0.4 m and 3.1 mm at 1.4 m head-on
-        assert!((NoiseConfig::kinect_sigma_z(0.4, 0.0) - 0.0012).abs() < 1e-12);
-        assert!((NoiseConfig::kinect_sigma_z(1.4, 0.0) - 0.0031).abs() < 1e-12);
-        assert!(NoiseConfig::kinect_sigma_z(1.4, 70f64.to_radians()) > 0.0031);
-        assert!((NoiseConfig::kinect_sigma_lateral_px(0.0) - 0.8).abs() < 1e-12);
+        assert!((NoiseConfig::kinect_sigma_z(0.4, 0.0) - 0.0012).abs() < 1e-9);
+        assert!((NoiseConfig::kinect_sigma_z(1.4, 0.0) - 0.0031).abs() < 1e-9);
+        assert_eq!(NoiseConfig::kinect_sigma_z(1.4, 60f32.to_radians()), NoiseConfig::kinect_sigma_z(1.4, 0.0));
+        assert!(NoiseConfig::kinect_sigma_z(1.4, 70f32.to_radians()) > 0.0031);
+        assert!((NoiseConfig::kinect_sigma_lateral_px(0.0) - 0.8).abs() < 1e-9);
         // Intel: 1 m with subpixel 0.08, f 447 px, 50 mm: 3.6 mm; quadratic in z
         let c = NoiseConfig::default();
         assert!((c.d435_sigma(1.0) - 0.08 / (447.0 * 0.05)).abs() < 1e-12);
         assert!((c.d435_sigma(2.0) / c.d435_sigma(1.0) - 4.0).abs() < 1e-12);
         // Toelgyessy et al.: 0.5 mm to 0.5 m, then 1 mm a metre
         assert_eq!(NoiseConfig::tof_sigma(0.3), 0.0005);
-        assert!((NoiseConfig::tof_sigma(2.5) - 0.0025).abs() < 1e-12);
+        assert!((NoiseConfig::tof_sigma(2.5) - 0.0025).abs() < 1e-9);
     }
 
     #[test]
     fn the_truncated_normal_has_unit_spread_within_its_tail() {
-        let q = table_for(3.0);
-        let mut rng = Rng::new(1);
-        let xs: Vec<f64> = (0..400_000).map(|_| sample(&q, rng.next_u64() as u32)).collect();
+        let normal = Truncated::new(3.0);
+        // the draws of consecutive counters, as a row of pixels takes them
+        let xs: Vec<f64> = (0..400_000).map(|k| normal.sample(draw((7, 11), k)) as f64).collect();
         let mean = xs.iter().sum::<f64>() / xs.len() as f64;
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / xs.len() as f64;
         // a standard normal truncated at 3 sigma has variance 0.9733
@@ -526,6 +686,46 @@ mod tests {
         // the CDF and quantile agree with tabulated values
         assert!((normal_cdf(1.0) - 0.841344746).abs() < 1e-6 && (normal_cdf(-3.0) - 0.001349898).abs() < 1e-8);
         assert!((normal_quantile(0.975) - 1.959963985).abs() < 1e-8);
+        // the table's interpolation against the quantile across the whole
+        // range, for the default tail and a wider one
+        for tail in [3.0, 4.5] {
+            let (normal, lo) = (Truncated::new(tail), normal_cdf(-tail));
+            for k in 0..=100_000u32 {
+                let bits = (k as u64 * (u32::MAX as u64) / 100_000) as u32;
+                let u = bits as f64 / 4_294_967_296.0;
+                let want = normal_quantile(lo + (1.0 - 2.0 * lo) * u);
+                let got = normal.sample(bits) as f64;
+                // linear interpolation's error bound, h^2 / 8 max |quantile''|,
+                // with quantile'' = z / phi(z)^2, and f32's rounding
+                // over the sample's interval (largest at its outer end)
+                let h = (1.0 - 2.0 * lo) / TABLE as f64;
+                let i = (bits >> (32 - TABLE_BITS)) as usize;
+                let outer = normal.q[i].abs().max(normal.q[i + 1].abs()) as f64;
+                let phi = (-outer * outer / 2.0).exp() / (2.0 * std::f64::consts::PI).sqrt();
+                let tol = h * h / 8.0 * outer.max(0.5) / (phi * phi) + 1e-5;
+                assert!((got - want).abs() < tol, "tail {tail}, u = {u}: {got}, not {want}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_draws_are_uniform_and_keyed() {
+        // 64 bins of 2^20 consecutive counters: chi-square with 63 degrees
+        // of freedom stays under its 0.999 quantile, 103.4
+        let n = 1u32 << 20;
+        let mut bins = [0u32; 64];
+        for k in 0..n {
+            bins[(draw((3, 5), k) >> 26) as usize] += 1;
+        }
+        let e = n as f64 / 64.0;
+        let chi2: f64 = bins.iter().map(|&b| (b as f64 - e).powi(2) / e).sum();
+        assert!(chi2 < 103.4, "chi2 {chi2}");
+        // two keys: not the same stream, nor one shifted by a few counters
+        let a: Vec<u32> = (0..1000).map(|k| draw((1, 2), k)).collect();
+        for shift in 0..8 {
+            let b: Vec<u32> = (shift..1000 + shift).map(|k| draw((1, 3), k)).collect();
+            assert!(a.iter().zip(&b).filter(|(x, y)| x == y).count() < 2);
+        }
     }
 
     #[test]
