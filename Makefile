@@ -100,7 +100,7 @@ bench: setup
 RESULTS_PRESETS := table2 table4 table5
 RESULTS_SPECS   := table3:scripts/table3_subset.toml legged:--preset\ legged sensitivity:scripts/sensitivity.toml \
                    table5_paths:scripts/table5_paths.toml table5_corridor:scripts/table5_corridor.toml \
-                   table3_dth:scripts/table3_dth.toml
+                   table3_dth:scripts/table3_dth.toml noise:scripts/noise.toml
 
 # Every report regenerated from the committed data (no episode is run), and
 # results/README.md (the paper's numbers beside ours). Table IV reads Table
@@ -120,6 +120,12 @@ results: build
 	      --out results/$$c/report || exit 1; \
 	  fi; \
 	done
+	@# the noise campaign beside Table II's ideal-camera runs of its objects
+	@if [ -f results/noise/campaign.toml ] && [ -f results/table2/campaign.toml ]; then \
+	  echo "results: noise"; \
+	  ./target/release/focusnbv report results/table2 results/noise --objects-of results/noise \
+	    --out results/noise/report || exit 1; \
+	fi
 	$(PYTHON) scripts/results_readme.py results
 
 # Runs (or resumes: complete runs are skipped) the campaigns themselves:

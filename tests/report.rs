@@ -235,3 +235,68 @@ fn a_report_reads_several_folders_and_keeps_the_methods_asked_for() {
     assert_eq!(methods, ["focus", "no_path", "only_visibility"]);
     assert_eq!(s["groups"][0]["paired"].as_array().unwrap().len(), 6);
 }
+
+/// Accuracy is a column (and a curve) of a group whose episodes all record
+/// it, absent from a group of older results; `--objects-of` keeps the
+/// objects of one folder (the noise campaign's, of Table II's runs).
+#[test]
+fn accuracy_is_a_column_where_every_episode_has_it_and_objects_of_filters() {
+    let (old, noisy) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let cfg = json!({"nbvs": 4, "map": {"resolution_m": 0.03}, "seed": 0});
+    for i in 0..8 {
+        let obj = format!("obj{i}");
+        episode(old.path(), &obj, "focus", 0.9, 10.0, cfg.clone());
+        episode(old.path(), &obj, "no_path", 0.8, 8.0, cfg.clone());
+        if i >= 5 {
+            continue;
+        }
+        // the noisy folder: objects 0..5, variant tof, accuracy per step
+        for (method, acc) in [("focus", 0.9), ("no_path", 0.95)] {
+            episode(noisy.path(), &obj, method, 0.85, 9.0, cfg.clone());
+            let d = noisy.path().join(format!("{obj}_{method}"));
+            let mut r: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(d.join("result.json")).unwrap()).unwrap();
+            for s in r["steps"].as_array_mut().unwrap() {
+                s["accuracy"] = json!(acc);
+            }
+            std::fs::write(d.join("result.json"), r.to_string()).unwrap();
+            std::fs::write(d.join("run.json"), json!({"variant": "tof"}).to_string()).unwrap();
+        }
+    }
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .args(["report", old.path().to_str().unwrap(), noisy.path().to_str().unwrap(), "--draws", "1000"])
+        .args(["--objects-of", noisy.path().to_str().unwrap(), "--out", out.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap()).unwrap();
+    let group = |v: &str| s["groups"].as_array().unwrap().iter().find(|g| g["key"]["variant"] == v).unwrap().clone();
+    let (ideal, tof) = (group("default"), group("tof"));
+    // the old folder's 8 objects cut to the noisy folder's 5
+    assert_eq!(ideal["paired"].as_array().unwrap().len(), 5);
+    assert!(ideal["rows"][0]["metrics"].get("accuracy").is_none(), "{}", ideal["rows"][0]);
+    assert!(ideal["rows"][0].get("accuracy_curve").is_none());
+    let focus = tof["rows"].as_array().unwrap().iter().find(|r| r["method"] == "focus").unwrap();
+    assert!((focus["metrics"]["accuracy"][0].as_f64().unwrap() - 0.9).abs() < 1e-12);
+    assert_eq!(focus["accuracy_curve"].as_array().unwrap().len(), 5);
+    let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    let tables: Vec<&str> = md.lines().filter(|l| l.starts_with("| method")).collect();
+    assert_eq!(tables.len(), 2, "{md}");
+    assert_eq!(tables.iter().filter(|l| l.contains("accuracy")).count(), 1, "only tof's table: {tables:?}");
+    assert!(
+        md.contains("| no_path | 5 |") && md.contains("**0.9500 ± 0.0000** |\n"),
+        "the higher accuracy is the best: {md}"
+    );
+    let csv = std::fs::read_to_string(out.path().join("summary.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with("accuracy_mean,accuracy_sd"), "{csv}");
+    // a folder with no episodes is an error that names it
+    let empty = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_focusnbv"))
+        .args(["report", old.path().to_str().unwrap(), "--objects-of", empty.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--objects-of") && err.contains("no result.json"), "{err}");
+}

@@ -16,6 +16,10 @@ pub struct ReportArgs {
     /// Only these methods (comma-separated; default: every method found).
     #[arg(long, value_delimiter = ',')]
     methods: Vec<String>,
+    /// Only the objects that this folder has episodes of (e.g. Table II's
+    /// ideal-camera runs of the noise campaign's objects).
+    #[arg(long, value_name = "DIR")]
+    objects_of: Option<PathBuf>,
     /// The NBV the tables are read at (default: the episodes' NBV count).
     #[arg(long)]
     nbv: Option<usize>,
@@ -33,7 +37,7 @@ pub struct ReportArgs {
 }
 
 pub fn run(args: ReportArgs) -> anyhow::Result<()> {
-    let ReportArgs { dirs, out, methods, nbv, baseline, chains, draws, seed } = args;
+    let ReportArgs { dirs, out, methods, objects_of, nbv, baseline, chains, draws, seed } = args;
     if chains < 2 || draws < 100 {
         return Err(focusnbv::Error::Input("--chains must be >= 2 and --draws >= 100 (R-hat needs them)".into()).into());
     }
@@ -42,6 +46,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         nbv,
         baseline,
         methods,
+        objects_of,
         sampler: focusnbv::stats::mcmc::SamplerConfig { chains, draws, seed, ..Default::default() },
     };
     let w = focusnbv::report::write(&dirs, &out, &opts)?;

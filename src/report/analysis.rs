@@ -28,12 +28,27 @@ pub enum Metric {
     TComp,
     /// Simulated motion time over NBVs 1..K (s).
     TExec,
+    /// Fraction of the box's occupied cells at the true surface at NBV K
+    /// (results before the sensors issue do not have it).
+    Accuracy,
 }
 
 impl Metric {
-    /// Table II's columns, in order.
+    /// Table II's columns, in order: the metrics every comparison is made on.
     pub const ALL: [Metric; 6] =
         [Metric::Coverage, Metric::Auc, Metric::Entropy, Metric::TTotal, Metric::TComp, Metric::TExec];
+
+    /// Every column a table can have: Table II's and accuracy, which a
+    /// group's table shows where all its episodes record it.
+    pub const COLUMNS: [Metric; 7] = [
+        Metric::Coverage,
+        Metric::Auc,
+        Metric::Entropy,
+        Metric::TTotal,
+        Metric::TComp,
+        Metric::TExec,
+        Metric::Accuracy,
+    ];
 
     /// Column name.
     pub fn name(&self) -> &'static str {
@@ -44,15 +59,17 @@ impl Metric {
             Metric::TTotal => "T_total",
             Metric::TComp => "T_comp",
             Metric::TExec => "T_exec",
+            Metric::Accuracy => "accuracy",
         }
     }
 
     /// Whether larger is better.
     pub fn higher_is_better(&self) -> bool {
-        matches!(self, Metric::Coverage | Metric::Auc)
+        matches!(self, Metric::Coverage | Metric::Auc | Metric::Accuracy)
     }
 
-    /// The metric of an episode at NBV `k` (None when it has fewer steps).
+    /// The metric of an episode at NBV `k` (None when it has fewer steps, or
+    /// does not record the metric).
     pub fn of(&self, r: &EpisodeRun, k: usize) -> Option<f64> {
         if r.steps.len() <= k {
             return None;
@@ -67,6 +84,7 @@ impl Metric {
             Metric::TTotal => comp + exec,
             Metric::TComp => comp,
             Metric::TExec => exec,
+            Metric::Accuracy => s[k].accuracy?,
         })
     }
 }
@@ -109,6 +127,9 @@ pub struct MethodRow {
     pub entropy_curve: Vec<(f64, f64)>,
     /// Cumulative T_total per step.
     pub time_curve: Vec<(f64, f64)>,
+    /// Accuracy per step, where every episode of the row records it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accuracy_curve: Option<Vec<(f64, f64)>>,
 }
 
 /// One method against another on one metric (the difference `method - against`).
@@ -158,6 +179,19 @@ pub struct GroupReport {
     pub notes: Vec<String>,
 }
 
+impl GroupReport {
+    /// The table's metric columns: Table II's, and accuracy where every row has it.
+    pub fn columns(&self) -> Vec<Metric> {
+        Metric::COLUMNS
+            .into_iter()
+            .filter(|m| {
+                Metric::ALL.contains(m)
+                    || (!self.rows.is_empty() && self.rows.iter().all(|r| r.metrics.contains_key(m)))
+            })
+            .collect()
+    }
+}
+
 /// What a report is made with.
 #[derive(Debug, Clone)]
 pub struct ReportOptions {
@@ -167,13 +201,22 @@ pub struct ReportOptions {
     pub baseline: String,
     /// Only these methods (empty: every method found).
     pub methods: Vec<String>,
+    /// Only the objects that this folder has episodes of (None: every
+    /// object): the ideal camera's Table II runs of the noise campaign's 20.
+    pub objects_of: Option<std::path::PathBuf>,
     /// The sampler of the Bayesian comparisons.
     pub sampler: SamplerConfig,
 }
 
 impl Default for ReportOptions {
     fn default() -> Self {
-        Self { nbv: None, baseline: "no_path".into(), methods: vec![], sampler: SamplerConfig::default() }
+        Self {
+            nbv: None,
+            baseline: "no_path".into(),
+            methods: vec![],
+            objects_of: None,
+            sampler: SamplerConfig::default(),
+        }
     }
 }
 
@@ -182,7 +225,7 @@ impl Default for ReportOptions {
 /// mean T_total; T_comp, compared as a log ratio, a factor within 1.05.
 fn rope(metric: Metric, max_entropy: f64, baseline_t_total: f64) -> Rope {
     let half_width = match metric {
-        Metric::Coverage | Metric::Auc => 0.01,
+        Metric::Coverage | Metric::Auc | Metric::Accuracy => 0.01,
         Metric::Entropy => 0.01 * max_entropy,
         Metric::TTotal | Metric::TExec => 0.05 * baseline_t_total,
         Metric::TComp => 1.05f64.ln(),
@@ -323,10 +366,15 @@ fn episodes_of<'a>(by: &Usable<'a>, paired: &[String], m: &str) -> Vec<&'a Episo
 
 /// A method's table row and curves over its episodes `eps`, to NBV `k`.
 fn method_row(m: &str, eps: &[&EpisodeRun], k: usize) -> MethodRow {
-    let metrics = Metric::ALL
+    // a column only where every episode has the metric (accuracy is newer)
+    let metrics = Metric::COLUMNS
         .iter()
-        .map(|met| (*met, mean_sd(&eps.iter().filter_map(|r| met.of(r, k)).collect::<Vec<_>>())))
+        .filter_map(|met| {
+            let v: Vec<f64> = eps.iter().filter_map(|r| met.of(r, k)).collect();
+            (v.len() == eps.len() && (!v.is_empty() || Metric::ALL.contains(met))).then(|| (*met, mean_sd(&v)))
+        })
         .collect();
+    let accuracy = !eps.is_empty() && eps.iter().all(|r| r.steps[..=k].iter().all(|s| s.accuracy.is_some()));
     let curve = |f: &dyn Fn(&EpisodeRun, usize) -> f64| -> Vec<(f64, f64)> {
         (0..=k).map(|s| mean_sd(&eps.iter().map(|r| f(r, s)).collect::<Vec<_>>())).collect()
     };
@@ -337,6 +385,7 @@ fn method_row(m: &str, eps: &[&EpisodeRun], k: usize) -> MethodRow {
         coverage_curve: curve(&|r, s| r.steps[s].coverage),
         entropy_curve: curve(&|r, s| r.steps[s].entropy),
         time_curve: curve(&|r, s| Metric::TTotal.of(r, s).unwrap_or(f64::NAN)),
+        accuracy_curve: accuracy.then(|| curve(&|r, s| r.steps[s].accuracy.unwrap_or(f64::NAN))),
     }
 }
 

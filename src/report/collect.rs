@@ -27,6 +27,10 @@ pub struct StepRow {
     pub free: u64,
     /// Unknown voxels.
     pub unknown: u64,
+    /// Fraction of the occupied cells at the true surface (None in results
+    /// before the sensors issue, or with no occupied cell).
+    #[serde(default)]
+    pub accuracy: Option<f64>,
 }
 
 /// One episode's results.

@@ -97,6 +97,7 @@ fn axis_scale(metric: Metric) -> (f64, &'static str) {
         Metric::TTotal => (1.0, "T_total (s)"),
         Metric::TComp => (1.0, "T_comp (s)"),
         Metric::TExec => (1.0, "T_exec (s)"),
+        Metric::Accuracy => (1.0, "accuracy"),
     }
 }
 
@@ -110,9 +111,15 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Per-NBV curves of coverage, entropy and cumulative T_total, mean +- sd per method.
+/// Per-NBV curves of coverage, entropy and cumulative T_total (and accuracy
+/// where every method has it), mean +- sd per method.
 pub fn curves(g: &GroupReport, stem: &Path) -> Result<PathBuf> {
-    both(stem, (1500, 420), &Curves(g))
+    let panels = 3 + usize::from(with_accuracy(g));
+    both(stem, (500 * panels as u32, 420), &Curves(g))
+}
+
+fn with_accuracy(g: &GroupReport) -> bool {
+    !g.rows.is_empty() && g.rows.iter().all(|r| r.accuracy_curve.is_some())
 }
 
 struct Curves<'a>(&'a GroupReport);
@@ -123,14 +130,17 @@ type Curve = fn(&super::analysis::MethodRow) -> &Vec<(f64, f64)>;
 impl Draw for Curves<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let g = self.0;
-        let panels: [(Metric, Curve); 3] = [
+        let mut panels: Vec<(Metric, Curve)> = vec![
             (Metric::Coverage, |r| &r.coverage_curve),
             (Metric::Entropy, |r| &r.entropy_curve),
             (Metric::TTotal, |r| &r.time_curve),
         ];
+        if with_accuracy(g) {
+            panels.push((Metric::Accuracy, |r| r.accuracy_curve.as_ref().unwrap_or(&r.coverage_curve)));
+        }
         let names: Vec<&str> = g.rows.iter().map(|r| r.method.as_str()).collect();
         root.fill(&WHITE).map_err(fig_err)?;
-        let areas = root.split_evenly((1, 3));
+        let areas = root.split_evenly((1, panels.len()));
         for (area, (metric, get)) in areas.iter().zip(panels.iter()) {
             let (scale, title) = axis_scale(*metric);
             let (lo, hi) = range(

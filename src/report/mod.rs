@@ -68,6 +68,14 @@ pub fn write(dirs: &[std::path::PathBuf], out: &Path, opts: &ReportOptions) -> R
         }
         c.runs.retain(|r| opts.methods.contains(&r.method));
     }
+    if let Some(dir) = &opts.objects_of {
+        let of = collect::collect(dir).map_err(|e| Error::Input(format!("--objects-of: {e}")))?;
+        let objects: std::collections::BTreeSet<&str> = of.runs.iter().map(|r| r.object.as_str()).collect();
+        if objects.is_empty() {
+            return Err(Error::Input(format!("--objects-of {}: no episodes there", dir.display())));
+        }
+        c.runs.retain(|r| objects.contains(r.object.as_str()));
+    }
     let groups = analysis::analyse(&c, opts);
     let took_s = t0.elapsed().as_secs_f64();
     let figdir = out.join("figures");

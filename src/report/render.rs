@@ -6,7 +6,7 @@ use super::analysis::{GroupReport, Metric};
 /// A value of a metric at the metric's precision.
 fn num(metric: Metric, v: f64) -> String {
     let p = match metric {
-        Metric::Coverage | Metric::Auc => 4,
+        Metric::Coverage | Metric::Auc | Metric::Accuracy => 4,
         Metric::Entropy => 0,
         _ => 2,
     };
@@ -24,7 +24,7 @@ fn cell(metric: Metric, (m, s): (f64, f64)) -> String {
 
 /// Index of the best row of a metric (None when no row has a value).
 fn best(g: &GroupReport, metric: Metric) -> Option<usize> {
-    let vals: Vec<f64> = g.rows.iter().map(|r| r.metrics[&metric].0).collect();
+    let vals: Vec<f64> = g.rows.iter().map(|r| r.metrics.get(&metric).map_or(f64::NAN, |v| v.0)).collect();
     let mut b: Option<usize> = None;
     for (i, v) in vals.iter().enumerate() {
         if !v.is_finite() {
@@ -50,16 +50,18 @@ fn best(g: &GroupReport, metric: Metric) -> Option<usize> {
 /// The main table as rows of cells, each with whether it is its column's best.
 fn table(g: &GroupReport) -> (Vec<String>, Vec<Vec<(String, bool)>>) {
     let mut head = vec!["method".to_string(), "n".to_string()];
-    head.extend(Metric::ALL.iter().map(|m| m.name().to_string()));
-    let bests: Vec<Option<usize>> = Metric::ALL.iter().map(|m| best(g, *m)).collect();
+    let columns = g.columns();
+    head.extend(columns.iter().map(|m| m.name().to_string()));
+    let bests: Vec<Option<usize>> = columns.iter().map(|m| best(g, *m)).collect();
     let rows = g
         .rows
         .iter()
         .enumerate()
         .map(|(i, r)| {
             let mut row = vec![(r.method.clone(), false), (r.n.to_string(), false)];
-            for (j, m) in Metric::ALL.iter().enumerate() {
-                row.push((cell(*m, r.metrics[m]), bests[j] == Some(i) && g.rows.len() > 1));
+            for (j, m) in columns.iter().enumerate() {
+                let v = r.metrics.get(m).copied().unwrap_or((f64::NAN, f64::NAN));
+                row.push((cell(*m, v), bests[j] == Some(i) && g.rows.len() > 1));
             }
             row
         })
@@ -248,7 +250,12 @@ pub fn html(groups: &[GroupReport], svgs: &[Vec<(String, String)>], problems: &[
 pub fn summary_csv(groups: &[GroupReport]) -> String {
     let mut w = csv::Writer::from_writer(vec![]);
     let mut head: Vec<String> = ["variant", "robot", "scene", "method", "nbv", "n"].map(String::from).to_vec();
-    for m in Metric::ALL {
+    // accuracy's columns where a group has it (empty in the others)
+    let columns: Vec<Metric> = Metric::COLUMNS
+        .into_iter()
+        .filter(|m| Metric::ALL.contains(m) || groups.iter().any(|g| g.columns().contains(m)))
+        .collect();
+    for &m in &columns {
         head.push(format!("{}_mean", m.name().to_lowercase()));
         head.push(format!("{}_sd", m.name().to_lowercase()));
     }
@@ -263,10 +270,14 @@ pub fn summary_csv(groups: &[GroupReport]) -> String {
                 g.nbv.to_string(),
                 r.n.to_string(),
             ];
-            for m in Metric::ALL {
-                let (a, b) = r.metrics[&m];
-                row.push(a.to_string());
-                row.push(b.to_string());
+            for m in &columns {
+                match r.metrics.get(m) {
+                    Some((a, b)) => {
+                        row.push(a.to_string());
+                        row.push(b.to_string());
+                    }
+                    None => row.extend([String::new(), String::new()]),
+                }
             }
             let _ = w.write_record(&row);
         }
