@@ -125,18 +125,18 @@ fn with_accuracy(g: &GroupReport) -> bool {
 struct Curves<'a>(&'a GroupReport);
 
 /// A method row's curve: per step, mean and sd.
-type Curve = fn(&super::analysis::MethodRow) -> &Vec<(f64, f64)>;
+type Curve = fn(&super::analysis::MethodRow) -> Option<&Vec<(f64, f64)>>;
 
 impl Draw for Curves<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let g = self.0;
         let mut panels: Vec<(Metric, Curve)> = vec![
-            (Metric::Coverage, |r| &r.coverage_curve),
-            (Metric::Entropy, |r| &r.entropy_curve),
-            (Metric::TTotal, |r| &r.time_curve),
+            (Metric::Coverage, |r| Some(&r.coverage_curve)),
+            (Metric::Entropy, |r| Some(&r.entropy_curve)),
+            (Metric::TTotal, |r| Some(&r.time_curve)),
         ];
         if with_accuracy(g) {
-            panels.push((Metric::Accuracy, |r| r.accuracy_curve.as_ref().unwrap_or(&r.coverage_curve)));
+            panels.push((Metric::Accuracy, |r| r.accuracy_curve.as_ref()));
         }
         let names: Vec<&str> = g.rows.iter().map(|r| r.method.as_str()).collect();
         root.fill(&WHITE).map_err(fig_err)?;
@@ -144,7 +144,10 @@ impl Draw for Curves<'_> {
         for (area, (metric, get)) in areas.iter().zip(panels.iter()) {
             let (scale, title) = axis_scale(*metric);
             let (lo, hi) = range(
-                g.rows.iter().flat_map(|r| get(r).iter().flat_map(|(m, s)| [m - s.max(0.0), m + s.max(0.0), *m])),
+                g.rows
+                    .iter()
+                    .filter_map(get)
+                    .flat_map(|c| c.iter().flat_map(|(m, s)| [m - s.max(0.0), m + s.max(0.0), *m])),
             );
             let mut chart = ChartBuilder::on(area)
                 .caption(title, ("sans-serif", 18))
@@ -163,7 +166,7 @@ impl Draw for Curves<'_> {
                 .map_err(fig_err)?;
             for r in &g.rows {
                 let c = method_colour(&r.method, &names);
-                let pts = get(r);
+                let Some(pts) = get(r) else { continue };
                 let sd = |s: f64| if s.is_finite() { s } else { 0.0 };
                 let mut band: Vec<(f64, f64)> =
                     pts.iter().enumerate().map(|(k, (m, s))| (k as f64, m + sd(*s))).collect();
