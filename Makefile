@@ -10,9 +10,9 @@ SLURM_PACKAGES := slurmctld slurmd slurm-client munge
 CARGO          ?= cargo
 PYTHON         ?= python3
 
-.PHONY: setup apt slurm-setup mujoco pyenv build demo test test-slurm soak bench results results-run clean-mujoco
+.PHONY: setup apt slurm-setup mujoco robots pyenv build demo test test-slurm soak bench results results-run clean-mujoco
 
-setup: apt mujoco pyenv
+setup: apt mujoco pyenv robots
 
 # Installs the Debian packages of $(1) that are not there yet (apt-get flags $(2));
 # does nothing when all are.
@@ -48,6 +48,30 @@ $(MUJOCO_LIB):
 	ln -sf libmujoco.so.$(MUJOCO_VERSION) $(MUJOCO_DIR)/lib/libmujoco.so
 	rm -rf $(MUJOCO_DIR)/wheel
 	@echo "setup: MuJoCo $(MUJOCO_VERSION) is in $(MUJOCO_DIR)/lib"
+
+# Third-party robot models (models/robots/*.toml point into models/thirdparty):
+# the MJCF and meshes of robosuite_models' wheel (MIT), pinned by version and
+# hash, unpacked once; only the robots' folders and the licence are kept.
+ROBOSUITE_MODELS_VERSION := 1.0.0
+ROBOSUITE_MODELS_SHA256  := f764c44aef7fb36c8ebd2c4f27119678da6d662a419ca4f6f8a96dc4cbbf405d
+ROBOSUITE_MODELS_DIR     := models/thirdparty/robosuite_models-$(ROBOSUITE_MODELS_VERSION)
+ROBOSUITE_MODELS_ROBOTS  := b1 z1
+robots: $(ROBOSUITE_MODELS_DIR)/.complete
+
+$(ROBOSUITE_MODELS_DIR)/.complete:
+	@echo "setup: fetching robosuite_models $(ROBOSUITE_MODELS_VERSION) (PyPI wheel: Unitree B1, Z1)"
+	@rm -rf $(ROBOSUITE_MODELS_DIR) $(ROBOSUITE_MODELS_DIR).wheel && mkdir -p $(ROBOSUITE_MODELS_DIR).wheel
+	$(PYTHON) -m pip download --quiet --no-deps --only-binary=:all: \
+	  -d $(ROBOSUITE_MODELS_DIR).wheel robosuite_models==$(ROBOSUITE_MODELS_VERSION)
+	echo "$(ROBOSUITE_MODELS_SHA256)  $$(ls $(ROBOSUITE_MODELS_DIR).wheel/robosuite_models-*.whl)" | sha256sum --check --quiet
+	cd $(ROBOSUITE_MODELS_DIR).wheel && $(PYTHON) -m zipfile -e robosuite_models-*.whl unpacked
+	mkdir -p $(ROBOSUITE_MODELS_DIR)/robots
+	for r in $(ROBOSUITE_MODELS_ROBOTS); do \
+	  cp -r $(ROBOSUITE_MODELS_DIR).wheel/unpacked/robosuite_models/assets/robots/$$r $(ROBOSUITE_MODELS_DIR)/robots/; done
+	cp $(ROBOSUITE_MODELS_DIR).wheel/unpacked/robosuite_models-$(ROBOSUITE_MODELS_VERSION).dist-info/LICENSE $(ROBOSUITE_MODELS_DIR)/LICENSE
+	rm -rf $(ROBOSUITE_MODELS_DIR).wheel
+	touch $@
+	@echo "setup: robosuite_models' robots are in $(ROBOSUITE_MODELS_DIR)/robots"
 
 # MuJoCo's own Python package (the same release): the exported scenes' test
 # loads and steps them with it, as a user's `python -m mujoco.viewer` would.

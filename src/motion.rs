@@ -14,7 +14,7 @@ use crate::geometry::Solid;
 use crate::robot::RobotRef;
 use crate::robot::{KinematicState, Robot};
 use crate::sim::objects::Object;
-use crate::sim::scene::{Obstacle, Scene, SceneSpec, ROBOT_GEOM_GROUP};
+use crate::sim::scene::{is_robot_group, Obstacle, Scene, SceneSpec};
 
 /// A scene of the robot among `obstacles`, without an object (goto, sweeps,
 /// benchmarks), the robot at `start` (base x, y, yaw, arm...) or at home.
@@ -25,7 +25,14 @@ pub fn robot_scene(
     start: Option<&[f64]>,
 ) -> Result<(Scene, Robot)> {
     let empty = Object { name: "none".into(), parts: vec![] };
-    let spec = SceneSpec { object: &empty, robot: Some(robot), obstacles: obstacles.to_vec(), camera, scan_rig: false };
+    let spec = SceneSpec {
+        object: &empty,
+        robot: Some(robot),
+        obstacles: obstacles.to_vec(),
+        camera,
+        scan_rig: false,
+        robot_visuals: false,
+    };
     let mut scene = Scene::build(&spec)?;
     let robot = Robot::resolve(&scene, robot)?;
     match start {
@@ -219,8 +226,7 @@ impl Watch {
         let ngeom = m.ffi().ngeom as usize;
         let groups = m.geom_group();
         let contype = m.geom_contype();
-        let robot: Vec<usize> =
-            (0..ngeom).filter(|&g| groups[g] as usize == ROBOT_GEOM_GROUP && contype[g] != 0).collect();
+        let robot: Vec<usize> = (0..ngeom).filter(|&g| is_robot_group(groups[g]) && contype[g] != 0).collect();
         let obstacles: Vec<usize> =
             (0..n_obstacles).filter_map(|i| m.name_to_id(MjtObjBase::mjOBJ_GEOM, &format!("obstacle_{i}"))).collect();
         let mut solids = vec![false; ngeom];

@@ -14,7 +14,11 @@ use serde::{Deserialize, Serialize};
 /// 1: the episode after issue 20 (a frame at every leg end, the continuous
 /// smooth minimum, the relaxed safety rows, OctoMap's discretization of far
 /// returns).
-pub const RESULTS_EPOCH: u32 = 1;
+///
+/// 2: the legged table's robot is the paper's Unitree B1 + Z1 from their own
+/// MJCF models (issue 39) instead of the hand-built legged robot; the wheeled
+/// robot's episodes are those of epoch 1 (the throughput sample identical).
+pub const RESULTS_EPOCH: u32 = 2;
 
 /// The program that computed a result.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

@@ -139,10 +139,16 @@ fn mutate(rng: &mut Rng, seed: &[u8]) -> Vec<u8> {
 
 /// Runs `parse` on `CASES` mutations of each seed written to `dir/name`;
 /// `check` sees each value (Ok) and each error's message (Err). Returns (ok, err).
-fn fuzz(
+fn fuzz(name: &str, seeds: &[Vec<u8>], seed: u64, parse: impl FnMut(&Path) -> Result<(), String>) -> (usize, usize) {
+    fuzz_n(name, seeds, seed, CASES, parse)
+}
+
+/// [`fuzz`] with `per_seed` cases a seed.
+fn fuzz_n(
     name: &str,
     seeds: &[Vec<u8>],
     seed: u64,
+    per_seed: usize,
     mut parse: impl FnMut(&Path) -> Result<(), String>,
 ) -> (usize, usize) {
     let dir = tempfile::tempdir().unwrap();
@@ -153,7 +159,7 @@ fn fuzz(
         std::fs::write(&path, s).unwrap();
         assert_eq!(parse(&path), Ok(()), "{name}: a seed is valid");
     }
-    let cases = CASES * seeds.len();
+    let cases = per_seed * seeds.len();
     for case in 0..cases {
         let bytes = mutate(&mut rng, &seeds[case % seeds.len()]);
         std::fs::write(&path, &bytes).unwrap();
@@ -374,4 +380,26 @@ fn robot_descriptions_load_or_name_the_file() {
         }
     });
     assert!(ok > 0 && err > 0, "{ok} accepted, {err} refused");
+}
+
+/// The paper's B1 + Z1 description (an attached model, a floating base, the
+/// gait's servos) mutated: read, then assembled with MuJoCo's model-editing
+/// API (not compiled: its meshes would take a second a case). Either is an
+/// error naming the file, never a panic.
+#[test]
+fn composed_robot_descriptions_assemble_or_name_the_file() {
+    let builtin = focusnbv::robot::description::builtin_dir();
+    let b1_z1 = std::fs::read_to_string(builtin.join("b1_z1.toml"))
+        .unwrap()
+        .replace("\"../thirdparty/", &format!("\"{}/../thirdparty/", builtin.display()));
+    let mut fuzzed = 0;
+    let (ok, err) = fuzz_n("robot.toml", &[b1_z1.into_bytes()], 11, CASES / 4, |p| {
+        let spec = focusnbv::robot::RobotSpec::from_file(p).map_err(|e| names_file(e, p))?;
+        fuzzed += 1;
+        match focusnbv::sim::robot_model::robot_spec(&spec, 45.0, false) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(names_file(e, p)),
+        }
+    });
+    assert!(ok > 0 && err > 0 && fuzzed > ok, "{ok} assembled, {err} refused, {fuzzed} read");
 }

@@ -34,7 +34,14 @@ fn obj_meshes_are_scaled_centred_and_on_the_floor() {
     assert!((hi.x + lo.x).abs() < 1e-9 && (hi.y + lo.y).abs() < 1e-9, "centred on the axis");
     assert_eq!(o.name, "box");
     // it loads into MuJoCo as a mesh geom
-    let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+    let spec = SceneSpec {
+        object: &o,
+        robot: None,
+        obstacles: vec![],
+        camera: Default::default(),
+        scan_rig: true,
+        robot_visuals: false,
+    };
     Scene::build(&spec).unwrap();
 }
 
@@ -219,7 +226,14 @@ property list uchar uint vertex_indices\nend_header\n"
     let (bin, _) = focusnbv::sim::mesh_io::read(&q).unwrap();
     assert_eq!(bin, mesh);
     let o = import_mesh(&q, 2.0).unwrap();
-    let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+    let spec = SceneSpec {
+        object: &o,
+        robot: None,
+        obstacles: vec![],
+        camera: Default::default(),
+        scan_rig: true,
+        robot_visuals: false,
+    };
     Scene::build(&spec).unwrap();
     // broken PLY files name the file and what is wrong
     for (name, text, says) in [
@@ -263,7 +277,14 @@ fn untidy_meshes_load_with_their_bad_faces_dropped() {
     assert_eq!(mesh.triangles.len(), 12 + 2);
     assert!(mesh.vertices.iter().all(|v| v.x <= 4.0 + 1e-12 || v.x >= 9.0), "the stray vertex is gone");
     let o = import_mesh(&p, 3.0).unwrap();
-    let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+    let spec = SceneSpec {
+        object: &o,
+        robot: None,
+        obstacles: vec![],
+        camera: Default::default(),
+        scan_rig: true,
+        robot_visuals: false,
+    };
     Scene::build(&spec).unwrap();
     assert!(!o.surface_samples(0.05).is_empty());
     // a mesh of nothing but degenerate faces is an error naming the file
@@ -341,7 +362,14 @@ fn every_library_object_loads_into_mujoco_and_has_a_ground_truth_surface() {
         assert!(o.extreme_radius() <= 2.5 + 1e-9, "{name}: radius {}", o.extreme_radius());
         let (lo, hi) = o.extent();
         assert!(hi.z <= 4.05 + 1e-9 && lo.z > -0.03 - 1e-9, "{name}: z {} .. {}", lo.z, hi.z);
-        let spec = SceneSpec { object: &o, robot: None, obstacles: vec![], camera: Default::default(), scan_rig: true };
+        let spec = SceneSpec {
+            object: &o,
+            robot: None,
+            obstacles: vec![],
+            camera: Default::default(),
+            scan_rig: true,
+            robot_visuals: false,
+        };
         Scene::build(&spec).unwrap_or_else(|e| panic!("{name}: {e}"));
         let surface = focusnbv::evaluation::ground_truth::surface_keys(&o, 0.1, 0.0).len();
         assert!(surface > 200, "{name}: {surface} surface voxels at 0.1 m");

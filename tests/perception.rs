@@ -107,7 +107,14 @@ fn the_robot_does_not_see_itself() {
     let object = wall_object(0.2, 0.2, 0.2);
     let cam = CameraConfig::default();
     let robot = wheeled();
-    let spec = SceneSpec { object: &object, robot: Some(&robot), obstacles: vec![], camera: cam, scan_rig: true };
+    let spec = SceneSpec {
+        object: &object,
+        robot: Some(&robot),
+        obstacles: vec![],
+        camera: cam,
+        scan_rig: true,
+        robot_visuals: false,
+    };
     let mut scene = Scene::build(&spec).unwrap();
     let robot = focusnbv::robot::Robot::resolve(&scene, &robot).unwrap();
     robot.set_home(&mut scene);

@@ -195,3 +195,145 @@ fn a_view_out_of_the_cameras_reach_is_unreachable_not_a_stall() {
     let rows = focusnbv::bench::sweep(&spec, vec![], opts, &[], |_| {}).unwrap();
     assert!(rows.iter().all(|r| r.termination == focusnbv::motion::Termination::Converged), "{rows:?}");
 }
+
+/// The paper's Unitree B1 + Z1 from their own MJCF (robosuite_models 1.0.0,
+/// fetched by `make setup`): the B1's free joint gives way to the planar
+/// base and the trunk's joints, the Z1 sits on the B1's mount, focusnbv's
+/// servos replace both models' torque motors, the meshes are drawn and the
+/// collision geoms kept out of the pictures; a one-NBV episode runs.
+#[test]
+fn the_papers_b1_z1_is_assembled_from_its_own_models_and_runs() {
+    use mujoco_rs::prelude::{MjtBias, MjtJoint, MjtObjBase, MjtTrn};
+    let spec = RobotSpec::load("b1_z1").unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+    let m = scene.model.clone();
+    let njnt = m.ffi().njnt as usize;
+    assert!((0..njnt).all(|j| m.jnt_type()[j] != MjtJoint::mjJNT_FREE), "no free joint is left");
+    assert_eq!(m.ffi().nq, 3 + 3 + 6 + 12, "base, trunk, Z1 and legs");
+    let servo_of = |joint: &str| -> Vec<String> {
+        let j = m.name_to_id(MjtObjBase::mjOBJ_JOINT, joint).unwrap_or_else(|| panic!("no joint {joint}"));
+        (0..m.ffi().nu as usize)
+            .filter(|&a| m.actuator_trntype()[a] == MjtTrn::mjTRN_JOINT && m.actuator_trnid()[a][0] as usize == j)
+            .map(|a| {
+                assert_eq!(m.actuator_biastype()[a], MjtBias::mjBIAS_AFFINE, "{joint}: a servo, not a motor");
+                m.id_to_name(MjtObjBase::mjOBJ_ACTUATOR, a).unwrap().to_string()
+            })
+            .collect()
+    };
+    for j in spec.base_joints.iter().chain(&spec.arm_joints) {
+        assert_eq!(servo_of(j), [format!("{j}_vel_added")], "{j}");
+    }
+    for j in spec.gait.as_ref().unwrap().joints() {
+        assert_eq!(servo_of(j), [format!("{j}_pos_added")], "{j}");
+    }
+    assert_eq!(m.ffi().nu as usize, 3 + 6 + 3 + 12, "the models' 18 torque motors are gone");
+    // drawn with the models' meshes where a picture needs them, collided with
+    // their collision geoms
+    let geoms = |m: &mujoco_rs::prelude::MjModel| {
+        let ngeom = m.ffi().ngeom as usize;
+        let group = |g: usize| m.geom_group()[g] as usize;
+        let colliding: Vec<usize> = (0..ngeom).filter(|&g| m.geom_contype()[g] == 2).collect();
+        let meshes = (0..ngeom)
+            .filter(|&g| m.geom_contype()[g] == 0 && group(g) == focusnbv::sim::scene::ROBOT_GEOM_GROUP)
+            .count();
+        // out of the pictures where the meshes draw the robot
+        let hidden = if meshes > 0 {
+            focusnbv::sim::scene::ROBOT_COLLISION_GROUP
+        } else {
+            focusnbv::sim::scene::ROBOT_GEOM_GROUP
+        };
+        assert!(colliding.iter().all(|&g| group(g) == hidden));
+        (meshes, colliding.len())
+    };
+    // the B1's box, 4 x 4 leg primitives and the Z1's 7 collision meshes
+    assert_eq!(geoms(&m), (0, 1 + 16 + 7), "visual and colliding geoms without a picture");
+    let object = focusnbv::sim::objects::Object { name: "none".into(), parts: vec![] };
+    let with_visuals = focusnbv::sim::scene::SceneSpec {
+        object: &object,
+        robot: Some(&spec),
+        obstacles: vec![],
+        camera: cfg.camera,
+        scan_rig: false,
+        robot_visuals: true,
+    };
+    let drawn = focusnbv::sim::scene::Scene::build(&with_visuals).unwrap();
+    // and the B1's trunk and 4 x 3 leg meshes, the Z1's 7
+    assert_eq!(geoms(&drawn.model), (1 + 12 + 7, 1 + 16 + 7), "visual and colliding geoms");
+    // gravity compensation on every body of the robot
+    let base = m.name_to_id(MjtObjBase::mjOBJ_BODY, "base").unwrap();
+    let robot_bodies: Vec<usize> =
+        (1..m.ffi().nbody as usize).filter(|&b| m.body_rootid()[b] as usize == base).collect();
+    assert!(robot_bodies.len() > 20 && robot_bodies.iter().all(|&b| m.body_gravcomp()[b] == 1.0));
+    // at home: the camera above the trunk, behind the object's axis, looking at it
+    robot.set_home(&mut scene);
+    let c = robot.camera_pose(&scene);
+    assert!((0.85..0.95).contains(&c.position.z) && c.optical_axis().x < -0.99, "{c:?}");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ep");
+    // the view behind the object takes the trotting robot 100 s; its meshes stay out of an overview
+    let sets = ["nbvs=1", "motion.time_limit_s=150", "log.overview=off"].map(String::from);
+    let opts = common::small_options(spec, Method::Focus, &out, &sets);
+    let r = episode::run(&opts, &mut Quiet, &AtomicBool::new(false)).unwrap();
+    assert_eq!((r.robot.as_str(), r.steps.len()), ("b1_z1", 2));
+    assert!(r.coverage > r.steps[0].coverage, "{:?}", r.steps);
+    assert_eq!(r.robot_obstacle_contacts, 0);
+    assert_eq!(r.terminations.get("converged").copied(), Some(1), "{:?}", r.terminations);
+    // with its visual meshes (an overview draws them): the same episode
+    let drawn = dir.path().join("drawn");
+    let sets = ["nbvs=1", "motion.time_limit_s=150", "log.overview_period_s=60"].map(String::from);
+    let opts = common::small_options(RobotSpec::load("b1_z1").unwrap(), Method::Focus, &drawn, &sets);
+    episode::run(&opts, &mut Quiet, &AtomicBool::new(false)).unwrap();
+    let map = |d: &Path| std::fs::read(d.join("map.bt")).unwrap();
+    assert!(map(&out) == map(&drawn), "the visual meshes changed the episode");
+    let strip = |d: &Path| {
+        let mut v = common::result_without_wall_times(d, &[&["config", "log"]]);
+        v.as_object_mut().unwrap().remove("video");
+        v
+    };
+    assert_eq!(strip(&out), strip(&drawn));
+}
+
+/// `models/robots/b1_z1.toml` with its model paths made absolute and `from`
+/// replaced by `to`: the message of loading and resolving it.
+fn b1_z1_error_with(from: &str, to: &str) -> String {
+    let builtin = focusnbv::robot::description::builtin_dir();
+    let text = std::fs::read_to_string(builtin.join("b1_z1.toml")).unwrap();
+    let text = text.replace("\"../thirdparty/", &format!("\"{}/../thirdparty/", builtin.display()));
+    assert!(text.contains(from), "b1_z1.toml has no {from}");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("b1_z1.toml");
+    std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
+    let e = RobotSpec::load(path.to_str().unwrap()).and_then(|spec| {
+        let cfg = focusnbv::episode::LoadedConfig::load(None, &[])?.for_robot(&spec)?.config;
+        motion::robot_scene(&spec, &[], cfg.camera, None).map(|_| ())
+    });
+    let m = e.expect_err(&format!("{from} -> {to} was accepted")).to_string();
+    assert!(m.contains("b1_z1.toml"), "the error does not name the description: {m}");
+    m
+}
+
+#[test]
+fn bad_compositions_name_the_field_and_what_the_models_have() {
+    let m = b1_z1_error_with("to = \"support\"", "to = \"suport\"");
+    assert!(m.contains("attach[0].to") && m.contains("'suport'") && m.contains("support"), "{m}");
+    let m = b1_z1_error_with("body = \"base\"       # the Z1", "body = \"bse\"       # the Z1");
+    assert!(m.contains("attach[0].body") && m.contains("'bse'") && m.contains("nearest: base"), "{m}");
+    let m = b1_z1_error_with("prefix = \"z1_\"", "prefix = \"\"");
+    // without its prefix the Z1's names are its own: the description's are not there
+    assert!(m.contains("camera.body") && m.contains("'z1_link6'") && m.contains("nearest: link6"), "{m}");
+    let m = b1_z1_error_with("body = \"base\"       # the B1", "body = \"FL_hip\"       # the B1");
+    assert!(m.contains("base.body") && m.contains("'FL_hip'") && m.contains("free joint"), "{m}");
+    let m = b1_z1_error_with("height_m = 0.588", "");
+    assert!(m.contains("base") && m.contains("height_m"), "{m}");
+    let m = b1_z1_error_with("trunk_gains = [[20000.0, 1000.0], [5000.0, 200.0], [8000.0, 400.0]]", "");
+    assert!(m.contains("gait.trunk_gains"), "{m}");
+    let m = b1_z1_error_with("leg_gains = [300.0, 10.0]", "leg_gains = [300.0, -10.0]");
+    assert!(m.contains("gait.leg_gains") && m.contains("positive"), "{m}");
+    let m = b1_z1_error_with("joints = [\"base_x\"", "joints = [\"FL_hip_leg_joint\"");
+    assert!(m.contains("base.body") && m.contains("already has a joint named 'FL_hip_leg_joint'"), "{m}");
+    let m = b1_z1_error_with("prefix = \"z1_\"", "prefix = \"z1\\u0000\"");
+    assert!(m.contains("attach[0].prefix") && m.contains("NUL"), "{m}");
+    let m = b1_z1_error_with("robots/z1/robot.xml", "robots/z2/robot.xml");
+    assert!(m.contains("attach[0].model") && m.contains("make setup"), "{m}");
+}

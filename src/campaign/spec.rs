@@ -82,7 +82,7 @@ fn fov_sets(h_deg: f64, v_deg: f64) -> Vec<String> {
 impl CampaignSpec {
     /// A preset by name: Table II (three methods), Table III (FoV 60 x 48 and
     /// 45 x 36 deg, resolution 0.12 m), Table IV (the ablations), Table V
-    /// (free and cluttered), and the legged robot.
+    /// (free and cluttered), and the legged robot (the Unitree B1 + Z1).
     pub fn preset(name: &str) -> Result<Self> {
         let mut s = Self::default();
         match name {
@@ -114,9 +114,9 @@ impl CampaignSpec {
             }
             "legged" => {
                 // ours (the paper has no legged table): the Table V objects,
-                // focus and no_path, free and cluttered
+                // focus and no_path, free and cluttered, on the paper's B1 + Z1
                 s = Self::preset("table5")?;
-                s.robots = vec!["legged".into()];
+                s.robots = vec!["b1_z1".into()];
                 s.methods = vec!["focus".into(), "no_path".into()];
             }
             _ => return Err(Error::Input(format!("unknown preset '{name}': expected one of {}", PRESETS.join(", ")))),

@@ -31,7 +31,8 @@ enum RobotCommand {
     /// with colliding geoms, round their bounding boxes, as description
     /// entries to start from.
     Spheres {
-        /// The MJCF model.
+        /// The MJCF model (.xml), or a robot description (a built-in's name or
+        /// a .toml file: its assembled model, attachments included).
         model: PathBuf,
         /// Only these bodies (comma-separated; default: every body with geoms).
         #[arg(long, value_delimiter = ',')]
@@ -60,7 +61,14 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
         }
         RobotCommand::Check { robot } => check(&robot),
         RobotCommand::Spheres { model, bodies, all_geoms } => {
-            let found = spheres::propose(&model, &bodies, all_geoms)?;
+            let is_mjcf = model.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"));
+            let found = if is_mjcf {
+                spheres::propose(&model, &bodies, all_geoms)?
+            } else {
+                let spec = RobotSpec::load(&model.to_string_lossy())?;
+                let m = focusnbv::sim::robot_model::assembled(&spec)?;
+                spheres::propose_in(&m, &spec.description, &bodies, all_geoms)?
+            };
             if found.is_empty() {
                 anyhow::bail!("{}: no body with colliding geoms (--all-geoms counts visual ones)", model.display());
             }

@@ -17,7 +17,7 @@ use crate::map::pipeline::PipelinedMap;
 use crate::map::Cloud;
 use crate::robot::Robot;
 use crate::sim::camera::{depth_to_cloud, DepthCamera, DepthImage};
-use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
+use crate::sim::scene::{is_robot_group, Scene};
 use mujoco_rs::prelude::MjtGeom;
 
 /// Everything the sensing side keeps between frames.
@@ -181,7 +181,7 @@ impl Sensing {
     }
 }
 
-/// The robot's geoms (group 2) as primitives in the world frame.
+/// The robot's geoms (its groups: [`is_robot_group`]) as primitives in the world frame.
 fn robot_links(scene: &Scene) -> Vec<(Point3<f64>, UnitQuaternion<f64>, LinkShape)> {
     let m = &*scene.model;
     let n = m.ffi().ngeom as usize;
@@ -192,7 +192,7 @@ fn robot_links(scene: &Scene) -> Vec<(Point3<f64>, UnitQuaternion<f64>, LinkShap
     let mat = scene.data.geom_xmat();
     let mut out = vec![];
     for g in 0..n {
-        if groups[g] as usize != ROBOT_GEOM_GROUP {
+        if !is_robot_group(groups[g]) {
             continue;
         }
         let s = sizes[g];

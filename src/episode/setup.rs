@@ -191,6 +191,8 @@ impl EpisodeScene {
             obstacles: obstacles.to_vec(),
             camera: opts.config.camera,
             scan_rig: false,
+            robot_visuals: opts.video.is_some()
+                || (opts.config.log.mcap && opts.config.log.overview != crate::sim::overview::OverviewMode::Off),
         }
     }
 }

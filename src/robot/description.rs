@@ -68,6 +68,44 @@ pub enum CameraMount {
     },
 }
 
+/// A model attached to the robot's (an arm onto a base), MJCF's `<attach>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Attachment {
+    /// The MJCF file of the attached model.
+    pub model: PathBuf,
+    /// Its body that is attached, with everything below it.
+    pub body: String,
+    /// The body of the model so far that it goes onto.
+    pub to: String,
+    /// Prefix of every attached element's name (two models' names must not clash).
+    pub prefix: String,
+    /// Position of the attached body in `to`'s frame (m).
+    pub pos: [f64; 3],
+    /// Its orientation in `to`'s frame (unit quaternion w, x, y, z).
+    pub quat: [f64; 4],
+}
+
+/// A model's floating body (a free joint) that focusnbv drives as the base:
+/// the free joint gives way to the base's three planar joints (and to a
+/// legged trunk's height, roll and pitch joints).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FloatingBase {
+    /// The body.
+    pub body: String,
+    /// Its height above the floor (m) with all the added joints at zero.
+    pub height_m: f64,
+}
+
+/// Gains of the position servos focusnbv puts on a legged robot's gait
+/// joints in place of the model's actuators.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaitGains {
+    /// `[kp, kv]` of each trunk joint.
+    pub trunk: Vec<[f64; 2]>,
+    /// `[kp, kv]` of every leg joint.
+    pub legs: [f64; 2],
+}
+
 /// The name of the camera focusnbv adds for a [`CameraMount::Body`].
 pub const ADDED_CAMERA: &str = "focusnbv_depth_camera";
 
@@ -80,6 +118,13 @@ pub struct RobotSpec {
     pub description: PathBuf,
     /// The robot's MJCF model.
     pub model: PathBuf,
+    /// Models attached to it, in order.
+    pub attachments: Vec<Attachment>,
+    /// The floating body driven as the base; `None`: the model has the base's joints.
+    pub floating_base: Option<FloatingBase>,
+    /// MuJoCo's gravity compensation on every body of the robot, as a real
+    /// robot's own joint controllers hold its weight (for models without it).
+    pub gravity_compensation: bool,
     /// How the base moves.
     pub base_kind: BaseKind,
     /// The base's planar joints: slide x, slide y, hinge yaw (world frame).
@@ -111,6 +156,8 @@ pub struct RobotSpec {
     pub home_arm: Vec<f64>,
     /// The trot of a legged base.
     pub gait: Option<GaitSpec>,
+    /// Servos focusnbv adds on the gait's joints; `None`: the model's own.
+    pub gait_gains: Option<GaitGains>,
     /// The robot's defaults of the episode configuration (a table as in a
     /// configuration file); the user's own settings win.
     pub defaults: toml::Table,
@@ -127,10 +174,14 @@ struct File {
     name: Option<String>,
     model: PathBuf,
     view_height_m: f64,
+    #[serde(default)]
+    gravity_compensation: bool,
     base: BaseFile,
     arm: ArmFile,
     camera: CameraFile,
     gait: Option<GaitFile>,
+    #[serde(default)]
+    attach: Vec<AttachFile>,
     #[serde(default)]
     defaults: toml::Table,
 }
@@ -144,6 +195,20 @@ struct BaseFile {
     #[serde(default)]
     spheres: Vec<SphereFile>,
     kv: Option<[f64; 3]>,
+    body: Option<String>,
+    height_m: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AttachFile {
+    model: PathBuf,
+    body: String,
+    to: String,
+    #[serde(default)]
+    prefix: String,
+    pos: Option<[f64; 3]>,
+    quat: Option<[f64; 4]>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -192,6 +257,8 @@ struct GaitFile {
     full_trot_speed_m_s: f64,
     full_trot_turn_rad_s: f64,
     ease_per_step: f64,
+    trunk_gains: Option<Vec<[f64; 2]>>,
+    leg_gains: Option<[f64; 2]>,
 }
 
 /// The folder of the built-in descriptions (`models/robots`).
@@ -251,12 +318,72 @@ impl RobotSpec {
     /// said to be (the model's path is relative to its folder).
     pub fn from_str(text: &str, path: &Path) -> Result<Self> {
         let bad = |msg: String| Error::input_file(path, msg);
+        let value: toml::Table = toml::from_str(text).map_err(|e| bad(format!("invalid robot description: {e}")))?;
+        // MuJoCo's names are C strings
+        if let Some(key) = key_with_nul(&value, "") {
+            return Err(bad(format!("{key}: a name with a NUL character")));
+        }
         let f: File = toml::from_str(text).map_err(|e| bad(format!("invalid robot description: {e}")))?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        let model = if f.model.is_absolute() { f.model.clone() } else { dir.join(&f.model) };
-        if !model.is_file() {
-            return Err(bad(format!("model = {:?}: no such MJCF file ({})", f.model, model.display())));
+        let mjcf = |field: &str, p: &Path| -> Result<PathBuf> {
+            let full = if p.is_absolute() { p.to_path_buf() } else { dir.join(p) };
+            if full.is_file() {
+                return Ok(full);
+            }
+            let fetched = full.components().any(|c| c.as_os_str() == "thirdparty");
+            Err(bad(format!(
+                "{field} = {p:?}: no such MJCF file ({}){}",
+                full.display(),
+                if fetched { "; third-party models are fetched into models/thirdparty by `make setup`" } else { "" }
+            )))
+        };
+        let model = mjcf("model", &f.model)?;
+        let mut attachments = vec![];
+        for (i, a) in f.attach.iter().enumerate() {
+            let field = format!("attach[{i}]");
+            let pos = a.pos.unwrap_or([0.0; 3]);
+            let quat = a.quat.unwrap_or([1.0, 0.0, 0.0, 0.0]);
+            let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if pos.iter().chain(&quat).any(|x| !x.is_finite()) || norm < 1e-9 {
+                return Err(bad(format!(
+                    "{field}: pos {pos:?} and quat {quat:?}: expected finite numbers and a non-zero quaternion (w, x, y, z)"
+                )));
+            }
+            if a.body.is_empty() || a.to.is_empty() {
+                return Err(bad(format!("{field}: body and to name the attached body and the body it goes onto")));
+            }
+            if !a.prefix.chars().all(|c| c.is_ascii_alphanumeric() || "_-./".contains(c)) {
+                return Err(bad(format!(
+                    "{field}.prefix = '{}': expected letters, digits, '_', '-', '.' or '/'",
+                    a.prefix
+                )));
+            }
+            attachments.push(Attachment {
+                model: mjcf(&format!("{field}.model"), &a.model)?,
+                body: a.body.clone(),
+                to: a.to.clone(),
+                prefix: a.prefix.clone(),
+                pos,
+                quat: quat.map(|x| x / norm),
+            });
         }
+        let floating_base = match (&f.base.body, f.base.height_m) {
+            (None, None) => None,
+            (Some(body), Some(h)) => {
+                if !(h.is_finite() && h > 0.0) {
+                    return Err(bad(format!("base.height_m = {h}: expected the floating body's height above the floor (> 0 m)")));
+                }
+                if f.base.kv.is_none() {
+                    return Err(bad("base.kv: the base's joints that focusnbv adds (base.body) need their velocity gains".into()));
+                }
+                Some(FloatingBase { body: body.clone(), height_m: h })
+            }
+            _ => {
+                return Err(bad(
+                    "base: body (a floating body whose free joint focusnbv replaces) and height_m (its height, m) go together".into(),
+                ))
+            }
+        };
         let name = match f.name {
             Some(n) => n,
             None => path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "robot".into()),
@@ -383,8 +510,12 @@ impl RobotSpec {
             .enumerate()
             .map(|(i, s)| sphere(&format!("base.spheres[{i}]"), s))
             .collect::<Result<_>>()?;
+        let mut gait_gains = None;
         let gait = match (f.base.kind, f.gait) {
-            (BaseKind::Legged, Some(g)) => Some(gait_spec(&bad, g)?),
+            (BaseKind::Legged, Some(g)) => {
+                gait_gains = gait_gains_of(&bad, &g, floating_base.is_some())?;
+                Some(gait_spec(&bad, g)?)
+            }
             (BaseKind::Legged, None) => return Err(bad("gait: a legged base needs its [gait]".into())),
             (_, Some(_)) => {
                 return Err(bad(format!("gait: only a legged base trots (base.kind is {:?})", f.base.kind)))
@@ -397,6 +528,9 @@ impl RobotSpec {
             name,
             description: path.to_path_buf(),
             model,
+            attachments,
+            floating_base,
+            gravity_compensation: f.gravity_compensation,
             base_kind: f.base.kind,
             base_joints: f.base.joints,
             arm_joints: f.arm.joints,
@@ -411,6 +545,7 @@ impl RobotSpec {
             home_base: f.base.home,
             home_arm: f.arm.home,
             gait,
+            gait_gains,
             defaults: f.defaults,
         })
     }
@@ -434,6 +569,59 @@ fn check_gains(bad: &dyn Fn(String) -> Error, field: &str, kv: &[f64]) -> Result
         Some(k) => Err(bad(format!("{field}: {k} is not a positive gain"))),
         None => Ok(()),
     }
+}
+
+/// The first key (dotted path) of `t` whose string value holds a NUL.
+fn key_with_nul(t: &toml::Table, at: &str) -> Option<String> {
+    fn walk(v: &toml::Value, at: String) -> Option<String> {
+        match v {
+            toml::Value::String(s) => s.contains('\0').then_some(at),
+            toml::Value::Array(a) => a.iter().enumerate().find_map(|(i, v)| walk(v, format!("{at}[{i}]"))),
+            toml::Value::Table(t) => key_with_nul(t, &at),
+            _ => None,
+        }
+    }
+    t.iter().find_map(|(k, v)| {
+        let key = if at.is_empty() { k.clone() } else { format!("{at}.{k}") };
+        if k.contains('\0') {
+            return Some(key);
+        }
+        walk(v, key)
+    })
+}
+
+fn gait_gains_of(bad: &dyn Fn(String) -> Error, g: &GaitFile, floating: bool) -> Result<Option<GaitGains>> {
+    let pair = |field: &str, p: &[f64; 2]| check_gains(bad, field, p);
+    if let Some(t) = &g.trunk_gains {
+        if t.len() != g.trunk_joints.len() {
+            return Err(bad(format!(
+                "gait.trunk_gains has {} pairs: expected one [kp, kv] per trunk joint ({})",
+                t.len(),
+                g.trunk_joints.len()
+            )));
+        }
+        for p in t {
+            pair("gait.trunk_gains", p)?;
+        }
+    } else if floating && !g.trunk_joints.is_empty() {
+        return Err(bad(
+            "gait.trunk_gains: the trunk joints that focusnbv adds (base.body) need their [kp, kv] servo gains".into(),
+        ));
+    }
+    if let Some(p) = &g.leg_gains {
+        pair("gait.leg_gains", p)?;
+    }
+    Ok(match (&g.trunk_gains, g.leg_gains) {
+        (None, None) => None,
+        (Some(t), Some(l)) => Some(GaitGains { trunk: t.clone(), legs: l }),
+        (Some(_), None) => {
+            return Err(bad("gait.leg_gains: with trunk_gains, focusnbv's servos drive the legs too; give their [kp, kv]".into()))
+        }
+        (None, Some(l)) if g.trunk_joints.is_empty() => Some(GaitGains { trunk: vec![], legs: l }),
+        (None, Some(_)) => {
+            return Err(bad("gait.trunk_gains: with leg_gains, focusnbv's servos drive the trunk too; give one [kp, kv] per trunk joint".into()))
+        }
+    })
 }
 
 fn gait_spec(bad: &dyn Fn(String) -> Error, g: GaitFile) -> Result<GaitSpec> {

@@ -28,6 +28,13 @@ pub struct ProposedSphere {
 pub fn propose(model: &std::path::Path, bodies: &[String], all: bool) -> Result<Vec<ProposedSphere>> {
     let m =
         MjModel::from_xml(model).map_err(|e| Error::input_file(model, format!("does not load in MuJoCo: {e:?}")))?;
+    propose_in(&m, model, bodies, all)
+}
+
+/// The same for a compiled model (a description's assembled robot:
+/// [`crate::sim::robot_model::assembled`]); `source` names it in errors.
+pub fn propose_in(m: &MjModel, source: &std::path::Path, bodies: &[String], all: bool) -> Result<Vec<ProposedSphere>> {
+    let model = source;
     let nbody = m.ffi().nbody as usize;
     let name = |b: usize| m.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("").to_string();
     for b in bodies {

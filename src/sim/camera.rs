@@ -14,7 +14,7 @@ use crate::config::CameraConfig;
 use crate::error::{Error, Result};
 use crate::geometry::{rotation_from_mujoco, CameraPose};
 use crate::map::Cloud;
-use crate::sim::scene::{Scene, ROBOT_GEOM_GROUP};
+use crate::sim::scene::{Scene, ROBOT_COLLISION_GROUP, ROBOT_GEOM_GROUP};
 
 /// A depth image with the pose and intrinsics it was taken with.
 #[derive(Debug, Clone)]
@@ -100,8 +100,9 @@ pub fn depth_to_cloud(img: &DepthImage, max_range: f64, floor_z: f64, out: &mut 
     }
 }
 
-/// Offscreen depth renderer for one MuJoCo camera. The robot's geoms (group
-/// [`ROBOT_GEOM_GROUP`]) and all sites are hidden, so the robot never maps itself.
+/// Offscreen depth renderer for one MuJoCo camera. The robot's geoms (groups
+/// [`ROBOT_GEOM_GROUP`] and [`ROBOT_COLLISION_GROUP`]) and all sites are
+/// hidden, so the robot never maps itself.
 pub struct DepthCamera {
     renderer: MjRenderer,
     camera_id: usize,
@@ -116,6 +117,7 @@ impl DepthCamera {
         let camera_id = scene.camera_id(camera_name)?;
         let mut opts = MjvOption::default();
         opts.geomgroup[ROBOT_GEOM_GROUP] = 0;
+        opts.geomgroup[ROBOT_COLLISION_GROUP] = 0;
         opts.sitegroup = [0; 6];
         let renderer = MjRenderer::builder()
             .width(cfg.width)

@@ -7,6 +7,7 @@ pub mod objects;
 pub mod overview;
 pub mod preview;
 pub mod procedural;
+pub mod robot_model;
 pub mod scan_rig;
 pub mod scene;
 pub mod shapenet;

@@ -88,7 +88,9 @@ impl OverviewCamera {
         };
         cam.azimuth = AZIMUTH_DEG;
         cam.elevation = ELEVATION_DEG;
-        let opts = MjvOption { sitegroup: [0; 6], ..Default::default() };
+        let mut opts = MjvOption { sitegroup: [0; 6], ..Default::default() };
+        // a robot drawn with visual meshes: its collision geoms stay out of the picture
+        opts.geomgroup[crate::sim::scene::ROBOT_COLLISION_GROUP] = 0;
         let renderer = MjRenderer::builder()
             .width(width)
             .height(height)

@@ -43,7 +43,8 @@ pub struct Rgb {
 /// framed so that its bounding sphere fills the picture.
 pub fn render(object: &Object, size: u32, view: View) -> Result<Rgb> {
     let cam_cfg = CameraConfig { width: size.max(640), height: size.max(480), ..CameraConfig::default() };
-    let spec = SceneSpec { object, robot: None, obstacles: vec![], camera: cam_cfg, scan_rig: false };
+    let spec =
+        SceneSpec { object, robot: None, obstacles: vec![], camera: cam_cfg, scan_rig: false, robot_visuals: false };
     let mut scene = Scene::build(&spec)?;
     let (lo, hi) = object.extent();
     let centre = nalgebra::center(&lo, &hi);

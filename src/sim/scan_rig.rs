@@ -19,7 +19,8 @@ pub struct ScanRig {
 impl ScanRig {
     /// A scene of `object` with the scan camera, rendering at `camera`'s settings.
     pub fn new(object: &Object, camera: &CameraConfig) -> Result<Self> {
-        let spec = SceneSpec { object, robot: None, obstacles: vec![], camera: *camera, scan_rig: true };
+        let spec =
+            SceneSpec { object, robot: None, obstacles: vec![], camera: *camera, scan_rig: true, robot_visuals: false };
         let scene = Scene::build(&spec)?;
         let body = scene.body_id(SCAN_RIG_BODY)?;
         let rig_mocap = scene.model.body_mocapid()[body];

@@ -9,11 +9,23 @@ use mujoco_rs::prelude::*;
 
 use crate::config::CameraConfig;
 use crate::error::{Error, Result};
-use crate::robot::{CameraMount, RobotSpec};
+use mujoco_rs::wrappers::mj_editing::MjSpec;
+
+use crate::robot::RobotSpec;
 use crate::sim::objects::Object;
+use crate::sim::robot_model::robot_spec;
 
 /// Geom group of robot geoms: not rendered into depth images.
 pub const ROBOT_GEOM_GROUP: usize = 2;
+/// Geom group of a robot's colliding geoms where its model draws itself with
+/// separate visual meshes: rendered by neither the depth camera nor the
+/// overview (nor, by default, MuJoCo's viewer).
+pub const ROBOT_COLLISION_GROUP: usize = 3;
+
+/// Whether geom group `g` holds robot geoms.
+pub fn is_robot_group(g: i32) -> bool {
+    g == ROBOT_GEOM_GROUP as i32 || g == ROBOT_COLLISION_GROUP as i32
+}
 
 /// Name of the mocap body that carries the teleportable camera used by `scan`.
 pub const SCAN_RIG_BODY: &str = "scan_rig";
@@ -57,6 +69,10 @@ pub struct SceneSpec<'a> {
     pub camera: CameraConfig,
     /// Adds the teleportable scan camera.
     pub scan_rig: bool,
+    /// Compiles the robot's visual-only meshes, which only the overview
+    /// draws: without them a model with detailed meshes loads in a fraction
+    /// of the time, and simulates and senses the same.
+    pub robot_visuals: bool,
 }
 
 /// The directory of the MJCF models (`models/` of the source tree, or
@@ -66,117 +82,6 @@ pub fn models_dir() -> PathBuf {
         return PathBuf::from(d);
     }
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("models")
-}
-
-/// The inner content of a robot MJCF file (its `<mujoco>` wrapper and
-/// `<compiler>` removed), ready to merge into a scene, and its `<compiler>`
-/// element (the scene uses it: angle units must stay the robot file's).
-fn robot_fragment(path: &Path) -> Result<(String, Option<String>)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let start = text
-        .find("<mujoco")
-        .and_then(|i| text[i..].find('>').map(|j| i + j + 1))
-        .ok_or_else(|| Error::input_file(path, "no <mujoco> element"))?;
-    let end = text.rfind("</mujoco>").ok_or_else(|| Error::input_file(path, "no </mujoco> end tag"))?;
-    let mut body = text[start..end].to_string();
-    let mut compiler = None;
-    while let Some(i) = body.find("<compiler") {
-        let j =
-            body[i..].find("/>").map(|j| i + j + 2).ok_or_else(|| Error::input_file(path, "unclosed <compiler>"))?;
-        compiler = Some(body[i..j].to_string());
-        body.replace_range(i..j, "");
-    }
-    Ok((body, compiler))
-}
-
-/// Sets the `fovy` of every `<camera>` in an MJCF fragment (the configured
-/// vertical FoV wins over the model file's).
-fn set_camera_fovy(xml: &str, vfov_deg: f64) -> String {
-    let mut out = String::with_capacity(xml.len());
-    let mut rest = xml;
-    while let Some(i) = rest.find("<camera") {
-        let end = rest[i..].find('>').map(|j| i + j).unwrap_or(rest.len());
-        let tag = &rest[i..end];
-        let tag = match tag.find("fovy=\"") {
-            Some(a) => {
-                let b = tag[a + 6..].find('"').map(|b| a + 6 + b + 1).unwrap_or(tag.len());
-                format!("{}fovy=\"{vfov_deg}\"{}", &tag[..a], &tag[b..])
-            }
-            // before a self-closing tag's '/'
-            None => match tag.strip_suffix('/') {
-                Some(open) => format!("{} fovy=\"{vfov_deg}\"/", open.trim_end()),
-                None => format!("{tag} fovy=\"{vfov_deg}\""),
-            },
-        };
-        out.push_str(&rest[..i]);
-        out.push_str(&tag);
-        rest = &rest[end..];
-    }
-    out.push_str(rest);
-    out
-}
-
-/// The opening tag of the body `name` in an MJCF fragment: its byte range.
-fn body_tag(xml: &str, name: &str) -> Option<(usize, usize)> {
-    let mut from = 0;
-    while let Some(i) = xml[from..].find("<body").map(|i| from + i) {
-        let end = xml[i..].find('>').map(|j| i + j)?;
-        let tag = &xml[i..end];
-        if tag.contains(&format!("name=\"{name}\"")) || tag.contains(&format!("name='{name}'")) {
-            return Some((i, end + 1));
-        }
-        from = end;
-    }
-    None
-}
-
-/// The fragment with the depth camera a [`CameraMount::Body`] adds, as the
-/// mount body's first child.
-fn add_camera(xml: &str, r: &RobotSpec) -> Result<String> {
-    let CameraMount::Body { body, pos, xyaxes } = &r.camera else { return Ok(xml.to_string()) };
-    let Some((start, end)) = body_tag(xml, body) else {
-        return Err(r.error("camera.body", format!("the model {} has no body named '{body}'", r.model.display())));
-    };
-    if xml[start..end].ends_with("/>") {
-        return Err(r.error(
-            "camera.body",
-            format!("the body '{body}' is an empty element (<body .../>): the camera cannot go inside"),
-        ));
-    }
-    let v = |a: &[f64]| a.iter().map(|x| format!("{x}")).collect::<Vec<_>>().join(" ");
-    let camera = format!(
-        "<camera name=\"{}\" pos=\"{}\" xyaxes=\"{}\"/>",
-        crate::robot::description::ADDED_CAMERA,
-        v(pos),
-        v(xyaxes)
-    );
-    Ok(format!("{}{camera}{}", &xml[..end], &xml[end..]))
-}
-
-/// Velocity actuators for the controlled joints of a group whose gains the
-/// description gives (`base.kv`, `arm.kv`: for models without actuators on
-/// those joints; [`crate::robot::Robot::resolve`] refuses a joint driven twice).
-fn added_actuators(xml: &str, r: &RobotSpec) -> String {
-    let mut out = String::new();
-    let groups = [
-        (r.base_joints.as_slice(), r.base_kv.as_ref().map(|k| k.as_slice())),
-        (r.arm_joints.as_slice(), r.arm_kv.as_deref()),
-    ];
-    for (joints, kv) in groups {
-        for (j, k) in joints.iter().zip(kv.unwrap_or_default()) {
-            // a joint the model does not have gets none: the robot's
-            // resolution then names it, with the model's nearest names
-            if !xml.contains(&format!("name=\"{j}\"")) && !xml.contains(&format!("name='{j}'")) {
-                continue;
-            }
-            let _ = write!(out, "<velocity name=\"{j}_vel_added\" joint=\"{j}\" kv=\"{k}\"/>");
-        }
-    }
-    if out.is_empty() {
-        out
-    } else {
-        format!("<actuator>{out}</actuator>\n")
-    }
 }
 
 fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
@@ -210,20 +115,16 @@ fn obstacle_geoms(obstacles: &[Obstacle]) -> String {
     s
 }
 
-/// The scene as MJCF text.
+/// The scene without its robot as MJCF text: the robot is attached to its
+/// world by [`Scene::build`] (and by an exported file's `<attach>`).
 pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
+    scene_xml_with(spec, "")
+}
+
+/// The scene's MJCF with `robot` (MJCF elements) at the end of its world body
+/// and `assets` more assets.
+fn scene_xml_with(spec: &SceneSpec, robot: &str) -> Result<String> {
     spec.camera.validate()?;
-    let (robot, compiler) = match spec.robot {
-        Some(r) => {
-            let (body, compiler) = robot_fragment(&r.model).map_err(|e| r.error("model", e))?;
-            let body = add_camera(&body, r)?;
-            (set_camera_fovy(&body, spec.camera.vfov_deg) + &added_actuators(&body, r), compiler)
-        }
-        None => (String::new(), None),
-    };
-    // Everything the scene itself writes is unit-free (quaternions), so the
-    // robot file's angle convention holds for the whole model.
-    let compiler = compiler.unwrap_or_else(|| r#"<compiler angle="degree" autolimits="true"/>"#.to_string());
     let (w, h) = (spec.camera.width.max(640), spec.camera.height.max(480));
     let rig = if spec.scan_rig {
         format!(
@@ -234,11 +135,13 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     } else {
         String::new()
     };
+    // Everything the scene writes is unit-free (quaternions); the robot's
+    // model keeps its own compiler settings when it is attached.
     // Depth is rendered with near = znear * extent and far = zfar * extent:
     // extent 1 gives a 1 cm near plane and a 50 m far plane.
     Ok(format!(
         r#"<mujoco model="focusnbv_scene">
-  {compiler}
+  <compiler angle="degree" autolimits="true"/>
   <option timestep="0.005" integrator="implicitfast"/>
   <statistic extent="1" center="0 0 1"/>
   <visual>
@@ -253,8 +156,7 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     <light name="sun" directional="true" pos="0 0 8" dir="0 0 -1" castshadow="false"/>
     <geom name="floor" type="plane" size="30 30 0.1" contype="0" conaffinity="0" rgba="0.55 0.55 0.55 1"/>
 {object}{obstacles}    {rig}
-  </worldbody>
-{robot}
+{robot}  </worldbody>
 </mujoco>
 "#,
         assets = spec.object.mjcf_assets(),
@@ -263,13 +165,46 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     ))
 }
 
+/// The robot's root body in its assembled model: the body of its first base joint's tree.
+fn robot_root(robot: &mut MjSpec, r: &RobotSpec) -> Result<String> {
+    let model = robot.compile().map_err(|e| {
+        r.error("model", format!("the robot's model ({}) does not compile in MuJoCo: {e}", r.model.display()))
+    })?;
+    let Some(j) = model.name_to_id(MjtObjBase::mjOBJ_JOINT, &r.base_joints[0]) else {
+        return Err(r.error("base.joints", format!("the model has no joint named '{}'", r.base_joints[0])));
+    };
+    let root = model.body_rootid()[model.jnt_bodyid()[j] as usize] as usize;
+    Ok(model.id_to_name(MjtObjBase::mjOBJ_BODY, root).unwrap_or("").to_string())
+}
+
 /// Writes the scene of `spec` for MuJoCo's own tools (`simulate`, the
 /// Python viewer): `dir/scene.xml`, the object's meshes beside it as OBJ
 /// files, and a keyframe `start` holding `state`'s `qpos` (the robot at
 /// home). Returns the model file.
 pub fn export(spec: &SceneSpec, state: &Scene, dir: &Path) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let xml = scene_xml(spec)?;
+    let robot = match spec.robot {
+        Some(r) => {
+            let mut robot = robot_spec(r, spec.camera.vfov_deg, true)?;
+            // the scene's options hold (MuJoCo's viewer would warn about each difference)
+            let scene = MjSpec::from_xml_string(&scene_xml(spec)?)
+                .map_err(|e| Error::Mujoco(format!("scene does not parse: {e}")))?;
+            *robot.option_mut() = scene.option().clone();
+            let root = robot_root(&mut robot, r)?;
+            let xml = robot
+                .save_xml_string(1 << 24)
+                .map_err(|e| Error::Mujoco(format!("cannot save the robot's model: {e}")))?;
+            crate::util::write_atomic(&dir.join("robot.xml"), xml.as_bytes())?;
+            format!("    <attach model=\"robot\" body=\"{root}\" prefix=\"\"/>\n")
+        }
+        None => String::new(),
+    };
+    let xml = scene_xml_with(spec, &robot)?;
+    let xml = if spec.robot.is_some() {
+        xml.replacen("  <asset>\n", "  <asset>\n    <model name=\"robot\" file=\"robot.xml\"/>\n", 1)
+    } else {
+        xml
+    };
     let inline = spec.object.mjcf_assets();
     let files = spec.object.mjcf_assets_in_files(dir)?;
     let xml = if inline.is_empty() { xml } else { xml.replacen(&inline, &files, 1) };
@@ -286,7 +221,9 @@ pub fn export(spec: &SceneSpec, state: &Scene, dir: &Path) -> Result<PathBuf> {
 /// body) into [`ROBOT_GEOM_GROUP`], which the depth camera does not render,
 /// and its colliding geoms into the robot's collision classes (contype 2,
 /// conaffinity 1: with obstacles and the object, not with itself or the
-/// floor), whatever the model's own groups. Returns how many values changed.
+/// floor), whatever the model's own groups. A model that draws itself with
+/// visual-only meshes has its colliding geoms in [`ROBOT_COLLISION_GROUP`]
+/// instead, out of the pictures. Returns how many values changed.
 /// A model without the base joint is left as it is (the robot's resolution
 /// reports the missing name).
 fn mark_robot_geoms(model: &mut MjModel, robot: &RobotSpec) -> usize {
@@ -295,20 +232,46 @@ fn mark_robot_geoms(model: &mut MjModel, robot: &RobotSpec) -> usize {
     let ngeom = model.ffi().ngeom as usize;
     let robot_geoms: Vec<usize> =
         (0..ngeom).filter(|&g| model.body_rootid()[model.geom_bodyid()[g] as usize] == root).collect();
+    let collides = |m: &MjModel, g: usize| m.geom_contype()[g] != 0 || m.geom_conaffinity()[g] != 0;
+    let visual_meshes =
+        robot_geoms.iter().any(|&g| !collides(model, g) && model.geom_type()[g] as i32 == MjtGeom::mjGEOM_MESH as i32);
     let mut changed = 0;
     for &g in &robot_geoms {
-        let collides = model.geom_contype()[g] != 0 || model.geom_conaffinity()[g] != 0;
+        let collides = collides(model, g);
         let mut set = |v: &mut i32, to: i32| {
             changed += (*v != to) as usize;
             *v = to;
         };
-        set(&mut model.geom_group_mut()[g], ROBOT_GEOM_GROUP as i32);
+        let group = if collides && visual_meshes { ROBOT_COLLISION_GROUP } else { ROBOT_GEOM_GROUP };
+        set(&mut model.geom_group_mut()[g], group as i32);
         if collides {
             set(&mut model.geom_contype_mut()[g], 2);
             set(&mut model.geom_conaffinity_mut()[g], 1);
         }
     }
     changed
+}
+
+/// The scene of `spec` compiled: its MJCF with the robot's assembled model
+/// attached to the world.
+fn compile(spec: &SceneSpec) -> Result<MjModel> {
+    let xml = scene_xml(spec)?;
+    let mut scene = MjSpec::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not parse: {e}")))?;
+    if let Some(r) = spec.robot {
+        let mut robot = robot_spec(r, spec.camera.vfov_deg, spec.robot_visuals)?;
+        // the scene's options hold (MuJoCo would warn about each difference)
+        *robot.option_mut() = scene.option().clone();
+        scene.world_body_mut().attach_by_deep_copy(&mut robot, "", "").map_err(|e| {
+            r.error("model", format!("MuJoCo refuses to attach the robot ({}) to the scene: {e}", r.model.display()))
+        })?;
+    }
+    scene.compile().map_err(|e| match spec.robot {
+        Some(r) => Error::input_file(
+            &r.description,
+            format!("the scene with this robot (model {}) does not load: {e}", r.model.display()),
+        ),
+        None => Error::Mujoco(format!("scene does not load: {e}")),
+    })
 }
 
 /// A loaded scene: the MuJoCo model and its data.
@@ -322,14 +285,7 @@ pub struct Scene {
 impl Scene {
     /// Composes and loads the scene of `spec`, kinematics computed.
     pub fn build(spec: &SceneSpec) -> Result<Self> {
-        let xml = scene_xml(spec)?;
-        let mut model = MjModel::from_xml_string(&xml).map_err(|e| match spec.robot {
-            Some(r) => Error::input_file(
-                &r.description,
-                format!("the scene with this robot (model {}) does not load: {e:?}", r.model.display()),
-            ),
-            None => Error::Mujoco(format!("scene does not load: {e:?}")),
-        })?;
+        let mut model = compile(spec)?;
         if let Some(r) = spec.robot {
             mark_robot_geoms(&mut model, r);
         }
@@ -549,15 +505,6 @@ mod tests {
         }
     }
 
-    #[test]
-    fn the_field_of_view_goes_into_every_camera_tag() {
-        let xml = r#"<camera name="a" fovy="45"/><camera name="b"/><camera name="c" ></camera>"#;
-        assert_eq!(
-            set_camera_fovy(xml, 60.0),
-            r#"<camera name="a" fovy="60"/><camera name="b" fovy="60"/><camera name="c"  fovy="60"></camera>"#
-        );
-    }
-
     /// The built-in robots' models already put their geoms in the robot's
     /// group and collision classes: marking them changes nothing.
     #[test]
@@ -571,8 +518,9 @@ mod tests {
                 obstacles: vec![],
                 camera: CameraConfig::default(),
                 scan_rig: false,
+                robot_visuals: true,
             };
-            let mut model = MjModel::from_xml_string(&scene_xml(&spec).unwrap()).unwrap();
+            let mut model = compile(&spec).unwrap();
             assert_eq!(mark_robot_geoms(&mut model, &robot), 0, "{name}");
             let n = (0..model.ffi().ngeom as usize).filter(|&g| model.geom_group()[g] as usize == ROBOT_GEOM_GROUP);
             assert!(n.count() > 5, "{name}: the robot's geoms were found");
