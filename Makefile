@@ -73,6 +73,30 @@ $(ROBOSUITE_MODELS_DIR)/.complete:
 	touch $@
 	@echo "setup: robosuite_models' robots are in $(ROBOSUITE_MODELS_DIR)/robots"
 
+# robosuite's own wheel (MIT): PAL's TIAGo and Boston Dynamics' Spot and its arm.
+ROBOSUITE_VERSION := 1.5.2
+ROBOSUITE_SHA256  := b9e02df55de8949739de6ba1d196d2ba59cf33c51a76efcfbe5c2f73cdcf99ce
+ROBOSUITE_DIR     := models/thirdparty/robosuite-$(ROBOSUITE_VERSION)
+ROBOSUITE_ROBOTS  := tiago spot spot_arm
+robots: $(ROBOSUITE_DIR)/.complete
+
+$(ROBOSUITE_DIR)/.complete:
+	@echo "setup: fetching robosuite $(ROBOSUITE_VERSION) (PyPI wheel, 157 MB: TIAGo, Spot and its arm)"
+	@rm -rf $(ROBOSUITE_DIR) $(ROBOSUITE_DIR).wheel && mkdir -p $(ROBOSUITE_DIR).wheel
+	$(PYTHON) -m pip download --quiet --no-deps --only-binary=:all: \
+	  -d $(ROBOSUITE_DIR).wheel robosuite==$(ROBOSUITE_VERSION)
+	echo "$(ROBOSUITE_SHA256)  $$(ls $(ROBOSUITE_DIR).wheel/robosuite-*.whl)" | sha256sum --check --quiet
+	mkdir -p $(ROBOSUITE_DIR)/robots
+	cd $(ROBOSUITE_DIR).wheel && $(PYTHON) -c "import sys, zipfile; z = zipfile.ZipFile(sys.argv[1]); \
+	  z.extractall('unpacked', [n for n in z.namelist() if n.endswith('licenses/LICENSE') or \
+	  any('/assets/robots/' + r + '/' in n for r in sys.argv[2:])])" robosuite-*.whl $(ROBOSUITE_ROBOTS)
+	for r in $(ROBOSUITE_ROBOTS); do \
+	  cp -r $(ROBOSUITE_DIR).wheel/unpacked/robosuite/models/assets/robots/$$r $(ROBOSUITE_DIR)/robots/; done
+	cp $(ROBOSUITE_DIR).wheel/unpacked/robosuite-$(ROBOSUITE_VERSION).dist-info/licenses/LICENSE $(ROBOSUITE_DIR)/LICENSE
+	rm -rf $(ROBOSUITE_DIR).wheel
+	touch $@
+	@echo "setup: robosuite's robots are in $(ROBOSUITE_DIR)/robots"
+
 # MuJoCo's own Python package (the same release): the exported scenes' test
 # loads and steps them with it, as a user's `python -m mujoco.viewer` would.
 PYENV := .venv/bin/python
@@ -131,7 +155,7 @@ RESULTS_SPECS   := table3:scripts/table3_subset.toml legged:--preset\ legged sen
 # II's focus and no_path runs beside its own only_visibility runs, Table III
 # Table II's runs as its default variant.
 results: build
-	@for c in table2 table5 legged sensitivity table5_paths table5_corridor table3_dth; do \
+	@for c in table2 table5 legged legged_handbuilt robots sensitivity table5_paths table5_corridor table3_dth; do \
 	  if [ -f results/$$c/campaign.toml ]; then \
 	    echo "results: $$c"; ./target/release/focusnbv report results/$$c --out results/$$c/report || exit 1; \
 	  fi; \

@@ -311,10 +311,10 @@ def main():
          "what our coverage counts). Each report lists the commits that computed its episodes.", ""]
     status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
     # table3: its stated subset (scripts/table3_subset.toml), its default variant Table II's
-    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "sensitivity": 80,
-                "table5_paths": 20, "table5_corridor": 20, "table3_dth": 20, "noise": 180}
-    for c in ["table2", "table4", "table5", "table3", "table3_dth", "legged", "sensitivity", "table5_paths",
-              "table5_corridor", "noise"]:
+    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "legged_handbuilt": 80,
+                "robots": 8, "sensitivity": 80, "table5_paths": 20, "table5_corridor": 20, "table3_dth": 20, "noise": 180}
+    for c in ["table2", "table4", "table5", "table3", "table3_dth", "legged", "legged_handbuilt", "robots",
+              "sensitivity", "table5_paths", "table5_corridor", "noise"]:
         n = counts(c)
         status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
     s += ["## Status", ""] + status + [""]
@@ -350,7 +350,7 @@ def main():
         s += head + [""]
     else:
         s += ["## Table V", "", "Not run yet.", ""]
-    s += table3_section(summary("table3"), summary("table3_dth")) + legged_section(summary("legged"))
+    s += table3_section(summary("table3"), summary("table3_dth")) + legged_section(summary("legged"), summary("legged_handbuilt")) + robots_section(summary("robots"))
     s += layout_section({"obstacles on the chords": summary("table5_paths"),
                          "obstacles in the corridor": summary("table5_corridor")}, t5)
     s += noise_section(summary("noise"))
@@ -399,17 +399,40 @@ def table3_section(t3, dth=None):
                   "`results/table3/report/` compares each variant with Table II's runs of the same objects.", ""]
 
 
-def legged_section(lg):
-    """The legged robot on Table V's objects (the paper has no such table: ours alone)."""
+def legged_section(lg, old):
+    """The legged robot on Table V's objects (the paper has no such table: ours alone): the paper's
+    Unitree B1 + Z1 (results/legged) beside the hand-built legged robot it replaced (results/legged_handbuilt)."""
     out = ["## The legged robot (ours: the paper has no legged table)", ""]
     if not lg:
         return out + ["Not run yet.", ""]
-    head = ["| scene | method | objects | coverage | AUC | entropy (10³) | T_total (s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
-    for g in lg["groups"]:
-        for r in g["rows"]:
-            cells = metric_cells(r, ("coverage", "auc", "entropy", "t_total"))
-            head.append(f"| {g['key']['scene']} | {r['method']} | {r['n']} | " + " | ".join(cells) + " |")
+    out += ["The paper's legged manipulator, the Unitree B1 + Z1 from their own MJCF (`models/robots/b1_z1.toml`, "
+            "results epoch 2), beside the hand-built legged robot it replaced (`results/legged_handbuilt`, epoch 1; "
+            "[docs/robots.md](../docs/robots.md#the-unitree-b1--z1) says what changed). Table V's objects, focus and "
+            "no_path, free and cluttered.", ""]
+    head = ["| robot | scene | method | objects | coverage | AUC | entropy (10³) | T_exec (s) | T_total (s) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for name, summ in (("B1 + Z1", lg), ("hand-built", old)):
+        if not summ:
+            continue
+        for g in summ["groups"]:
+            for r in g["rows"]:
+                cells = metric_cells(r, ("coverage", "auc", "entropy", "t_exec", "t_total"))
+                head.append(f"| {name} | {g['key']['scene']} | {r['method']} | {r['n']} | " + " | ".join(cells) + " |")
     return out + head + ["", f"Mean (sd) at NBV {lg['groups'][0]['nbv'] if lg['groups'] else 10}.", ""]
+
+
+def robots_section(rb):
+    """Each described robot's 10-NBV episodes on the four built-in objects (scripts/robot_episodes.toml)."""
+    out = ["## Robots from their own models: episodes on the built-in objects", ""]
+    if not rb:
+        return out + ["Not run yet.", ""]
+    head = ["| robot | method | objects | coverage | AUC | T_exec (s) | T_total (s) |", "| --- | --- | --- | --- | --- | --- | --- |"]
+    for g in rb["groups"]:
+        for r in g["rows"]:
+            cells = metric_cells(r, ("coverage", "auc", "t_exec", "t_total"))
+            head.append(f"| {g['key']['robot']} | {r['method']} | {r['n']} | " + " | ".join(cells) + " |")
+    return out + head + ["", "Free scene, 10 NBVs, mean (sd) at NBV 10 over chair, table, barrier and shelf "
+                         "(`results/robots/report`; per episode in [docs/robots.md](../docs/robots.md#the-robots-measured)).", ""]
 
 
 def layout_section(layouts, t5):

@@ -120,7 +120,7 @@ pub struct GotoReport {
 
 /// The object-free scene of a goto: the robot (at its start) and the obstacles.
 pub fn goto_scene(opts: &GotoOptions) -> Result<(Scene, Robot)> {
-    motion::robot_scene(&opts.robot, &opts.obstacles, opts.camera, opts.start.as_deref())
+    motion::robot_scene_drawn(&opts.robot, &opts.obstacles, opts.camera, opts.start.as_deref(), opts.video.is_some())
 }
 
 /// One control step of a goto (a row of `trace.csv`).

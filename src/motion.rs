@@ -24,6 +24,18 @@ pub fn robot_scene(
     camera: CameraConfig,
     start: Option<&[f64]>,
 ) -> Result<(Scene, Robot)> {
+    robot_scene_drawn(robot, obstacles, camera, start, false)
+}
+
+/// [`robot_scene`] with the robot's visual meshes where `visuals` (a picture
+/// of it is taken: [`SceneSpec::robot_visuals`]).
+pub fn robot_scene_drawn(
+    robot: &RobotRef,
+    obstacles: &[Obstacle],
+    camera: CameraConfig,
+    start: Option<&[f64]>,
+    visuals: bool,
+) -> Result<(Scene, Robot)> {
     let empty = Object { name: "none".into(), parts: vec![] };
     let spec = SceneSpec {
         object: &empty,
@@ -31,7 +43,7 @@ pub fn robot_scene(
         obstacles: obstacles.to_vec(),
         camera,
         scan_rig: false,
-        robot_visuals: false,
+        robot_visuals: visuals,
     };
     let mut scene = Scene::build(&spec)?;
     let robot = Robot::resolve(&scene, robot)?;

@@ -262,8 +262,13 @@ print(json.dumps({"bodies": names(mujoco.mjtObj.mjOBJ_BODY, m.nbody), "geoms": n
                 std::slice::from_raw_parts(f.body_mass, f.nbody as usize).to_vec(),
             )
         };
-        assert!(close(&floats("geom_size"), &sizes, 1e-9), "{object}: geom sizes");
-        assert!(close(&floats("body_mass"), &masses, 1e-9 * masses.iter().sum::<f64>()), "{object}: body masses");
+        // the robot's model is saved by MuJoCo's XML writer, which writes 6
+        // significant digits (a capsule's fromto becomes its size and pose)
+        let relative = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-5 * y.abs().max(1e-3))
+        };
+        assert!(relative(&floats("geom_size"), &sizes), "{object}: geom sizes");
+        assert!(relative(&floats("body_mass"), &masses), "{object}: body masses");
         assert!(strings("cameras").contains(&"depth_camera".to_string()));
         assert!(v["finite"].as_bool().unwrap() && (v["time"].as_f64().unwrap() - 1.0).abs() < 1e-6, "{v}");
         // the keyframe holds the robot at home, not at the model's zero

@@ -85,9 +85,10 @@ pub struct Attachment {
     pub quat: [f64; 4],
 }
 
-/// A model's floating body (a free joint) that focusnbv drives as the base:
-/// the free joint gives way to the base's three planar joints (and to a
-/// legged trunk's height, roll and pitch joints).
+/// A model's base body, floating (a free joint) or fixed to the world (no
+/// joint), that focusnbv drives as the base: it gets the base's three planar
+/// joints in place of any free joint (and a legged trunk's height, roll and
+/// pitch joints).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FloatingBase {
     /// The body.
@@ -370,8 +371,8 @@ impl RobotSpec {
         let floating_base = match (&f.base.body, f.base.height_m) {
             (None, None) => None,
             (Some(body), Some(h)) => {
-                if !(h.is_finite() && h > 0.0) {
-                    return Err(bad(format!("base.height_m = {h}: expected the floating body's height above the floor (> 0 m)")));
+                if !(h.is_finite() && h >= 0.0) {
+                    return Err(bad(format!("base.height_m = {h}: expected the base body's height above the floor (>= 0 m)")));
                 }
                 if f.base.kv.is_none() {
                     return Err(bad("base.kv: the base's joints that focusnbv adds (base.body) need their velocity gains".into()));
@@ -380,7 +381,7 @@ impl RobotSpec {
             }
             _ => {
                 return Err(bad(
-                    "base: body (a floating body whose free joint focusnbv replaces) and height_m (its height, m) go together".into(),
+                    "base: body (a floating or fixed body that focusnbv gives the base's joints) and height_m (its height, m) go together".into(),
                 ))
             }
         };

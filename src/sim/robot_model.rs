@@ -125,7 +125,7 @@ fn drop_visual_meshes(spec: &mut MjSpec) -> Result<()> {
 
 /// The robot of `r` as a spec, ready to attach to a scene: `vfov_deg` goes
 /// into every camera; without `visuals`, the visual-only meshes are left
-/// out ([`drop_visual_meshes`]).
+/// out (what only a picture of the robot shows).
 pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec> {
     install_warning_handler();
     let mut spec = spec_of_file(r, "model", &r.model)?;
@@ -206,13 +206,13 @@ pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec>
             .map(|(n, t)| if t == MjtJoint::mjJNT_FREE { Ok(n) } else { Err(n) })
             .collect::<std::result::Result<_, String>>()
             .map_err(|n| {
-                r.error("base.body", format!("the body '{}' has a joint '{n}' that is not a free joint: expected a floating body (one <freejoint/>)", fb.body))
+                r.error("base.body", format!("the body '{}' has a joint '{n}' that is not a free joint: expected a floating body (one <freejoint/>) or a fixed one (none)", fb.body))
             })?;
-        if free.len() != 1 {
+        if free.len() > 1 {
             return Err(r.error(
                 "base.body",
                 format!(
-                    "the body '{}' has {} free joints: expected a floating body (one <freejoint/>)",
+                    "the body '{}' has {} free joints: expected a floating body (one <freejoint/>) or a fixed one (none)",
                     fb.body,
                     free.len()
                 ),
