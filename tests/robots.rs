@@ -337,3 +337,36 @@ fn bad_compositions_name_the_field_and_what_the_models_have() {
     let m = b1_z1_error_with("robots/z1/robot.xml", "robots/z2/robot.xml");
     assert!(m.contains("attach[0].model") && m.contains("make setup"), "{m}");
 }
+
+/// A model whose base has no joint at all (as robosuite ships its robots
+/// without their bases): `base.body` gives it the planar joints, and the
+/// docs' robot built that way reaches the view 20 deg round the ring as the
+/// one with its own joints does.
+#[test]
+fn a_base_body_without_joints_gets_the_planar_joints() {
+    let dir = tempfile::tempdir().unwrap();
+    let joints = "      <joint name=\"x\" type=\"slide\" axis=\"1 0 0\"/>\n      <joint name=\"y\" type=\"slide\" axis=\"0 1 0\"/>\n      <joint name=\"yaw\" type=\"hinge\" axis=\"0 0 1\"/>\n";
+    let xml = common::robots_docs_block("<!-- tiny_robot.xml -->");
+    assert!(xml.contains(joints), "the docs' robot's base joints");
+    std::fs::write(dir.path().join("tiny_robot.xml"), xml.replace(joints, "")).unwrap();
+    let toml = common::robots_docs_block("# tiny_robot.toml").replacen(
+        "joints = [\"x\", \"y\", \"yaw\"]",
+        "joints = [\"x\", \"y\", \"yaw\"]\nbody = \"base\"\nheight_m = 0.15",
+        1,
+    );
+    let path = dir.path().join("tiny_robot.toml");
+    std::fs::write(&path, toml).unwrap();
+    let spec = RobotSpec::load(path.to_str().unwrap()).unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+    assert_eq!(robot.n, 6);
+    let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
+    let a = 20f64.to_radians();
+    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
+    let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+    let limits = focusnbv::motion::MotionLimits { time_limit_s: 60.0, ..cfg.motion };
+    let watch = Watch::new(&scene, 0);
+    let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |_, _, _| Ok(())).unwrap();
+    assert_eq!(stats.termination, focusnbv::motion::Termination::Converged, "{stats:?}");
+    assert!((robot.camera_pose(&scene).position - position).norm() < 0.02);
+}
