@@ -106,6 +106,13 @@ fn the_built_in_descriptions_load_and_resolve() {
     assert!(e.contains("no such description file"), "{e}");
 }
 
+/// Reads the description at `path` and resolves it in a scene of its robot.
+fn load_and_resolve(path: &Path) -> focusnbv::Result<()> {
+    let spec = RobotSpec::load(path.to_str().unwrap())?;
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[])?.for_robot(&spec)?.config;
+    motion::robot_scene(&spec, &[], cfg.camera, None).map(|_| ())
+}
+
 /// A description error: the message of loading and resolving the docs'
 /// robot with `from` replaced by `to` in its description.
 fn error_with(from: &str, to: &str) -> String {
@@ -114,11 +121,7 @@ fn error_with(from: &str, to: &str) -> String {
         assert!(s.contains(from), "the docs' example has no {from}");
         s.replacen(from, to, 1)
     });
-    let e = RobotSpec::load(path.to_str().unwrap()).and_then(|spec| {
-        let cfg = focusnbv::episode::LoadedConfig::load(None, &[])?.for_robot(&spec)?.config;
-        motion::robot_scene(&spec, &[], cfg.camera, None).map(|_| ())
-    });
-    let m = e.expect_err(&format!("{from} -> {to} was accepted")).to_string();
+    let m = load_and_resolve(&path).expect_err(&format!("{from} -> {to} was accepted")).to_string();
     assert!(m.contains("tiny_robot.toml"), "the error does not name the description: {m}");
     m
 }
@@ -304,11 +307,7 @@ fn b1_z1_error_with(from: &str, to: &str) -> String {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("b1_z1.toml");
     std::fs::write(&path, text.replacen(from, to, 1)).unwrap();
-    let e = RobotSpec::load(path.to_str().unwrap()).and_then(|spec| {
-        let cfg = focusnbv::episode::LoadedConfig::load(None, &[])?.for_robot(&spec)?.config;
-        motion::robot_scene(&spec, &[], cfg.camera, None).map(|_| ())
-    });
-    let m = e.expect_err(&format!("{from} -> {to} was accepted")).to_string();
+    let m = load_and_resolve(&path).expect_err(&format!("{from} -> {to} was accepted")).to_string();
     assert!(m.contains("b1_z1.toml"), "the error does not name the description: {m}");
     m
 }

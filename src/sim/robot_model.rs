@@ -83,6 +83,11 @@ fn add_actuator<'a>(spec: &'a mut MjSpec, name: &str, joint: &str) -> &'a mut Mj
     a
 }
 
+/// The named bodies of `spec` (for "nearest names" in errors).
+fn body_names(spec: &MjSpec) -> Vec<String> {
+    spec.body_iter().map(|b| b.name().to_string()).filter(|n| !n.is_empty()).collect()
+}
+
 /// Whether `spec` has a joint named `name`.
 fn has_joint(spec: &MjSpec, name: &str) -> bool {
     spec.joint(name).is_some()
@@ -134,15 +139,14 @@ pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec>
         let mut child = spec_of_file(r, &format!("{field}.model"), &a.model)?;
         // the parent's options hold (MuJoCo would warn about each difference)
         *child.option_mut() = spec.option().clone();
-        let names = |s: &MjSpec| s.body_iter().map(|b| b.name().to_string()).filter(|n| !n.is_empty()).collect();
         let Some(body) = child.body_mut(&a.body) else {
-            let had: Vec<String> = names(&child);
+            let had = body_names(&child);
             return Err(r.error(
                 &format!("{field}.body"),
                 format!("the model {} has no body named '{}' ({})", a.model.display(), a.body, near(&a.body, &had)),
             ));
         };
-        let had_parent: Vec<String> = names(&spec);
+        let had_parent = body_names(&spec);
         let Some(parent) = spec.body_mut(&a.to) else {
             return Err(r.error(
                 &format!("{field}.to"),
@@ -171,7 +175,7 @@ pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec>
         }
     }
     if let Some(fb) = &r.floating_base {
-        let had: Vec<String> = spec.body_iter().map(|b| b.name().to_string()).filter(|n| !n.is_empty()).collect();
+        let had = body_names(&spec);
         let mut added: Vec<(&str, MjtJoint, [f64; 3])> = vec![
             (r.base_joints[0].as_str(), MjtJoint::mjJNT_SLIDE, [1.0, 0.0, 0.0]),
             (r.base_joints[1].as_str(), MjtJoint::mjJNT_SLIDE, [0.0, 1.0, 0.0]),
@@ -248,13 +252,13 @@ pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec>
         }
     }
     if let (Some(g), Some(gains)) = (&r.gait, &r.gait_gains) {
+        // the description gives one pair per trunk joint (checked when read)
         let servos = g
             .trunk_joints
             .iter()
-            .zip(gains.trunk.iter().copied().map(Some).chain(std::iter::repeat(None)))
-            .chain(g.legs.iter().flatten().map(|j| (j, Some(gains.legs))));
-        for (j, kp_kv) in servos {
-            let Some([kp, kv]) = kp_kv else { continue };
+            .zip(gains.trunk.iter().copied())
+            .chain(g.legs.iter().flatten().map(|j| (j, gains.legs)));
+        for (j, [kp, kv]) in servos {
             if !has_joint(&spec, j) {
                 continue;
             }
@@ -265,7 +269,7 @@ pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec>
         }
     }
     if let CameraMount::Body { body, pos, xyaxes } = &r.camera {
-        let had: Vec<String> = spec.body_iter().map(|b| b.name().to_string()).filter(|n| !n.is_empty()).collect();
+        let had = body_names(&spec);
         let Some(b) = spec.body_mut(body) else {
             return Err(r.error(
                 "camera.body",

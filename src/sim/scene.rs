@@ -121,8 +121,7 @@ pub fn scene_xml(spec: &SceneSpec) -> Result<String> {
     scene_xml_with(spec, "")
 }
 
-/// The scene's MJCF with `robot` (MJCF elements) at the end of its world body
-/// and `assets` more assets.
+/// The scene's MJCF with `robot` (MJCF elements) at the end of its world body.
 fn scene_xml_with(spec: &SceneSpec, robot: &str) -> Result<String> {
     spec.camera.validate()?;
     let (w, h) = (spec.camera.width.max(640), spec.camera.height.max(480));
@@ -165,6 +164,19 @@ fn scene_xml_with(spec: &SceneSpec, robot: &str) -> Result<String> {
     ))
 }
 
+/// The scene's MJCF as a spec.
+fn parse_scene(xml: &str) -> Result<MjSpec> {
+    MjSpec::from_xml_string(xml).map_err(|e| Error::Mujoco(format!("scene does not parse: {e}")))
+}
+
+/// The robot of `spec` (`r`) assembled for `scene`, whose options it takes
+/// (MuJoCo, and its viewer, would warn about each difference).
+fn robot_in(scene: &MjSpec, spec: &SceneSpec, r: &RobotSpec, visuals: bool) -> Result<MjSpec> {
+    let mut robot = robot_spec(r, spec.camera.vfov_deg, visuals)?;
+    *robot.option_mut() = scene.option().clone();
+    Ok(robot)
+}
+
 /// The robot's root body in its assembled model: the body of its first base joint's tree.
 fn robot_root(robot: &mut MjSpec, r: &RobotSpec) -> Result<String> {
     let model = robot.compile().map_err(|e| {
@@ -185,11 +197,7 @@ pub fn export(spec: &SceneSpec, state: &Scene, dir: &Path) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let robot = match spec.robot {
         Some(r) => {
-            let mut robot = robot_spec(r, spec.camera.vfov_deg, true)?;
-            // the scene's options hold (MuJoCo's viewer would warn about each difference)
-            let scene = MjSpec::from_xml_string(&scene_xml(spec)?)
-                .map_err(|e| Error::Mujoco(format!("scene does not parse: {e}")))?;
-            *robot.option_mut() = scene.option().clone();
+            let mut robot = robot_in(&parse_scene(&scene_xml(spec)?)?, spec, r, true)?;
             let root = robot_root(&mut robot, r)?;
             let xml = robot
                 .save_xml_string(1 << 24)
@@ -256,11 +264,9 @@ fn mark_robot_geoms(model: &mut MjModel, robot: &RobotSpec) -> usize {
 /// attached to the world.
 fn compile(spec: &SceneSpec) -> Result<MjModel> {
     let xml = scene_xml(spec)?;
-    let mut scene = MjSpec::from_xml_string(&xml).map_err(|e| Error::Mujoco(format!("scene does not parse: {e}")))?;
+    let mut scene = parse_scene(&xml)?;
     if let Some(r) = spec.robot {
-        let mut robot = robot_spec(r, spec.camera.vfov_deg, spec.robot_visuals)?;
-        // the scene's options hold (MuJoCo would warn about each difference)
-        *robot.option_mut() = scene.option().clone();
+        let mut robot = robot_in(&scene, spec, r, spec.robot_visuals)?;
         scene.world_body_mut().attach_by_deep_copy(&mut robot, "", "").map_err(|e| {
             r.error("model", format!("MuJoCo refuses to attach the robot ({}) to the scene: {e}", r.model.display()))
         })?;
