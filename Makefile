@@ -10,9 +10,9 @@ SLURM_PACKAGES := slurmctld slurmd slurm-client munge
 CARGO          ?= cargo
 PYTHON         ?= python3
 
-.PHONY: setup apt slurm-setup mujoco robots pyenv build demo test test-slurm soak bench results results-run clean-mujoco
+.PHONY: setup apt slurm-setup mujoco robots pyenv python test-python build demo test test-slurm soak bench results results-run clean-mujoco
 
-setup: apt mujoco pyenv robots
+setup: apt mujoco pyenv robots python
 
 # Installs the Debian packages of $(1) that are not there yet (apt-get flags $(2));
 # does nothing when all are.
@@ -97,15 +97,27 @@ $(ROBOSUITE_DIR)/.complete:
 	touch $@
 	@echo "setup: robosuite's robots are in $(ROBOSUITE_DIR)/robots"
 
-# MuJoCo's own Python package (the same release): the exported scenes' test
-# loads and steps them with it, as a user's `python -m mujoco.viewer` would.
-PYENV := .venv/bin/python
-pyenv: $(PYENV)
+# The project's Python environment: MuJoCo's own package (the same release:
+# the exported scenes' test loads and steps them with it, as a user's `python
+# -m mujoco.viewer` would), and what the Python front (python/) is built and
+# tested with. A stamp per package list: a changed list installs again.
+PY_PACKAGES := mujoco==$(MUJOCO_VERSION) maturin==1.16.0 gymnasium==1.4.0 pytest==9.2.0
+PY_STAMP    := .venv/.packages-$(shell echo '$(PY_PACKAGES)' | cksum | cut -d' ' -f1)
+pyenv: $(PY_STAMP)
 
-$(PYENV):
-	@echo "setup: a Python environment with mujoco==$(MUJOCO_VERSION) in .venv/"
-	$(PYTHON) -m venv .venv
-	.venv/bin/pip install --quiet mujoco==$(MUJOCO_VERSION)
+$(PY_STAMP):
+	@echo "setup: a Python environment in .venv/ with $(PY_PACKAGES)"
+	@[ -x .venv/bin/python ] || $(PYTHON) -m venv .venv
+	.venv/bin/pip install --quiet $(PY_PACKAGES)
+	@rm -f .venv/.packages-* && touch $@
+
+# focusnbv's Python package (python/: the bindings over the same Rust crate),
+# built by maturin and installed into .venv as an editable package (cargo
+# does nothing when the Rust is unchanged). Another environment: `pip install
+# ./python`, or `maturin build --release` there and pip install the wheel
+# (docs/python.md).
+python: pyenv mujoco
+	cd python && ../.venv/bin/maturin develop --release --quiet
 
 build: setup
 	$(CARGO) build --release
@@ -116,6 +128,7 @@ demo: setup
 
 test: setup slurm-setup
 	FOCUSNBV_REQUIRE_PYTHON=1 $(CARGO) test --release --workspace -- --test-threads=2
+	$(MAKE) --no-print-directory test-python
 	@# the OctoMap bridge's tests once more with the shim checking every word
 	@# the tracer writes against its grid (FOCUSNBV_CHECKED); release and
 	@# --workspace, so that only octomap-sys is compiled again (a debug build,
@@ -128,6 +141,11 @@ test: setup slurm-setup
 	$(PYTHON) scripts/doc_figures.py --check
 	$(MAKE) --no-print-directory test-slurm
 	$(MAKE) --no-print-directory soak
+
+# The Python front's tests (python/tests, examples/python), against the CLI
+# binary the Rust tests built.
+test-python: python build
+	cd python && ../.venv/bin/python -m pytest -q -p no:cacheprovider tests
 
 # The campaign as a Slurm job array on a one-node cluster started for the test.
 test-slurm: setup slurm-setup

@@ -12,6 +12,17 @@ pub fn optical_axis(r: &UnitQuaternion<f64>) -> Vector3<f64> {
     r * -Vector3::z()
 }
 
+/// The unit vector along `v`, for any finite non-zero `v` (scaled by its
+/// largest component first, so that a huge vector's norm does not overflow
+/// nor a tiny one's underflow); None for zero or non-finite vectors.
+pub fn unit(v: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let m = v.amax();
+    if !(m.is_finite() && m > 0.0) {
+        return None;
+    }
+    Some((v / m).normalize())
+}
+
 /// Camera rotation looking along `forward` with the image's up as close to
 /// `up` as possible. `forward` must not be parallel to `up`.
 pub fn look_rotation(forward: &Vector3<f64>, up: &Vector3<f64>) -> UnitQuaternion<f64> {
@@ -438,6 +449,17 @@ mod tests {
         // off the axis it only gets nearer a plane: the axis is the zone's nearest way in
         let tilted = Vector3::new(0.0, 0.1, -2.43);
         assert!(ns[2].dot(&tilted).min(ns[3].dot(&tilted)) < 2.43 * (v / 2.0).sin());
+    }
+
+    #[test]
+    fn unit_vectors_of_huge_tiny_zero_and_non_finite_vectors() {
+        let u = unit(&Vector3::new(1e308, 1e308, 0.0)).unwrap();
+        assert!((u - Vector3::new(1.0, 1.0, 0.0) / 2f64.sqrt()).norm() < 1e-15);
+        let u = unit(&Vector3::new(0.0, -1e-320, 0.0)).unwrap();
+        assert_eq!(u, -Vector3::y());
+        for bad in [Vector3::zeros(), Vector3::new(f64::NAN, 0.0, 1.0), Vector3::new(f64::INFINITY, 0.0, 0.0)] {
+            assert_eq!(unit(&bad), None, "{bad:?}");
+        }
     }
 
     #[test]

@@ -377,8 +377,15 @@ fn spawn(c: &Campaign, run: &Run, exe: &Path, threads: usize) -> Result<Running>
     let log = File::create(dir.join(LOG)).map_err(|e| Error::io(dir.join(LOG), e))?;
     let err = log.try_clone().map_err(|e| Error::io(dir.join(LOG), e))?;
     use std::os::unix::process::CommandExt;
-    let mut cmd = Command::new(exe);
-    cmd.args(run.episode_args(&c.spec, &dir))
+    // a Python method runs in Python's episode, with the same arguments
+    let (program, prefix): (PathBuf, &[&str]) = if super::spec::python_method(&run.method).is_some() {
+        (std::env::var_os("FOCUSNBV_PYTHON").map_or_else(|| "python3".into(), PathBuf::from), &["-m", "focusnbv"])
+    } else {
+        (exe.to_path_buf(), &[])
+    };
+    let mut cmd = Command::new(&program);
+    cmd.args(prefix)
+        .args(run.episode_args(&c.spec, &dir))
         // its share of the cores (never a result: the same episode for any number)
         .args(["--threads".to_string(), threads.to_string()])
         // its own process group: a terminal's Ctrl-C reaches the campaign, which forwards it once
@@ -387,7 +394,7 @@ fn spawn(c: &Campaign, run: &Run, exe: &Path, threads: usize) -> Result<Running>
         .stdout(log)
         .stderr(err);
     // the episode dies with the campaign, even a SIGKILLed one, whichever thread runs it
-    let mut child = spawn_dying_with_process(cmd).map_err(|e| Error::io(exe, e))?;
+    let mut child = spawn_dying_with_process(cmd).map_err(|e| Error::io(&program, e))?;
     // the lock names the child, so it comes after it; a child whose lock
     // cannot be written would be in no list to stop or wait for: it goes now
     if let Err(e) = write_json_atomic(&dir.join(LOCK), &Lock::of_process(child.id())) {

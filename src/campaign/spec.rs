@@ -26,7 +26,10 @@ pub struct CampaignSpec {
     /// Which models of `shapenet:` sources: `all`, or `authors` (the paper's
     /// published 57, one per category; the missing ones are named).
     pub list: String,
-    /// Method names (`focus`, `no_path`, `sampling`, `only_focus`, `only_visibility`).
+    /// Method names (`focus`, `no_path`, `sampling`, `only_focus`,
+    /// `only_visibility`), or `python:MODULE:NAME`: a Python method (a
+    /// `focusnbv.Policy` or a focus policy), run by `python -m focusnbv
+    /// episode` with the interpreter `$FOCUSNBV_PYTHON` (default `python3`).
     pub methods: Vec<String>,
     /// Episode seeds.
     pub seeds: Vec<u64>,
@@ -175,7 +178,11 @@ impl CampaignSpec {
             crate::robot::RobotSpec::load(robot)?;
         }
         for m in &r.methods {
-            Method::parse(m)?;
+            if python_method(m).is_none() {
+                Method::parse(m).map_err(|e| {
+                    Error::Input(format!("{e}, or python:MODULE:NAME (a Python method: docs/python.md)"))
+                })?;
+            }
         }
         if !["paper", "authors"].contains(&r.profile.as_str()) {
             return Err(Error::Input(format!("profile '{}': expected paper or authors", r.profile)));
@@ -381,6 +388,21 @@ impl Run {
         a.extend(["--out".to_string(), out.to_string_lossy().into_owned()]);
         a
     }
+}
+
+/// The module and name of a Python method `python:MODULE:NAME` (MODULE a
+/// dotted module path, NAME a dotted attribute in it); None for any other name.
+pub fn python_method(name: &str) -> Option<(&str, &str)> {
+    let rest = name.strip_prefix("python:")?;
+    let (module, attr) = rest.split_once(':')?;
+    let dotted = |s: &str| {
+        !s.is_empty()
+            && s.split('.').all(|p| {
+                p.chars().next().is_some_and(|c| c.is_alphabetic() || c == '_')
+                    && p.chars().all(|c| c.is_alphanumeric() || c == '_')
+            })
+    };
+    (dotted(module) && dotted(attr)).then_some((module, attr))
 }
 
 /// The objects of one source (`list`: which ShapeNet models; notes get the missing ones).
@@ -600,6 +622,8 @@ mod tests {
         for bad in [
             CampaignSpec { robots: vec!["hexapod".into()], ..Default::default() },
             CampaignSpec { methods: vec!["teleport".into()], ..Default::default() },
+            CampaignSpec { methods: vec!["python:my policies:greedy".into()], ..Default::default() },
+            CampaignSpec { methods: vec!["python:policies".into()], ..Default::default() },
             CampaignSpec { objects: vec!["builtin:chair,sofa".into()], ..Default::default() },
             CampaignSpec { sets: vec!["map.resolution_m=-1".into()], ..Default::default() },
             CampaignSpec { seeds: vec![], ..Default::default() },
@@ -607,6 +631,12 @@ mod tests {
         ] {
             assert!(bad.resolve().unwrap_err().is_input());
         }
+        assert_eq!(python_method("python:my_pkg.policies:Greedy.plan"), Some(("my_pkg.policies", "Greedy.plan")));
+        for bad in ["python::greedy", "python:pkg:", "python:1pkg:f", "python:pkg:f:g", "focus"] {
+            assert_eq!(python_method(bad), None, "{bad}");
+        }
+        let spec = CampaignSpec { methods: vec!["python:policies:greedy".into()], ..Default::default() };
+        assert_eq!(spec.resolve().unwrap().runs()[0].method, "python:policies:greedy");
     }
 
     /// A light log turns the overview camera off unless the spec asks for it.

@@ -16,6 +16,7 @@ pub mod record;
 pub mod segment;
 pub mod sensing;
 pub mod setup;
+pub mod stepwise;
 pub mod timing;
 
 use std::path::PathBuf;
@@ -34,8 +35,10 @@ pub use methods::{Method, Strategy};
 use record::Segment;
 pub use record::{auc, EpisodeResult, StepRecord};
 use segment::check_stop;
+pub use segment::NbvPick;
 use setup::Episode;
 pub use setup::{export_scene, EpisodeScene};
+pub use stepwise::{Candidate, StepwiseEpisode};
 use timing::{Stage, WallBreakdown};
 
 /// What to run: robot, object, method, scene, settings, and where results go.
@@ -99,20 +102,54 @@ impl Episode {
     /// The loop: the initial view, then per step the NBV, the method's
     /// motion there, and the step's metrics.
     fn run_steps(&mut self, method: &mut dyn Strategy, progress: &mut dyn Progress, stop: &AtomicBool) -> Result<()> {
+        self.initial(progress)?;
+        for k in 1..=self.cfg.nbvs {
+            if !self.step(k, NbvPick::Best, method, progress, stop)? {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Step 0: senses the initial view and records it.
+    fn initial(&mut self, progress: &mut dyn Progress) -> Result<()> {
         progress.start(self.cfg.nbvs);
         self.sensing.sense(&mut self.scene, &self.robot, &mut self.map, self.log.as_ref(), &mut self.timer, 0.0)?;
         let initial = Segment { frames: self.sensing.frames, ..Default::default() };
-        self.record_step(0, None, initial, progress)?;
-        for k in 1..=self.cfg.nbvs {
-            check_stop(stop)?;
-            let mut seg = Segment::default();
-            let Some(nbv) = self.select_nbv(&mut seg)? else { break };
-            let frames = self.sensing.frames;
-            self.move_to(method, k, &nbv.view.pose, &mut seg, progress, stop)?;
-            seg.frames = self.sensing.frames - frames;
-            self.record_step(k, Some(&nbv), seg, progress)?;
-        }
-        Ok(())
+        self.record_step(0, None, initial, progress)
+    }
+
+    /// Step `k`: the view `pick` names, the method's motion there, the
+    /// step's metrics. False when no view was left to pick (nothing moved).
+    fn step(
+        &mut self,
+        k: usize,
+        pick: NbvPick,
+        method: &mut dyn Strategy,
+        progress: &mut dyn Progress,
+        stop: &AtomicBool,
+    ) -> Result<bool> {
+        check_stop(stop)?;
+        let mut seg = Segment::default();
+        let Some(nbv) = self.pick_nbv(pick, &mut seg)? else { return Ok(false) };
+        self.go_to(k, &nbv, seg, method, progress, stop)?;
+        Ok(true)
+    }
+
+    /// The motion of step `k` to its chosen `nbv` and the step's record.
+    fn go_to(
+        &mut self,
+        k: usize,
+        nbv: &segment::Nbv,
+        mut seg: Segment,
+        method: &mut dyn Strategy,
+        progress: &mut dyn Progress,
+        stop: &AtomicBool,
+    ) -> Result<()> {
+        let frames = self.sensing.frames;
+        self.move_to(method, k, &nbv.view.pose, &mut seg, progress, stop)?;
+        seg.frames = self.sensing.frames - frames;
+        self.record_step(k, Some(nbv), seg, progress)
     }
 
     /// Measures the map after step `k` and records the step.
@@ -134,7 +171,8 @@ impl Episode {
         drop(map);
         self.timer.add(Stage::Plan, seg.cost.t_comp_s);
         self.recorder.result.add_contacts(&seg);
-        let mut rec = seg.record(k, nbv.map(|n| (n.view.id, n.gain)), &m, nbv.map_or(0.0, |n| n.t_nbv_s));
+        let view = nbv.map(|n| ((n.view.id != segment::POSE_OF_CALLER).then_some(n.view.id), n.gain));
+        let mut rec = seg.record(k, view, &m, nbv.map_or(0.0, |n| n.t_nbv_s));
         rec.final_q = self.robot.q(&self.scene).iter().map(|v| format!("{v:.6}")).collect::<Vec<_>>().join(",");
         rec.map_log_odds_digest = digest;
         if let Some(n) = nbv {
@@ -152,7 +190,14 @@ impl Episode {
 
     /// Whatever happened, keeps what was done readable: the wall-time
     /// breakdown, `map.bt`, the closed log and `result.json`.
-    fn finish(mut self, outcome: Result<()>) -> Result<EpisodeResult> {
+    fn finish(self, outcome: Result<()>) -> Result<EpisodeResult> {
+        let (result, outcome) = self.close(outcome);
+        outcome.map(|()| result)
+    }
+
+    /// [`Episode::finish`]'s work, the result kept whatever the outcome:
+    /// the steps recorded, `complete` only when every output was written.
+    fn close(mut self, outcome: Result<()>) -> (EpisodeResult, Result<()>) {
         let wall_s = self.recorder.wall_s();
         let send_wait = self.map.send_wait_s.get();
         let waits = send_wait + self.map.flush_wait_s.get();
@@ -175,15 +220,17 @@ impl Episode {
             && video.is_ok()
             && log_closed.is_ok()
             && synced.is_ok();
-        self.recorder.write()?;
-        outcome?;
-        map_written?;
-        let video = video?;
-        log_closed?;
-        synced?;
+        let written = self.recorder.write();
         let mut result = self.recorder.result;
-        result.video = video;
-        Ok(result)
+        let outcome = (|| {
+            written?;
+            outcome?;
+            map_written?;
+            result.video = video?;
+            log_closed?;
+            synced
+        })();
+        (result, outcome)
     }
 }
 

@@ -24,7 +24,7 @@ use crate::util::{extend_unique, write_json_atomic};
 pub struct StepRecord {
     /// Step number: 0 for the initial view, then the NBV's ordinal (1-based).
     pub nbv: usize,
-    /// Candidate view id (none for step 0).
+    /// Candidate view id (none for step 0, and for a pose of the caller's own).
     pub view: Option<usize>,
     /// The NBV's RSV gain when it was chosen (none for step 0).
     pub gain: Option<u32>,
@@ -346,10 +346,10 @@ impl Segment {
     }
 
     /// The step's row: NBV `nbv` at candidate `view` (with its gain), the map's metrics after it.
-    pub fn record(&self, nbv: usize, view: Option<(usize, u32)>, m: &Metrics, t_nbv: f64) -> StepRecord {
+    pub fn record(&self, nbv: usize, view: Option<(Option<usize>, u32)>, m: &Metrics, t_nbv: f64) -> StepRecord {
         StepRecord {
             nbv,
-            view: view.map(|v| v.0),
+            view: view.and_then(|v| v.0),
             gain: view.map(|v| v.1),
             coverage: m.coverage,
             map_coverage: m.map_coverage,
@@ -474,7 +474,7 @@ mod tests {
             final_errors: Some((0.2, 0.01, 0.25)),
             ..Default::default()
         };
-        let mut rec = seg.record(1, Some((7, 42)), &metrics(0.3), 0.5);
+        let mut rec = seg.record(1, Some((Some(7), 42)), &metrics(0.3), 0.5);
         rec.final_q = "0.5,-1.25,3".into();
         r.step(rec, None, 1.0).unwrap();
         let text = std::fs::read_to_string(dir.path().join("steps.csv")).unwrap();

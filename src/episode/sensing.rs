@@ -67,6 +67,11 @@ impl Sensing {
         }
     }
 
+    /// The last frame's depth image (after its noise; empty before the first frame).
+    pub fn last_image(&self) -> &DepthImage {
+        &self.img
+    }
+
     fn moved(&self, pose: &CameraPose) -> bool {
         match &self.last_pose {
             None => true,

@@ -72,6 +72,8 @@ pub struct Episode {
     pub recorder: Recorder,
     /// Cores it may use (`EpisodeOptions::threads`): the trace's threads, and the NBV's.
     pub threads: usize,
+    /// The remaining views' RSV gains on the map of the last frame, when asked for.
+    pub gains: Option<super::segment::GainsCache>,
 }
 
 /// Builds the episode of `opts` for `method`; `started` is when the episode
@@ -156,6 +158,7 @@ pub fn setup(
         timer: StageTimer::default(),
         recorder,
         threads: opts.threads,
+        gains: None,
     })
 }
 

@@ -143,6 +143,12 @@ impl Covered {
         Self::default()
     }
 
+    /// Per surface voxel of the ground truth (its order): covered so far
+    /// (empty before the first measurement).
+    pub fn flags(&self) -> &[bool] {
+        &self.covered
+    }
+
     /// Adds the ground-truth voxels occupied now to the covered set; returns
     /// the cumulative, present and cumulative-surface fractions.
     pub fn update(&mut self, tree: &OcTree, gt: &GroundTruth) -> Result<CoverageFigures> {

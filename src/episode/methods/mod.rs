@@ -17,7 +17,7 @@ use std::time::Instant;
 use nalgebra::Point3;
 use serde::Serialize;
 
-pub use focus::{FocusMethod, FocusSource};
+pub use focus::{FocusMethod, FocusPolicy, FocusQuery, FocusSource};
 pub use no_path::NoPath;
 pub use sampling::Sampling;
 
