@@ -707,6 +707,13 @@ fn methods() -> Vec<&'static str> {
     Method::NAMES.to_vec()
 }
 
+/// Panics in Rust with `message`: for the tests that a panic reaches Python
+/// as an exception (pyo3's PanicException), never as an abort.
+#[pyfunction]
+fn _panic(message: &str) {
+    panic!("{message}");
+}
+
 #[pymodule]
 fn _focusnbv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -714,6 +721,7 @@ fn _focusnbv(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<FocusState>()?;
     m.add_function(wrap_pyfunction!(methods, m)?)?;
     m.add_function(wrap_pyfunction!(episode_shapes, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic, m)?)?;
     // SAFETY: the handler only stores to an atomic (async-signal-safe).
     unsafe { libc::pthread_atfork(None, None, Some(after_fork_in_child)) };
     Ok(())

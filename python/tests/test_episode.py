@@ -301,3 +301,36 @@ def test_a_fork_after_rendering_is_an_error_not_a_hang(cache_dir, tmp_path):
     script.write_text(FORKED.format(sets=SMALL, cache=cache_dir, out=str(tmp_path / "ep")))
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
     assert "spawn" in out.stdout and "fork" in out.stdout, out.stdout + out.stderr
+
+
+def test_a_rust_panic_is_a_python_exception_not_an_abort():
+    from focusnbv import _focusnbv
+
+    with pytest.raises(BaseException, match="deliberate") as e:
+        _focusnbv._panic("a deliberate panic")
+    assert type(e.value).__name__ == "PanicException"
+    assert focusnbv.methods()  # the interpreter and the module go on
+
+
+def test_rays_with_arbitrary_numbers_are_errors_or_results(small):
+    """2000 rays whose coordinates mix the ordinary with NaN, infinities,
+    zeros and huge or tiny values: each ray an error naming it, or a result."""
+    ep = focusnbv.Episode(method="no_path", **small)
+    rng = np.random.default_rng(1)
+    pool = np.array([0.0, -0.0, 1.0, -3.0, 0.5, 1e-300, -1e-320, 1e300, -1e308, 3.3e4, float("nan"), float("inf"),
+                     -float("inf")])
+    ok = bad = 0
+    for _ in range(2000):
+        o = rng.choice(pool, 3) if rng.random() < 0.5 else rng.normal(0, 2, 3)
+        d = rng.choice(pool, 3) if rng.random() < 0.5 else rng.normal(0, 1, 3)
+        try:
+            ent, hit, rear = ep.cast_rays(o[None, :], d[None, :])
+        except ValueError as e:
+            assert "ray 0" in str(e)
+            bad += 1
+            continue
+        assert ent.shape == (1,) and np.isfinite(ent).all() and ent[0] >= 0
+        assert np.isnan(hit).all() or np.isfinite(hit).all()
+        ok += 1
+    assert ok > 500 and bad > 100, (ok, bad)
+    ep.close()
