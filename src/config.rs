@@ -152,6 +152,23 @@ impl MapConfig {
         if !(self.box_size_xy_m > 0.0 && self.box_height_m > 0.0) {
             return Err(Error::Input("map.box_size_xy_m and map.box_height_m must be > 0".into()));
         }
+        // within OctoMap's keys (+-32768 cells), and a dense mirror of at most 1 GB
+        for (k, v, lo, hi) in [
+            ("map.box_size_xy_m", self.box_size_xy_m, 0.0, 100.0),
+            ("map.box_height_m", self.box_height_m, 0.0, 100.0),
+            ("map.box_z_min_m", self.box_z_min_m, -50.0, 50.0),
+        ] {
+            if !(v >= lo && v <= hi) {
+                return Err(Error::Input(format!("{k} = {v}: expected {lo}..{hi} m")));
+            }
+        }
+        let cells = (self.box_size_xy_m / self.resolution_m).powi(2) * (self.box_height_m / self.resolution_m);
+        if cells > 2.5e8 {
+            return Err(Error::Input(format!(
+                "map: the box of {} x {} x {} m at map.resolution_m = {} has {cells:.2e} cells: expected at most 2.5e8 (a coarser resolution or a smaller box)",
+                self.box_size_xy_m, self.box_size_xy_m, self.box_height_m, self.resolution_m
+            )));
+        }
         let r = self.planning_resolution_m;
         if r != 0.0 && !(r >= self.resolution_m && r <= 1.0) {
             return Err(Error::Input(format!(
@@ -218,8 +235,11 @@ impl ViewSpaceConfig {
         if self.positions == 0 || self.positions > 10_000 {
             return Err(Error::Input(format!("views.positions = {}: expected 1..10000", self.positions)));
         }
-        if !(self.radius_m > 0.0 && self.radius_m.is_finite() && self.height_m.is_finite()) {
-            return Err(Error::Input("views.radius_m must be > 0 and views.height_m finite".into()));
+        if !(self.radius_m > 0.0 && self.radius_m <= 50.0 && self.height_m.abs() <= 50.0) {
+            return Err(Error::Input(format!(
+                "views.radius_m = {}, views.height_m = {}: expected a radius in 0..50 m and a height in -50..50 m",
+                self.radius_m, self.height_m
+            )));
         }
         Ok(())
     }

@@ -16,8 +16,12 @@ pub fn optical_axis(r: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// largest component first, so that a huge vector's norm does not overflow
 /// nor a tiny one's underflow); None for zero or non-finite vectors.
 pub fn unit(v: &Vector3<f64>) -> Option<Vector3<f64>> {
+    // amax passes over NaN: every component is checked first
+    if !v.iter().all(|c| c.is_finite()) {
+        return None;
+    }
     let m = v.amax();
-    if !(m.is_finite() && m > 0.0) {
+    if m <= 0.0 {
         return None;
     }
     Some((v / m).normalize())

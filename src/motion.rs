@@ -115,6 +115,10 @@ impl MotionLimits {
                 return Err(Error::Input(format!("{k} = {v}: expected a positive number")));
             }
         }
+        // a motion's simulated time stays bounded (11.6 days)
+        if self.time_limit_s > 1e6 {
+            return Err(Error::Input(format!("motion.time_limit_s = {}: expected at most 1e6 s", self.time_limit_s)));
+        }
         if !(self.stall_delta.is_finite() && self.stall_delta >= 0.0) {
             return Err(Error::Input(format!("motion.stall_delta = {}: expected a number >= 0", self.stall_delta)));
         }

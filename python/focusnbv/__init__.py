@@ -129,6 +129,34 @@ class Episode(_focusnbv.Episode):
         # everything is set up in __new__ (the Rust constructor)
         pass
 
+    def step(self, view: Any = None, *, pose: Any = None) -> Optional[dict]:
+        """Goes to the next NBV and returns its step's record (a dict, as
+        result.json's ``steps`` have it), or None when no view is left.
+
+        ``view``: a candidate's id, or None for the view of highest RSV gain
+        (the CLI's choice). ``pose``: instead, a ``(position, direction)``
+        pair of one's own (the candidates stay). A bad pick raises and
+        changes nothing; a motion stopped by Ctrl-C or a policy's exception
+        ends the episode with its outputs written.
+        """
+        if pose is not None and not isinstance(pose, tuple) and hasattr(pose, "__len__") and len(pose) == 2:
+            pose = (pose[0], pose[1])
+        return super().step(view, pose=pose)
+
+    def cast_rays(self, origins: Any, directions: Any):
+        """Casts rays through the map as the planners do: origins and
+        directions, (n, 3) array-likes; returns (entropy (n,), the first
+        occupied voxel's centre (n, 3), NaN where none, rear_side (n,))."""
+        import numpy as np
+
+        o = np.ascontiguousarray(origins, dtype=np.float64)
+        d = np.ascontiguousarray(directions, dtype=np.float64)
+        if o.ndim == 1:
+            o = o[None, :]
+        if d.ndim == 1:
+            d = d[None, :]
+        return super().cast_rays(o, d)
+
     def run(self, planner: Optional[Planner] = None) -> dict:
         """Does the remaining NBV steps and closes the episode; returns the result.
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import traceback
 
 from . import Episode, methods
 
@@ -36,9 +37,11 @@ def episode(argv: list[str]) -> int:
     except KeyboardInterrupt:
         print(f"episode stopped; what was done is in {a.out}", file=sys.stderr)
         return 130
-    except (ValueError, TypeError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+    except Exception:
+        # the whole traceback: a policy's own error is in the run's log
+        traceback.print_exc()
+        print(f"episode failed; what was done is in {a.out}", file=sys.stderr)
+        return 1
     for s in result["steps"]:
         view = "-" if s["view"] is None else s["view"]
         print(f"{s['nbv']:>4} {view:>6} {s['coverage']:9.4f} {s['t_exec_s']:9.2f}  {s['termination'] or ''}")

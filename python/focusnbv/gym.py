@@ -35,12 +35,15 @@ the robot. ``terminated`` after ``nbvs`` NBVs; ``truncated`` after
 the step's record (``info["step"]``, as result.json has it but for its
 wall-clock times, which ``env.unwrapped.episode.steps`` keeps) and the
 ``action_mask`` (1 where a view is not visited). ``reset(seed=...)`` starts a
-new episode with that seed; the same seed gives the same episode.
+new episode with that seed; the same seed gives the same episode; a reset
+without a seed takes the next one of the environment's own stream.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
 from typing import Any, Optional
 
 import numpy as np
@@ -75,7 +78,8 @@ class NextBestViewEnv(gym.Env):
     ``time_cost`` (reward per second of motion, default 0.0005),
     ``revisit_penalty`` (default 0.1), ``max_steps`` (default 2 * nbvs),
     ``out`` (a folder; each episode's outputs go to ``out/episode-K``;
-    default a new temporary folder per episode), ``threads``, ``cache_dir``.
+    default: one temporary folder, each episode's replacing the last's,
+    removed at ``close``), ``threads``, ``cache_dir``.
     """
 
     metadata = {"render_modes": []}
@@ -100,6 +104,8 @@ class NextBestViewEnv(gym.Env):
     ) -> None:
         if int(nbvs) < 1:
             raise ValueError(f"nbvs: expected at least 1, got {nbvs}")
+        if max_steps is not None and int(max_steps) < 1:
+            raise ValueError(f"max_steps: expected at least 1, got {max_steps}")
         if len(depth_shape) != 2 or min(depth_shape) < 1:
             raise ValueError(f"depth_shape: expected (rows, cols) >= 1, got {depth_shape}")
         for name, v in (("time_cost", time_cost), ("revisit_penalty", revisit_penalty)):
@@ -114,6 +120,9 @@ class NextBestViewEnv(gym.Env):
         self.time_cost = float(time_cost)
         self.revisit_penalty = float(revisit_penalty)
         self.max_steps = int(max_steps) if max_steps is not None else 2 * self.nbvs
+        # without a folder of the user's, each episode overwrites the last one's
+        # outputs in one temporary folder (removed at close): training makes many
+        self._tmp = None if out is not None else tempfile.TemporaryDirectory(prefix="focusnbv-gym-")
         self._out = out
         self._episodes = 0
         self._seed = 0
@@ -136,10 +145,13 @@ class NextBestViewEnv(gym.Env):
         self._steps = 0
         self._coverage = 0.0
 
-    def _new_episode(self, seed: int) -> Episode:
-        kw = dict(self._kwargs)
+    def _new_episode(self, seed: int, options: Optional[dict] = None) -> Episode:
+        kw = {**self._kwargs, **(options or {})}
         if self._out is not None:
             kw["out"] = os.path.join(self._out, f"episode-{self._episodes}")
+        else:
+            kw["out"] = os.path.join(self._tmp.name, "episode")
+            shutil.rmtree(kw["out"], ignore_errors=True)
         self._episodes += 1
         return Episode(seed=int(seed), **kw)
 
@@ -179,14 +191,14 @@ class NextBestViewEnv(gym.Env):
             unknown = set(options) - {"object", "scene"}
             if unknown:
                 raise ValueError(f"options: unknown keys {sorted(unknown)}, expected 'object' or 'scene'")
-        if options:
-            self._kwargs.update(options)
-        if seed is not None:
-            self._seed = int(seed)
+        # the episode's seed: the one given, else the next of the environment's
+        # own stream (seeded by the first reset's seed)
+        self._seed = int(seed) if seed is not None else int(self.np_random.integers(0, 2**31))
         if self.episode is not None and self.episode.running:
             self.episode.close()
         self.episode = None
-        self.episode = self._new_episode(self._seed)
+        # options hold for this episode only
+        self.episode = self._new_episode(self._seed, options)
         self._steps = 0
         record = self.episode.steps[0]
         self._coverage = record["coverage"]
@@ -196,6 +208,10 @@ class NextBestViewEnv(gym.Env):
         ep = self.episode
         if ep is None or not ep.running or ep.nbvs_done >= self.nbvs:
             raise RuntimeError("step() called on an ended episode: call reset() first")
+        if isinstance(action, (bool, np.bool_)) or not isinstance(action, (int, np.integer)) and not (
+            isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer)
+        ):
+            raise TypeError(f"action: expected an integer view id, got {type(action).__name__}")
         a = int(action)
         if not 0 <= a < ep.n_views:
             raise ValueError(f"action: expected a view id in 0..{ep.n_views - 1}, got {action}")
@@ -227,6 +243,8 @@ class NextBestViewEnv(gym.Env):
     def close(self) -> None:
         if self.episode is not None and self.episode.running:
             self.episode.close()
+        if self._tmp is not None:
+            self._tmp.cleanup()
         super().close()
 
 

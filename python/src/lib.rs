@@ -134,11 +134,14 @@ fn describe(v: &Bound<'_, PyAny>) -> String {
 
 /// A TOML value for `--set` from a Python value.
 fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
-    if let Ok(b) = v.cast::<pyo3::types::PyBool>() {
-        return Ok(b.is_true().to_string());
+    // Python's and numpy's bools, then integers (numpy's too: __index__), then floats
+    if matches!(describe(v).as_str(), "bool" | "bool_") {
+        if let Ok(b) = v.extract::<bool>() {
+            return Ok(b.to_string());
+        }
     }
-    if let Ok(i) = v.extract::<i64>() {
-        if v.cast::<pyo3::types::PyInt>().is_ok() {
+    if v.cast::<pyo3::types::PyFloat>().is_err() && v.hasattr("__index__")? {
+        if let Ok(i) = v.extract::<i64>() {
             return Ok(i.to_string());
         }
     }
@@ -238,15 +241,40 @@ impl FocusState {
 /// sensing, map, NBV gains, methods and records (the same Rust code).
 #[pyclass(module = "focusnbv._focusnbv", subclass, unsendable)]
 struct Episode {
-    inner: StepwiseEpisode,
+    /// Dropped only in the process that made it (see `Drop`).
+    inner: std::mem::ManuallyDrop<StepwiseEpisode>,
     stop: Arc<AtomicBool>,
     raised: Raised,
+    /// The process that made it: a forked child has its memory but not its
+    /// threads (the map's, Mesa's), with which nothing can be done.
+    pid: u32,
+}
+
+impl Drop for Episode {
+    fn drop(&mut self) {
+        if self.pid == std::process::id() {
+            // SAFETY: dropped once, here, and never used after.
+            unsafe { std::mem::ManuallyDrop::drop(&mut self.inner) };
+        }
+        // in a forked child the episode is leaked: dropping it would join
+        // threads that do not exist there (an abort)
+    }
 }
 
 impl Episode {
-    /// Re-raises what a callback or Ctrl-C raised, else the library's error.
-    fn fail(&self, e: Error) -> PyErr {
-        self.raised.take().unwrap_or_else(|| py_err(e))
+    /// An error in a forked child (the episode belongs to its parent).
+    fn alive(&self) -> PyResult<()> {
+        if self.pid == std::process::id() {
+            Ok(())
+        } else {
+            Err(PyRuntimeError::new_err(format!(
+                "this Episode was made in process {} and this process ({}) is a fork of it: an episode cannot \
+                 cross a fork (its threads and renderer stay in the parent); make a new one here, in a process \
+                 started with the 'spawn' or 'forkserver' context",
+                self.pid,
+                std::process::id()
+            )))
+        }
     }
 }
 
@@ -354,7 +382,11 @@ impl Episode {
         let mut signals = Signals::new(stop.clone(), raised.clone());
         let inner = without_gil(py, || StepwiseEpisode::start(&opts, &mut signals, &stop));
         match inner {
-            Ok(inner) => Ok(Self { inner, stop, raised }),
+            // a Ctrl-C polled at the very end of step 0 is raised now
+            Ok(_) if raised.0.lock().is_ok_and(|r| r.is_some()) => {
+                Err(raised.take().unwrap_or_else(|| PyRuntimeError::new_err("interrupted")))
+            }
+            Ok(inner) => Ok(Self { inner: std::mem::ManuallyDrop::new(inner), stop, raised, pid: std::process::id() }),
             Err(e) => Err(raised.take().unwrap_or_else(|| py_err(e))),
         }
     }
@@ -374,18 +406,31 @@ impl Episode {
         view: Option<Bound<'py, PyAny>>,
         pose: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Option<Bound<'py, PyAny>>> {
+        self.alive()?;
         let pick = match (&view, &pose) {
             (Some(_), Some(_)) => return Err(PyValueError::new_err("step: give a view or a pose, not both")),
             (None, None) => NbvPick::Best,
             (Some(v), None) => {
-                let id: i64 = v.extract().map_err(|_| {
-                    PyTypeError::new_err(format!(
-                        "view: expected an int (a candidate's id) or None, got {}",
-                        describe(v)
-                    ))
-                })?;
-                let id = usize::try_from(id)
-                    .map_err(|_| PyValueError::new_err(format!("view: expected an id >= 0, got {id}")))?;
+                let n = self.inner.views().len();
+                let is_bool = v.cast::<pyo3::types::PyBool>().is_ok() || describe(v) == "bool";
+                let int = match v.cast::<pyo3::types::PyInt>() {
+                    Ok(i) if !is_bool => i.clone().into_any(),
+                    // numpy's integers (their __index__), not its floats
+                    _ if !is_bool && v.cast::<pyo3::types::PyFloat>().is_err() && v.hasattr("__index__")? => {
+                        py.import("operator")?.call_method1("index", (v,))?
+                    }
+                    _ => {
+                        return Err(PyTypeError::new_err(format!(
+                            "view: expected an int (a candidate's id, 0..{n}) or None, got {}",
+                            describe(v)
+                        )))
+                    }
+                };
+                let id = int
+                    .extract::<i64>()
+                    .ok()
+                    .and_then(|i| usize::try_from(i).ok())
+                    .ok_or_else(|| PyValueError::new_err(format!("view: expected an id in 0..{n}, got {int}")))?;
                 NbvPick::View(id)
             }
             (None, Some(p)) => {
@@ -403,13 +448,20 @@ impl Episode {
                 NbvPick::Pose(CameraPose { position: Point3::from(pos), rotation: look_rotation(&d, &up) })
             }
         };
+        self.stop.store(false, Ordering::Relaxed);
         let mut signals = Signals::new(self.stop.clone(), self.raised.clone());
-        let (inner, stop) = (&mut self.inner, &*self.stop);
+        let (inner, stop) = (&mut *self.inner, &*self.stop);
         let rec = without_gil(py, || inner.step(pick, &mut signals, stop));
+        // a Ctrl-C polled after the motion's last check (its last frame, the
+        // step's record) is raised once the step is recorded: the episode goes on
+        if let Some(e) = self.raised.take() {
+            self.stop.store(false, Ordering::Relaxed);
+            return Err(e);
+        }
         match rec {
             Ok(Some(r)) => Ok(Some(json_to_py(py, &r)?)),
             Ok(None) => Ok(None),
-            Err(e) => Err(self.fail(e)),
+            Err(e) => Err(py_err(e)),
         }
     }
 
@@ -417,8 +469,9 @@ impl Episode {
     /// numpy arrays "id" (int64), "gain" (int64), "position" (n, 3) and
     /// "direction" (n, 3). The next step's choice reuses this evaluation.
     fn candidates<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let inner = &mut self.inner;
-        let c = without_gil(py, || inner.candidates()).map_err(|e| self.fail(e))?;
+        self.alive()?;
+        let inner = &mut *self.inner;
+        let c = without_gil(py, || inner.candidates()).map_err(py_err)?;
         let d = PyDict::new(py);
         d.set_item("id", c.iter().map(|c| c.id as i64).collect::<Vec<_>>().into_pyarray(py))?;
         d.set_item("gain", c.iter().map(|c| c.gain as i64).collect::<Vec<_>>().into_pyarray(py))?;
@@ -431,6 +484,7 @@ impl Episode {
 
     /// Every view of the view space, visited or not (row = id): positions (n, 3).
     fn view_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.alive()?;
         let v: Vec<f64> = self
             .inner
             .views()
@@ -442,6 +496,7 @@ impl Episode {
 
     /// Every view's optical axis (n, 3), row = id.
     fn view_directions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.alive()?;
         let v: Vec<f64> =
             self.inner.views().iter().flat_map(|v| v.pose.optical_axis().iter().copied().collect::<Vec<_>>()).collect();
         v.into_pyarray(py).reshape([self.inner.views().len(), 3])
@@ -449,12 +504,14 @@ impl Episode {
 
     /// Per view id: visited already (bool array).
     fn visited<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+        self.alive()?;
         Ok(self.inner.visited().map_err(py_err)?.into_pyarray(py))
     }
 
     /// The camera's pose now: a 4 x 4 world-from-camera transform (MuJoCo's
     /// camera frame: x right, y up, looking along -z).
     fn camera_pose<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.alive()?;
         let p = self.inner.camera_pose().map_err(py_err)?;
         let m = p.rotation.to_homogeneous();
         let mut out = vec![0.0; 16];
@@ -469,6 +526,7 @@ impl Episode {
     /// The last integrated frame's depth image, float32 (height, width):
     /// metres along the optical axis, 0 where nothing was seen.
     fn depth_image<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.alive()?;
         let img = self.inner.depth_image().map_err(py_err)?;
         let far = img.far_m as f32;
         let d: Vec<f32> = img.depth.iter().map(|&z| if z >= far { 0.0 } else { z }).collect();
@@ -477,11 +535,13 @@ impl Episode {
 
     /// The map over the metrics box, int8 (nz, ny, nx): -1 unknown, 0 free, 1 occupied.
     fn occupancy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.alive()?;
         grid_to_numpy(py, self.inner.occupancy().map_err(py_err)?)
     }
 
     /// The map's log-odds over the metrics box, float32 (nz, ny, nx), NaN unknown.
     fn log_odds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.alive()?;
         grid_to_numpy(py, self.inner.log_odds().map_err(py_err)?)
     }
 
@@ -489,6 +549,7 @@ impl Episode {
     /// coverage counts, 0 not covered yet, 1 covered (coverage_voxels() has
     /// the few outside the box too).
     fn coverage_mask<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.alive()?;
         grid_to_numpy(py, self.inner.coverage().map_err(py_err)?)
     }
 
@@ -496,6 +557,7 @@ impl Episode {
     /// outside the metrics box): (centres (n, 3), counted (n,) bool: coverage
     /// counts it, covered (n,) bool). Coverage = covered & counted over counted.
     fn coverage_voxels<'py>(&self, py: Python<'py>) -> PyResult<(Arr2<'py, f64>, Arr1<'py, bool>, Arr1<'py, bool>)> {
+        self.alive()?;
         let v = self.inner.coverage_voxels().map_err(py_err)?;
         let c: Vec<f64> = v.iter().flat_map(|(p, _, _)| [p.x, p.y, p.z]).collect();
         let counted: Vec<bool> = v.iter().map(|x| x.1).collect();
@@ -505,6 +567,7 @@ impl Episode {
 
     /// The grids' geometry: (origin of the first cell's centre (x, y, z), cell edge).
     fn grid_geometry(&self) -> PyResult<([f64; 3], f64)> {
+        self.alive()?;
         let g = self.inner.occupancy().map_err(py_err)?;
         Ok((g.origin, g.resolution))
     }
@@ -518,6 +581,7 @@ impl Episode {
         origins: PyReadonlyArray2<'py, f64>,
         directions: PyReadonlyArray2<'py, f64>,
     ) -> PyResult<(Arr1<'py, f64>, Arr2<'py, f64>, Arr1<'py, bool>)> {
+        self.alive()?;
         let rows = |a: &PyReadonlyArray2<'py, f64>, name: &str| -> PyResult<Vec<[f64; 3]>> {
             if a.shape()[1] != 3 {
                 return Err(PyValueError::new_err(format!("{name}: expected shape (n, 3), got {:?}", a.shape())));
@@ -527,7 +591,7 @@ impl Episode {
         };
         let o: Vec<Point3<f64>> = rows(&origins, "origins")?.into_iter().map(Point3::from).collect();
         let d: Vec<Vector3<f64>> = rows(&directions, "directions")?.into_iter().map(Vector3::from).collect();
-        let inner = &self.inner;
+        let inner = &*self.inner;
         let hits = without_gil(py, || inner.cast_rays(&o, &d)).map_err(py_err)?;
         let ent: Vec<f64> = hits.iter().map(|h| h.entropy).collect();
         let hit: Vec<f64> = hits.iter().flat_map(|h| h.hit.map_or([f64::NAN; 3], |p| [p.x, p.y, p.z])).collect();
@@ -537,6 +601,7 @@ impl Episode {
 
     /// The controlled joints: (names, q, qdot) (base x, y, yaw, then the arm).
     fn joints<'py>(&self, py: Python<'py>) -> PyResult<(Vec<String>, Arr1<'py, f64>, Arr1<'py, f64>)> {
+        self.alive()?;
         let j = self.inner.joints().map_err(py_err)?;
         Ok((j.names, j.q.into_pyarray(py), j.qdot.into_pyarray(py)))
     }
@@ -544,61 +609,71 @@ impl Episode {
     /// Simulated time now (s).
     #[getter]
     fn sim_time_s(&self) -> PyResult<f64> {
+        self.alive()?;
         self.inner.sim_time_s().map_err(py_err)
     }
 
     /// The steps recorded so far (dicts, step 0 first), as result.json has them.
     #[getter]
     fn steps<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.alive()?;
         json_to_py(py, self.inner.steps())
     }
 
     /// The whole result so far (result.json's content, as a dict).
     fn result<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.alive()?;
         json_to_py(py, self.inner.result())
     }
 
     /// NBV steps done (0 after the initial view).
     #[getter]
-    fn nbvs_done(&self) -> usize {
-        self.inner.nbvs_done()
+    fn nbvs_done(&self) -> PyResult<usize> {
+        self.alive()?;
+        Ok(self.inner.nbvs_done())
     }
 
     /// The episode's NBV steps (its nbvs setting).
     #[getter]
-    fn nbvs(&self) -> usize {
-        self.inner.nbvs()
+    fn nbvs(&self) -> PyResult<usize> {
+        self.alive()?;
+        Ok(self.inner.nbvs())
     }
 
     /// Number of candidate views in the view space.
     #[getter]
-    fn n_views(&self) -> usize {
-        self.inner.views().len()
+    fn n_views(&self) -> PyResult<usize> {
+        self.alive()?;
+        Ok(self.inner.views().len())
     }
 
     /// The method's name (as results call it).
     #[getter]
-    fn method(&self) -> String {
-        self.inner.result().method.name().to_string()
+    fn method(&self) -> PyResult<String> {
+        self.alive()?;
+        Ok(self.inner.result().method.name().to_string())
     }
 
     /// True until close() (or a failed step) ended the episode.
     #[getter]
-    fn running(&self) -> bool {
-        self.inner.is_running()
+    fn running(&self) -> PyResult<bool> {
+        self.alive()?;
+        Ok(self.inner.is_running())
     }
 
     /// The output folder.
     #[getter]
-    fn out(&self) -> PathBuf {
-        self.inner.out_dir().to_path_buf()
+    fn out(&self) -> PyResult<PathBuf> {
+        self.alive()?;
+        Ok(self.inner.out_dir().to_path_buf())
     }
 
     /// Ends the episode: writes map.bt, closes the log, writes result.json
     /// (complete when every NBV step was done); returns the result (a dict).
     /// Closing again does nothing.
     fn close<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let inner = &mut self.inner;
+        self.alive()?;
+        let inner = &mut *self.inner;
         let r = without_gil(py, || inner.close().map(serde_json::to_string));
         match r {
             Ok(Ok(s)) => loads(py, &s),
@@ -607,9 +682,10 @@ impl Episode {
         }
     }
 
-    fn __repr__(&self) -> String {
+    fn __repr__(&self) -> PyResult<String> {
+        self.alive()?;
         let r = self.inner.result();
-        format!(
+        Ok(format!(
             "Episode(robot={:?}, object={:?}, method={:?}, nbvs_done={}/{}, running={})",
             r.robot,
             r.object,
@@ -617,7 +693,7 @@ impl Episode {
             self.inner.nbvs_done(),
             self.inner.nbvs(),
             self.inner.is_running()
-        )
+        ))
     }
 }
 

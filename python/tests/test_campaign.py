@@ -55,4 +55,4 @@ def test_python_m_focusnbv_episode_names_bad_methods(tmp_path):
     r = subprocess.run([sys.executable, "-m", "focusnbv", "episode", "--robot", "wheeled", "--object", "table",
                         "--method", "python:no_such_module:f", "--out", str(tmp_path / "x")],
                        capture_output=True, text=True, timeout=120)
-    assert r.returncode == 2 and "no_such_module" in r.stderr
+    assert r.returncode == 1 and "no_such_module" in r.stderr

@@ -136,7 +136,8 @@ def test_bad_arguments_name_the_argument_and_what_was_expected(small):
     with pytest.raises(ValueError):
         focusnbv.Episode(**{**small, "object": "no_such_object"})
     ep = focusnbv.Episode(method="no_path", **small)
-    for view, err in ((-1, ValueError), (10**6, ValueError), (2**70, TypeError), ("a", TypeError), (1.5, TypeError)):
+    for view, err in ((-1, ValueError), (10**6, ValueError), (2**70, ValueError), ("a", TypeError), (1.5, TypeError),
+                      (True, TypeError), (np.float64(2.0), TypeError)):
         with pytest.raises(err, match="view"):
             ep.step(view)
     nan, inf = float("nan"), float("inf")
@@ -163,9 +164,13 @@ def test_bad_arguments_name_the_argument_and_what_was_expected(small):
         ep.cast_rays(np.zeros((2, 2)), np.zeros((2, 2)))
     with pytest.raises(ValueError, match="2 origins but 1"):
         ep.cast_rays(np.zeros((2, 3)), np.ones((1, 3)))
-    ep.step(0)
+    ep.step(np.int64(0))  # numpy's integers are ids
     with pytest.raises(ValueError, match="visited"):
         ep.step(0)
+    ep.close()
+    # numpy's numbers as settings
+    ep = focusnbv.Episode(**{**small, "nbvs": None, "sets": {**SMALL, "nbvs": np.int64(1), "map.resolution_m": np.float32(0.06)}})
+    assert ep.nbvs == 1
     ep.close()
 
 
@@ -279,20 +284,29 @@ FORKED = textwrap.dedent("""
     import multiprocessing as mp, focusnbv
     kw = dict(robot="wheeled", object="table", nbvs=1, threads=1, sets={sets!r}, cache_dir={cache!r})
 
-    def child(q):
+    def child(q, parents):
         try:
             focusnbv.Episode(out={out!r} + "-child", **kw)
             q.put("made")
         except RuntimeError as e:
             q.put(str(e))
+        try:
+            parents.step()
+            q.put("stepped")
+        except RuntimeError as e:
+            q.put(str(e))
 
     if __name__ == "__main__":
-        focusnbv.Episode(out={out!r}, **kw).close()
+        parents = focusnbv.Episode(out={out!r}, **kw)
         q = mp.get_context("fork").Queue()
-        p = mp.get_context("fork").Process(target=child, args=(q,))
+        p = mp.get_context("fork").Process(target=child, args=(q, parents))
         p.start()
         print(q.get(timeout=60))
-        p.join()
+        print(q.get(timeout=60))
+        p.join(timeout=60)
+        print("child exit", p.exitcode)
+        parents.step()
+        print("parent stepped", parents.close()["complete"])
 """)
 
 
@@ -300,7 +314,11 @@ def test_a_fork_after_rendering_is_an_error_not_a_hang(cache_dir, tmp_path):
     script = tmp_path / "forked.py"
     script.write_text(FORKED.format(sets=SMALL, cache=cache_dir, out=str(tmp_path / "ep")))
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
-    assert "spawn" in out.stdout and "fork" in out.stdout, out.stdout + out.stderr
+    lines = out.stdout.splitlines()
+    assert len(lines) == 4, out.stdout + out.stderr
+    assert "spawn" in lines[0] and "fork" in lines[0]  # a new episode in the child
+    assert "cannot cross a fork" in lines[1]  # the parent's episode in the child
+    assert lines[2] == "child exit 0" and lines[3] == "parent stepped True"
 
 
 def test_a_rust_panic_is_a_python_exception_not_an_abort():

@@ -58,9 +58,21 @@ def test_a_revisit_costs_the_penalty_and_moves_nothing(cache_dir):
     assert r == -0.25 and not te and not tr and env.unwrapped.episode.sim_time_s == t
     obs, r, te, tr, info = env.step(3)
     assert tr and not te  # max_steps actions
+    env.reset(seed=0)
     with pytest.raises(ValueError, match="action"):
-        env.reset(seed=0)
         env.step(10_000)
+    with pytest.raises(TypeError, match="action"):
+        env.step(2.5)
+    # unseeded resets take the next seeds of the environment's stream
+    seeds = []
+    for _ in range(2):
+        env.reset()
+        seeds.append(env.unwrapped.episode.result()["seed"])
+    assert seeds[0] != seeds[1]
+    env.reset(seed=5, options={"object": "chair"})
+    assert env.unwrapped.episode.result()["object"] == "chair"
+    env.reset(seed=5)
+    assert env.unwrapped.episode.result()["object"] == "table"  # options hold for one episode
     env.close()
 
 

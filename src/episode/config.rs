@@ -506,6 +506,12 @@ impl EpisodeConfig {
         if !(g.step_m > 0.0 && g.max_iterations > 0 && g.views_per_node > 0 && g.z_min_m < g.z_max_m) {
             return Err(bad("rrt: step_m, max_iterations and views_per_node must be > 0 and z_min_m < z_max_m"));
         }
+        if g.max_iterations > 10_000_000 || g.views_per_node > 10_000 {
+            return Err(bad(format!(
+                "rrt.max_iterations = {}, rrt.views_per_node = {}: expected at most 1e7 and 1e4",
+                g.max_iterations, g.views_per_node
+            )));
+        }
         if !(g.sample_radius_min_m >= 0.0 && g.sample_radius_min_m < g.sample_radius_max_m) {
             return Err(bad("rrt: expected 0 <= sample_radius_min_m < sample_radius_max_m"));
         }
