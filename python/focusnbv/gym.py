@@ -25,7 +25,8 @@ Observation (a ``Dict``):
   (float32, metres, 0 where nothing was seen);
 - ``occupancy``: the map over the metrics box, (nz, ny, nx) int8, -1 unknown,
   0 free, 1 occupied;
-- ``gains``: every view's RSV gain on the map now (float32, 0 for a visited view);
+- ``gains``: every view's RSV gain on the map now (float32, 0 for a visited view;
+  all 0 in an episode's last observation, where no view is chosen);
 - ``visited``: which views were visited (``MultiBinary``).
 
 Reward: the step's coverage gain minus ``time_cost`` per second of motion
@@ -155,13 +156,16 @@ class NextBestViewEnv(gym.Env):
         self._episodes += 1
         return Episode(seed=int(seed), **kw)
 
-    def _observation(self) -> dict:
+    def _observation(self, last: bool = False) -> dict:
         ep = self.episode
         assert ep is not None
         n = ep.n_views
         gains = np.zeros(n, np.float32)
-        c = ep.candidates()
-        gains[c["id"]] = c["gain"]
+        if not last:
+            # the next choice's evaluation (shared with the step that takes it);
+            # after the last step there is no choice, and no evaluation the CLI would not make
+            c = ep.candidates()
+            gains[c["id"]] = c["gain"]
         depth = ep.depth_image()
         if depth.size == 0:
             small = np.zeros(self.depth_shape, np.float32)
@@ -227,7 +231,7 @@ class NextBestViewEnv(gym.Env):
             self._coverage = record["coverage"]
         terminated = ep.nbvs_done >= self.nbvs
         truncated = not terminated and self._steps >= self.max_steps
-        obs = self._observation()
+        obs = self._observation(last=terminated or truncated)
         info = self._info(record)
         if terminated or truncated:
             result = ep.close()
