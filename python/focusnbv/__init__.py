@@ -26,6 +26,8 @@ import shutil
 import tempfile
 from typing import Any, Callable, Optional, Union
 
+import numpy as np
+
 from . import _focusnbv
 from ._focusnbv import FocusState, __version__, episode_shapes, methods
 
@@ -147,8 +149,6 @@ class Episode(_focusnbv.Episode):
         """Casts rays through the map as the planners do: origins and
         directions, (n, 3) array-likes; returns (entropy (n,), the first
         occupied voxel's centre (n, 3), NaN where none, rear_side (n,))."""
-        import numpy as np
-
         o = np.ascontiguousarray(origins, dtype=np.float64)
         d = np.ascontiguousarray(directions, dtype=np.float64)
         if o.ndim == 1:
@@ -172,8 +172,8 @@ class Episode(_focusnbv.Episode):
         try:
             while self.running and self.nbvs_done < self.nbvs:
                 pick = planner(self) if planner is not None else None
-                if pick is None or isinstance(pick, (int,)) or _is_integer(pick):
-                    rec = self.step(None if pick is None else int(pick))
+                if pick is None or isinstance(pick, (int, np.integer)):
+                    rec = self.step(pick)
                 else:
                     rec = self.step(pose=pick)
                 if rec is None:
@@ -206,11 +206,3 @@ class Episode(_focusnbv.Episode):
         if self.running:
             self.close()
 
-
-def _is_integer(x: Any) -> bool:
-    try:
-        import numpy as np
-
-        return isinstance(x, np.integer)
-    except ImportError:  # pragma: no cover
-        return False

@@ -381,13 +381,14 @@ impl Episode {
         let stop = Arc::new(AtomicBool::new(false));
         let mut signals = Signals::new(stop.clone(), raised.clone());
         let inner = without_gil(py, || StepwiseEpisode::start(&opts, &mut signals, &stop));
+        // what Python raised (a Ctrl-C, even one polled at the very end of
+        // step 0) comes first
+        if let Some(e) = raised.take() {
+            return Err(e);
+        }
         match inner {
-            // a Ctrl-C polled at the very end of step 0 is raised now
-            Ok(_) if raised.0.lock().is_ok_and(|r| r.is_some()) => {
-                Err(raised.take().unwrap_or_else(|| PyRuntimeError::new_err("interrupted")))
-            }
             Ok(inner) => Ok(Self { inner: std::mem::ManuallyDrop::new(inner), stop, raised, pid: std::process::id() }),
-            Err(e) => Err(raised.take().unwrap_or_else(|| py_err(e))),
+            Err(e) => Err(py_err(e)),
         }
     }
 
@@ -455,7 +456,6 @@ impl Episode {
         // a Ctrl-C polled after the motion's last check (its last frame, the
         // step's record) is raised once the step is recorded: the episode goes on
         if let Some(e) = self.raised.take() {
-            self.stop.store(false, Ordering::Relaxed);
             return Err(e);
         }
         match rec {

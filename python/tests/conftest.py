@@ -1,23 +1,18 @@
 """What the Python tests share: small settings (episodes of a few seconds,
-as tests/common/mod.rs's SMALL), one ground-truth cache, the CLI's binary."""
+as tests/common/mod.rs's SMALL; examples/python/_common.py holds them), one
+ground-truth cache, the CLI's binary."""
 
 import os
 import pathlib
+import sys
 
 import pytest
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
-#: A coarse map, a small image, 20 view positions, a short time limit, a small reference scan.
-SMALL = {
-    "map.resolution_m": 0.06,
-    "camera.width": 96,
-    "camera.height": 74,
-    "views.positions": 20,
-    "motion.time_limit_s": 60,
-    "gt.scan_width": 160,
-    "gt.scan_height": 120,
-}
+# the tests' small settings are the tutorial scripts' --quick ones
+sys.path.insert(0, str(REPO / "examples" / "python"))
+from _common import QUICK as SMALL  # noqa: E402
 
 
 @pytest.fixture(scope="session")

@@ -15,16 +15,9 @@ import pytest
 import focusnbv
 from conftest import SMALL
 
-WALL_CLOCK = {"t_comp_s", "t_nbv_s", "wall_s", "setup_s", "t_total_s", "real_time_factor", "wall_breakdown",
-              "program", "machine", "started", "finished"}
-
-
-def without_wall_clock(v):
-    if isinstance(v, dict):
-        return {k: without_wall_clock(x) for k, x in v.items() if k not in WALL_CLOCK}
-    if isinstance(v, list):
-        return [without_wall_clock(x) for x in v]
-    return v
+# what two runs of one episode may differ in: the project's own definition
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "scripts"))
+from same_results import strip as without_wall_clock  # noqa: E402
 
 
 def greedy(ep):

@@ -110,22 +110,15 @@ impl StepwiseEpisode {
     fn running(&self) -> Result<&Episode> {
         match &self.state {
             State::Running(ep) => Ok(ep),
-            _ => Err(self.closed()),
+            _ => Err(ended(&self.out)),
         }
     }
 
     fn running_mut(&mut self) -> Result<&mut Episode> {
         match &mut self.state {
             State::Running(ep) => Ok(ep),
-            _ => Err(Error::Input(format!(
-                "the episode has ended (its outputs are in {}): start a new one",
-                self.out.display()
-            ))),
+            _ => Err(ended(&self.out)),
         }
-    }
-
-    fn closed(&self) -> Error {
-        Error::Input(format!("the episode has ended (its outputs are in {}): start a new one", self.out.display()))
     }
 
     /// True until [`StepwiseEpisode::close`] (or a failed step) ended it.
@@ -210,7 +203,7 @@ impl StepwiseEpisode {
                 self.nbvs, self.nbvs
             )));
         }
-        let State::Running(ep) = &mut self.state else { return Err(self.closed()) };
+        let State::Running(ep) = &mut self.state else { return Err(ended(&self.out)) };
         if let NbvPick::View(id) = pick {
             let n = self.views.len();
             if id >= n {
@@ -381,6 +374,11 @@ pub fn occupancy_grid(map: &Map, b: &KeyBox) -> BoxGrid<i8> {
         Some(l) if l >= 0.0 => 1,
         Some(_) => 0,
     })
+}
+
+/// The error of a call on an ended episode whose outputs are in `out`.
+fn ended(out: &Path) -> Error {
+    Error::Input(format!("the episode has ended (its outputs are in {}): start a new one", out.display()))
 }
 
 fn grid_index(b: &KeyBox, k: &Key) -> Option<usize> {
