@@ -18,7 +18,13 @@ use serde::{Deserialize, Serialize};
 /// 2: the legged table's robot is the paper's Unitree B1 + Z1 from their own
 /// MJCF models (issue 39) instead of the hand-built legged robot; the wheeled
 /// robot's episodes are those of epoch 1 (the throughput sample identical).
-pub const RESULTS_EPOCH: u32 = 2;
+///
+/// 3: the sampling baseline's RRT* nodes and sampled views keep to the
+/// authors' height band, 0.3-0.5 m for 0.45 m views (was 0.25-0.70 m, whose
+/// upper part the wheeled robot's camera cannot reach pitched up: issue 43);
+/// the ground truth's reference scan keeps its rings (0.25, 0.45, 0.70 m),
+/// so focus, no_path and the other methods do not move.
+pub const RESULTS_EPOCH: u32 = 3;
 
 /// The program that computed a result.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

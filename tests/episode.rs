@@ -353,7 +353,7 @@ fn robot_defaults_apply_where_the_user_set_nothing() {
     // the legged trunk circulates round obstacles, not round the forbidden cylinder
     assert!(leg.config.controller.constraints.circulation);
     assert!(!leg.config.controller.circulate_forbidden);
-    // and not for the wheeled one (0.45 m views: the band ends at 0.7 m)
+    // and not for the wheeled one (0.45 m views: the band ends at 0.5 m)
     let e = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(&wheeled()).unwrap_err();
     assert!(e.is_input() && e.to_string().contains("z_min_m"), "{e}");
     // user values win over robot defaults

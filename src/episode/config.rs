@@ -15,6 +15,7 @@ use crate::motion::MotionLimits;
 use crate::planning::focus::FocusConfig;
 use crate::planning::rays::RayConfig;
 use crate::planning::rrt::RrtConfig;
+use crate::planning::rrt::{BAND_ABOVE_VIEW_M, BAND_BELOW_VIEW_M};
 use crate::robot::RobotSpec;
 use crate::sim::objects::{Fit, ObjectConfig};
 use crate::sim::overview::OverviewMode;
@@ -370,11 +371,13 @@ impl LoadedConfig {
         if !set("views.height_m") {
             c.views.height_m = spec.view_height_m;
         }
+        // the authors' band, 0.3-0.5 m around their 0.45 m views (rrt_star.py,
+        // plan_inspection_path.py), as offsets from the view height
         if !set("rrt.z_min_m") {
-            c.rrt.z_min_m = c.views.height_m - 0.2;
+            c.rrt.z_min_m = c.views.height_m - BAND_BELOW_VIEW_M;
         }
         if !set("rrt.z_max_m") {
-            c.rrt.z_max_m = c.views.height_m + 0.25;
+            c.rrt.z_max_m = c.views.height_m + BAND_ABOVE_VIEW_M;
         }
         // the camera keeps out of the controller's forbidden region by its sphere
         if !set("rrt.forbidden_radius_m") {
@@ -431,9 +434,12 @@ impl EpisodeConfig {
     }
 
     /// The ground truth's reference scan: the view space at the view height
-    /// and at the RRT* band's bottom and top (the camera heights the robot holds).
+    /// and `gt.ring_below_m` below and `gt.ring_above_m` above it (the camera
+    /// heights the robot holds). Not the sampling baseline's band: the ground
+    /// truth of every method stays the same when that band changes.
     pub fn reference_scan(&self) -> ReferenceScan {
-        ReferenceScan::new(&self.views, self.rrt.z_min_m, self.rrt.z_max_m, &self.camera, &self.gt)
+        let h = self.views.height_m;
+        ReferenceScan::new(&self.views, h - self.gt.ring_below_m, h + self.gt.ring_above_m, &self.camera, &self.gt)
     }
 
     /// Checks every section's values; an input error naming the first key out of range.
@@ -448,6 +454,11 @@ impl EpisodeConfig {
         }
         if ![1, 3].contains(&g.rings) {
             return Err(bad(format!("gt.rings = {}: expected 1 or 3", g.rings)));
+        }
+        for (k, v) in [("gt.ring_below_m", g.ring_below_m), ("gt.ring_above_m", g.ring_above_m)] {
+            if !(0.0..=5.0).contains(&v) {
+                return Err(bad(format!("{k} = {v}: expected 0..5 m")));
+            }
         }
         if self.nbvs == 0 || self.nbvs > 1000 {
             return Err(bad(format!("nbvs = {}: expected 1..1000", self.nbvs)));
@@ -613,9 +624,9 @@ mod tests {
         let spec = &crate::robot::RobotSpec::load("legged").unwrap();
         let l = LoadedConfig::load(None, &[]).unwrap().for_robot(spec).unwrap();
         assert_eq!(l.config.views.height_m, spec.view_height_m);
-        assert!((l.config.rrt.z_min_m - (spec.view_height_m - 0.2)).abs() < 1e-12);
+        assert!((l.config.rrt.z_min_m - (spec.view_height_m - 0.15)).abs() < 1e-12);
         let l = LoadedConfig::load(None, &sets(&["views.height_m=0.6"])).unwrap().for_robot(spec).unwrap();
         assert_eq!(l.config.views.height_m, 0.6);
-        assert!((l.config.rrt.z_max_m - 0.85).abs() < 1e-12);
+        assert!((l.config.rrt.z_max_m - 0.65).abs() < 1e-12);
     }
 }

@@ -47,11 +47,24 @@ pub struct GtConfig {
     /// space's height only). The paper does not say; its sensitivity is in
     /// `docs/sensitivity.md`.
     pub rings: u32,
+    /// Height of the lowest ring below the view height (m): the lowest camera
+    /// height the wheeled robot holds.
+    pub ring_below_m: f64,
+    /// Height of the highest ring above the view height (m): the highest camera
+    /// height the wheeled robot holds looking level.
+    pub ring_above_m: f64,
 }
 
 impl Default for GtConfig {
     fn default() -> Self {
-        Self { mode: GtMode::Observable, scan_width: 640, scan_height: 480, rings: 3 }
+        Self {
+            mode: GtMode::Observable,
+            scan_width: 640,
+            scan_height: 480,
+            rings: 3,
+            ring_below_m: 0.2,
+            ring_above_m: 0.25,
+        }
     }
 }
 

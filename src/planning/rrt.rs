@@ -11,6 +11,14 @@ use serde::{Deserialize, Serialize};
 use crate::geometry::{look_rotation, solid_lower_bound, CameraPose, Solid};
 use crate::rng::Rng;
 
+/// The tree's and the sampled views' height band starts this far below the
+/// view height (m): the authors' 0.3 m under their 0.45 m views (`rrt_star.py`,
+/// `plan_inspection_path.py`; the paper does not say).
+pub const BAND_BELOW_VIEW_M: f64 = 0.15;
+/// ... and ends this far above it (m): the authors' 0.5 m. Higher camera
+/// positions, pitched up, are out of the wheeled robot's reach (issue 43).
+pub const BAND_ABOVE_VIEW_M: f64 = 0.05;
+
 /// Settings of the RRT* planner and its view sampling (the `rrt` section of the configuration).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -35,9 +43,9 @@ pub struct RrtConfig {
     pub sample_radius_max_m: f64,
     /// Yaw and pitch of sampled views: uniform within +- this of facing the axis (degrees).
     pub sample_angle_deg: f64,
-    /// Lowest camera height allowed (m); per robot: view height - 0.2 m unless set.
+    /// Lowest camera height allowed (m); per robot: view height - [`BAND_BELOW_VIEW_M`] unless set.
     pub z_min_m: f64,
-    /// Highest camera height allowed (m); per robot: view height + 0.25 m unless set.
+    /// Highest camera height allowed (m); per robot: view height + [`BAND_ABOVE_VIEW_M`] unless set.
     pub z_max_m: f64,
     /// Sampling region: within this radius of the axis (m).
     pub region_radius_m: f64,
@@ -62,8 +70,8 @@ impl Default for RrtConfig {
             sample_radius_min_m: 0.05,
             sample_radius_max_m: 0.4,
             sample_angle_deg: 30.0,
-            z_min_m: 0.25,
-            z_max_m: 0.7,
+            z_min_m: 0.45 - BAND_BELOW_VIEW_M,
+            z_max_m: 0.45 + BAND_ABOVE_VIEW_M,
             region_radius_m: 4.5,
             clearance_m: 0.12,
             forbidden_radius_m: 2.75,
