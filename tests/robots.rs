@@ -95,7 +95,9 @@ fn a_differential_base_never_moves_sideways() {
 #[test]
 fn the_built_in_descriptions_load_and_resolve() {
     for name in focusnbv::robot::description::builtin_names() {
-        let spec = RobotSpec::load(&name).unwrap();
+        // by a path relative to the working folder (the crate's): the models'
+        // meshes are found all the same
+        let spec = RobotSpec::load(&format!("models/robots/{name}.toml")).unwrap();
         let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
         let (_, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
         assert_eq!(robot.n, 3 + spec.arm_joints.len(), "{name}");

@@ -329,7 +329,9 @@ impl RobotSpec {
         let mjcf = |field: &str, p: &Path| -> Result<PathBuf> {
             let full = if p.is_absolute() { p.to_path_buf() } else { dir.join(p) };
             if full.is_file() {
-                return Ok(full);
+                // absolute: MuJoCo resolves a model's meshes against the model's
+                // folder only when that folder does not depend on the working one
+                return Ok(std::fs::canonicalize(&full).unwrap_or(full));
             }
             let fetched = full.components().any(|c| c.as_os_str() == "thirdparty");
             Err(bad(format!(
