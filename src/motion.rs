@@ -69,7 +69,7 @@ pub fn controller_for(
     let (h, v) = (camera.hfov_deg().to_radians(), camera.vfov_deg.to_radians());
     Ok(Controller::new(cfg, obstacles, h, v, robot.arm_limits.clone())?
         .with_arm_home(&robot.spec.home_arm)
-        .with_differential_base(robot.spec.base_kind == crate::robot::BaseKind::Differential))
+        .with_differential_base(robot.spec.base_kind == crate::robot::BaseKind::Differential, robot.home_camera))
 }
 
 /// Obstacle distances are measured up to this (m): MuJoCo's geom distance

@@ -59,11 +59,11 @@ fn a_differential_base_never_moves_sideways() {
     let a = 20f64.to_radians();
     let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
     let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
-    let limits = focusnbv::motion::MotionLimits { time_limit_s: 40.0, ..cfg.motion };
+    let limits = focusnbv::motion::MotionLimits { time_limit_s: 120.0, ..cfg.motion };
     let watch = Watch::new(&scene, 0);
     let start = robot.camera_pose(&scene).position;
     let (mut worst, mut steps) = (0.0f64, 0);
-    motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
+    let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
         let qvel = scene.data.qvel();
         let v = [qvel[robot.dof_adr[0]], qvel[robot.dof_adr[1]]];
         let yaw = robot.q(scene)[2];
@@ -74,6 +74,9 @@ fn a_differential_base_never_moves_sideways() {
     .unwrap();
     assert!(steps > 20, "{steps} control steps");
     assert!(worst < 1e-3, "sideways base velocity up to {worst} m/s");
+    // the view lies sideways of the base: the steering turns it, drives and
+    // parks it (without it: stalled 1.13 m short, its base against the cylinder)
+    assert!(stats.converged, "{:?} {:.3} m short", stats.termination, stats.final_position_error_m);
     let end = robot.camera_pose(&scene).position;
     assert!((end - start).norm() > 0.1, "the camera moved: {start} -> {end}");
     // the same task with the holonomic base moves sideways: the row is what held it
@@ -164,6 +167,50 @@ fn bad_descriptions_name_the_file_the_field_and_what_the_model_has() {
     assert!(m.contains("[gait]"), "{m}");
     let m = error_with("view_height_m = 0.7", "view_height_m = 0.7\ncolour = \"red\"");
     assert!(m.contains("colour"), "{m}");
+    let hold = |h: &str| error_with("[defaults.controller]", &format!("[hold]\n{h}\n\n[defaults.controller]"));
+    let m = hold("joints = [\"tilt\"]\npositions = [0.3]\nstiffness = 50.0");
+    assert!(m.contains("hold.joints") && m.contains("'tilt' is driven already"), "{m}");
+    let m = hold("joints = [\"tlit\"]\npositions = [0.3]\nstiffness = 50.0");
+    assert!(m.contains("hold.joints") && m.contains("'tlit'") && m.contains("tilt"), "{m}");
+    let m = hold("joints = [\"tlit\"]\npositions = [0.3, 0.1]\nstiffness = 50.0");
+    assert!(m.contains("hold.positions has 2 values"), "{m}");
+    let m = hold("joints = [\"tlit\"]\npositions = [0.3]\nstiffness = 0.0");
+    assert!(m.contains("hold.stiffness = 0"), "{m}");
+}
+
+/// A joint outside the chain is held at its pose by its spring: the docs'
+/// robot with its head's tilt held instead of controlled.
+#[test]
+fn a_held_joint_stays_at_its_pose_while_the_robot_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let held = |s: String| {
+        s.replace("joints = [\"lift\", \"pan\", \"tilt\"]", "joints = [\"lift\", \"pan\"]")
+            .replace("home = [0.15, 0.0, 0.0]", "home = [0.15, 0.0]")
+            .replace("kv = [400.0, 5.0, 5.0]", "kv = [400.0, 5.0]")
+            .replace(
+                "[defaults.controller]",
+                "[hold]\njoints = [\"tilt\"]\npositions = [0.3]\nstiffness = 50.0\ndamping = 2.0\n\n[defaults.controller]",
+            )
+    };
+    let spec = RobotSpec::load(tiny_robot(dir.path(), held).to_str().unwrap()).unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+    let j = scene.model.name_to_id(mujoco_rs::prelude::MjtObjBase::mjOBJ_JOINT, "tilt").unwrap();
+    let tilt = scene.model.jnt_qposadr()[j] as usize;
+    assert!((scene.data.qpos()[tilt] - 0.3).abs() < 1e-12, "home puts the held joint at its pose");
+    let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
+    let a = 20f64.to_radians();
+    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
+    let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+    let limits = focusnbv::motion::MotionLimits { time_limit_s: 10.0, ..cfg.motion };
+    let watch = Watch::new(&scene, 0);
+    let mut worst = 0.0f64;
+    motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
+        worst = worst.max((scene.data.qpos()[tilt] - 0.3).abs());
+        Ok(())
+    })
+    .unwrap();
+    assert!(worst < 0.02, "the held tilt moved {worst} rad from its pose");
 }
 
 /// A scene with a built-in robot: marking the robot's geoms changes nothing

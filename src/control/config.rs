@@ -185,6 +185,12 @@ pub struct ControllerConfig {
     pub forbidden_radius_m: f64,
     /// Velocity limit of each base joint: x and y (m/s), yaw (rad/s).
     pub base_velocity_limit: f64,
+    /// Weight of a differential base's steering term, its velocity pulled
+    /// towards a parking law's ([`super::steering`]); 0: none. Other bases
+    /// have no such term. Large: the base follows the law and the camera
+    /// task has the arm (at 10 and 100 the task held the camera near the view
+    /// while the base had yet to turn, and TIAGo stalled 0.1-3.9 m short).
+    pub steering_weight: f64,
     /// Velocity limit of each arm joint (rad/s).
     pub arm_velocity_limit: f64,
     /// Which constraint groups are in the QP.
@@ -222,6 +228,7 @@ impl Default for ControllerConfig {
             task_path_round_cylinder: true,
             forbidden_radius_m: 2.75,
             base_velocity_limit: 0.1,
+            steering_weight: 1000.0,
             arm_velocity_limit: 0.1,
             constraints: ConstraintSet::default(),
         }
@@ -268,6 +275,7 @@ impl ControllerConfig {
             ("controller.task_speed_limit_m_s", self.task_speed_limit_m_s),
             ("controller.task_turn_limit_rad_s", self.task_turn_limit_rad_s),
             ("controller.forbidden_radius_m", self.forbidden_radius_m),
+            ("controller.steering_weight", self.steering_weight),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(Error::Input(format!("{k} = {v}: expected a number >= 0")));

@@ -31,6 +31,7 @@ pub mod limits;
 pub mod nonholonomic;
 pub mod posture;
 pub mod qp;
+pub mod steering;
 pub mod task;
 pub mod vfi;
 pub mod visibility;
@@ -115,6 +116,16 @@ pub fn turn_target(l: &Vector3<f64>, d: &Vector3<f64>, max_step: f64) -> Vector3
     l * max_step.cos() + axis.cross(l) * max_step.sin()
 }
 
+/// How far the base's and the arm's spheres reach from the base's origin,
+/// horizontally (m): the arm's, as a held second arm, swing round with the base.
+fn robot_reach(st: &KinematicState) -> f64 {
+    st.base_spheres
+        .iter()
+        .chain(&st.arm_spheres)
+        .map(|s| (s.center.x - st.q[0]).hypot(s.center.y - st.q[1]) + s.radius)
+        .fold(0.0, f64::max)
+}
+
 /// One control step's answer and what it saw.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControlOutput {
@@ -159,8 +170,11 @@ pub struct Controller {
     pub arm_limits: Vec<(f64, f64)>,
     /// The arm's home posture, for the posture term (empty: no term).
     pub arm_home: Vec<f64>,
-    /// The base cannot move sideways (a differential base): an equality row.
+    /// The base cannot move sideways (a differential base): an equality row,
+    /// and the steering term.
     pub differential_base: bool,
+    /// The camera on the base with the arm at home: the steering parks the base for it.
+    pub home_camera: steering::HomeCamera,
     /// The circulation's sense at the last step built while the base was
     /// within D_0 of something (`circulation_sense_hold`); None otherwise.
     circulation_sense: Cell<Option<f64>>,
@@ -185,6 +199,7 @@ impl Controller {
             arm_limits,
             arm_home: vec![],
             differential_base: false,
+            home_camera: steering::HomeCamera::default(),
             circulation_sense: Cell::new(None),
         })
     }
@@ -200,9 +215,11 @@ impl Controller {
         self
     }
 
-    /// Makes the base differential (no sideways velocity) or not.
-    pub fn with_differential_base(mut self, differential: bool) -> Self {
+    /// Makes the base differential (no sideways velocity) or not; its
+    /// steering parks the base for the camera at `home_camera`.
+    pub fn with_differential_base(mut self, differential: bool, home_camera: steering::HomeCamera) -> Self {
         self.differential_base = differential;
+        self.home_camera = home_camera;
         self
     }
 
@@ -250,12 +267,25 @@ impl Controller {
         // the row groups, in this order (the solver's iterates depend on it)
         vfi::end_effector(&mut qp, c, st, &self.obstacles, &mut info);
         let near = vfi::base(&mut qp, c, st, &self.obstacles, &mut info);
-        let forbidden = forbidden::rows(&mut qp, c, st);
+        let mut forbidden = forbidden::rows(&mut qp, c, st);
+        if self.differential_base && c.steering_weight > 0.0 {
+            // the steering's way goes round the cylinder; a circulation round
+            // it would hold the base against the way's sense (TIAGo stalled)
+            forbidden.clear();
+        }
         circulation::row(&mut qp, c, near, forbidden, reference.heading, reference.p_err, &self.circulation_sense);
         limits::velocity(&mut qp, c, st);
         limits::position(&mut qp, c, st, &self.arm_limits);
         if self.differential_base {
             nonholonomic::row(&mut qp, st);
+            let goal = steering::base_goal(st.q.as_slice(), task, &self.home_camera);
+            let radius = if c.constraints.forbidden_region {
+                c.forbidden_radius_m + robot_reach(st) + steering::WAY_MARGIN_M
+            } else {
+                0.0
+            };
+            let q = st.q.as_slice();
+            steering::objective(&mut qp, c, &steering::reference(c, q, goal, radius), steering::handover(q, goal));
         }
         if let Some(f) = focus {
             info.visibility = Some(visibility::rows(&mut qp, c, st, &f, self.hfov, self.vfov));

@@ -68,6 +68,20 @@ pub enum CameraMount {
     },
 }
 
+/// Joints outside the controlled chain (a second arm, a gripper) held at a
+/// pose by joint springs, so that they neither hang nor stick out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeldJoints {
+    /// MJCF names (hinges or slides).
+    pub joints: Vec<String>,
+    /// The pose they are held at, one per joint (rad or m); also their home.
+    pub positions: Vec<f64>,
+    /// The springs' stiffness (N m/rad or N/m).
+    pub stiffness: f64,
+    /// The joints' damping (N m s/rad or N s/m).
+    pub damping: f64,
+}
+
 /// A model attached to the robot's (an arm onto a base), MJCF's `<attach>`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Attachment {
@@ -159,6 +173,8 @@ pub struct RobotSpec {
     pub gait: Option<GaitSpec>,
     /// Servos focusnbv adds on the gait's joints; `None`: the model's own.
     pub gait_gains: Option<GaitGains>,
+    /// Joints outside the chain held at a pose; `None`: none.
+    pub hold: Option<HeldJoints>,
     /// The robot's defaults of the episode configuration (a table as in a
     /// configuration file); the user's own settings win.
     pub defaults: toml::Table,
@@ -181,6 +197,7 @@ struct File {
     arm: ArmFile,
     camera: CameraFile,
     gait: Option<GaitFile>,
+    hold: Option<HoldFile>,
     #[serde(default)]
     attach: Vec<AttachFile>,
     #[serde(default)]
@@ -221,6 +238,16 @@ struct ArmFile {
     spheres: Vec<SphereFile>,
     limits: Option<Vec<[f64; 2]>>,
     kv: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HoldFile {
+    joints: Vec<String>,
+    positions: Vec<f64>,
+    stiffness: f64,
+    #[serde(default)]
+    damping: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -525,6 +552,41 @@ impl RobotSpec {
             }
             (_, None) => None,
         };
+        let hold = match f.hold {
+            None => None,
+            Some(h) => {
+                if h.positions.len() != h.joints.len() {
+                    return Err(bad(format!(
+                        "hold.positions has {} values: expected one per joint of hold.joints ({})",
+                        h.positions.len(),
+                        h.joints.len()
+                    )));
+                }
+                finite("hold.positions", &h.positions)?;
+                if !(h.stiffness.is_finite() && h.stiffness > 0.0) {
+                    return Err(bad(format!("hold.stiffness = {}: expected a stiffness > 0", h.stiffness)));
+                }
+                if !(h.damping.is_finite() && h.damping >= 0.0) {
+                    return Err(bad(format!("hold.damping = {}: expected a damping >= 0", h.damping)));
+                }
+                let driven = f.base.joints.iter().chain(&f.arm.joints);
+                let driven: Vec<&String> = match &gait {
+                    Some(g) => driven.chain(&g.trunk_joints).chain(g.legs.iter().flatten()).collect(),
+                    None => driven.collect(),
+                };
+                if let Some(j) = h.joints.iter().find(|j| driven.contains(j)) {
+                    return Err(bad(format!(
+                        "hold.joints: '{j}' is driven already (base, arm or gait): hold only the others"
+                    )));
+                }
+                Some(HeldJoints {
+                    joints: h.joints,
+                    positions: h.positions,
+                    stiffness: h.stiffness,
+                    damping: h.damping,
+                })
+            }
+        };
         // the defaults must be keys of the episode configuration, of the right type
         crate::episode::LoadedConfig::check_defaults(&f.defaults).map_err(|e| bad(format!("defaults: {e}")))?;
         Ok(Self {
@@ -549,6 +611,7 @@ impl RobotSpec {
             home_arm: f.arm.home,
             gait,
             gait_gains,
+            hold,
             defaults: f.defaults,
         })
     }

@@ -104,6 +104,11 @@ pub struct Robot {
     pub gait_actuators: Vec<usize>,
     /// `qpos` addresses of the same gait joints.
     pub gait_qpos: Vec<usize>,
+    /// `qpos` address and pose of each held joint (`hold`).
+    pub held_qpos: Vec<(usize, f64)>,
+    /// The camera on the base with the robot at home: where a differential
+    /// base's steering leaves the arm.
+    pub home_camera: crate::control::steering::HomeCamera,
 }
 
 /// MuJoCo's names of one kind of element, for "the model has ... instead".
@@ -322,6 +327,12 @@ impl Robot {
                 ));
             }
         }
+        let mut held_qpos = vec![];
+        if let Some(h) = &spec.hold {
+            for (j, &at) in h.joints.iter().zip(&h.positions) {
+                held_qpos.push((m.jnt_qposadr()[names.joint("hold.joints", j)?] as usize, at));
+            }
+        }
         let mut gait_actuators = vec![];
         let mut gait_qpos = vec![];
         if let Some(g) = &spec.gait {
@@ -344,7 +355,7 @@ impl Robot {
                 });
             }
         }
-        Ok(Self {
+        let mut robot = Self {
             spec: spec.clone(),
             n: BASE_DOF + spec.arm_joints.len(),
             qpos_adr,
@@ -358,7 +369,61 @@ impl Robot {
             arm_limits,
             gait_actuators,
             gait_qpos,
-        })
+            held_qpos,
+            home_camera: Default::default(),
+        };
+        robot.home_camera = robot.camera_at_home(scene);
+        Ok(robot)
+    }
+
+    /// The camera on the base at home, on a copy of the scene's state.
+    fn camera_at_home(&self, scene: &Scene) -> crate::control::steering::HomeCamera {
+        let mut home = Scene { model: scene.model.clone(), data: MjData::new(scene.model.clone()) };
+        self.set_home(&mut home);
+        let st = self.state(&home);
+        let [x, y, yaw] = self.spec.home_base;
+        let l = st.l;
+        let look_yaw = if l.x.hypot(l.y) > 1e-6 { crate::control::steering::wrap(l.y.atan2(l.x) - yaw) } else { 0.0 };
+        let (dx, dy) = (st.camera.position.x - x, st.camera.position.y - y);
+        let (c, s) = (yaw.cos(), yaw.sin());
+        let offset = [c * dx + s * dy, -s * dx + c * dy];
+        // the arm's least-norm joint rates that turn the look's azimuth at 1
+        // rad/s move the camera at v = w x (camera - pivot): the pivot is v
+        // turned back by 90 deg from the camera
+        let n_arm = self.n - BASE_DOF;
+        let jz: Vec<f64> = (0..n_arm).map(|k| st.jr[(2, BASE_DOF + k)]).collect();
+        let norm2: f64 = jz.iter().map(|v| v * v).sum();
+        let pivot = if norm2 > 1e-12 {
+            let mut v = [0.0; 2];
+            for (k, &z) in jz.iter().enumerate() {
+                v[0] += st.jp[(0, BASE_DOF + k)] * z / norm2;
+                v[1] += st.jp[(1, BASE_DOF + k)] * z / norm2;
+            }
+            // world to base frame, then camera - pivot = (v_y, -v_x)
+            let (vx, vy) = (c * v[0] + s * v[1], -s * v[0] + c * v[1]);
+            [offset[0] - vy, offset[1] + vx]
+        } else {
+            offset
+        };
+        // the same for a pitch of the look about the base's left axis: v = w (r_z, 0, -r_x)
+        let left = [-s, c, 0.0];
+        let jl: Vec<f64> =
+            (0..n_arm).map(|k| (0..3).map(|i| left[i] * st.jr[(i, BASE_DOF + k)]).sum::<f64>()).collect();
+        let norm2: f64 = jl.iter().map(|v| v * v).sum();
+        let pitch_lever = if norm2 > 1e-12 {
+            let mut v = [0.0; 3];
+            for (k, &w) in jl.iter().enumerate() {
+                for (i, vi) in v.iter_mut().enumerate() {
+                    *vi += st.jp[(i, BASE_DOF + k)] * w / norm2;
+                }
+            }
+            let ahead = c * v[0] + s * v[1];
+            [-v[2], ahead]
+        } else {
+            [0.0, 0.0]
+        };
+        let look_pitch = l.z.clamp(-1.0, 1.0).asin();
+        crate::control::steering::HomeCamera { look_yaw, look_pitch, offset, pivot, pitch_lever }
     }
 
     /// Base degrees of freedom (x, y, yaw).
@@ -388,6 +453,9 @@ impl Robot {
             }
             for (k, &a) in self.gait_qpos.iter().enumerate() {
                 qpos[a] = stand[k];
+            }
+            for &(a, at) in &self.held_qpos {
+                qpos[a] = at;
             }
         }
         let ctrl = scene.data.ctrl_mut();

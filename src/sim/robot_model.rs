@@ -88,6 +88,10 @@ fn body_names(spec: &MjSpec) -> Vec<String> {
     spec.body_iter().map(|b| b.name().to_string()).filter(|n| !n.is_empty()).collect()
 }
 
+fn joint_names(spec: &MjSpec) -> Vec<String> {
+    spec.joint_iter().map(|j| j.name().to_string()).filter(|n| !n.is_empty()).collect()
+}
+
 /// Whether `spec` has a joint named `name`.
 fn has_joint(spec: &MjSpec, name: &str) -> bool {
     spec.joint(name).is_some()
@@ -266,6 +270,21 @@ pub fn robot_spec(r: &RobotSpec, vfov_deg: f64, visuals: bool) -> Result<MjSpec>
             add_actuator(&mut spec, &format!("{j}_pos_added"), j)
                 .set_to_position(PositionConfig { kp, kv: Some(kv), ..Default::default() })
                 .map_err(|e| r.error("gait", format!("a position servo on '{j}' (kp {kp}, kv {kv}): {e}")))?;
+        }
+    }
+    if let Some(h) = &r.hold {
+        let had = joint_names(&spec);
+        for (j, &at) in h.joints.iter().zip(&h.positions) {
+            let Some(joint) = spec.joint_mut(j) else {
+                return Err(r.error("hold.joints", format!("the model has no joint named '{j}' ({})", near(j, &had))));
+            };
+            if !matches!(joint.type_(), MjtJoint::mjJNT_HINGE | MjtJoint::mjJNT_SLIDE) {
+                return Err(r.error("hold.joints", format!("'{j}' is not a hinge or a slide joint")));
+            }
+            // a spring at the pose, as a joint's own stiffness: no actuator, no control
+            joint.stiffness_mut()[0] = h.stiffness;
+            joint.damping_mut()[0] = h.damping;
+            joint.set_springref(at);
         }
     }
     if let CameraMount::Body { body, pos, xyaxes } = &r.camera {

@@ -1,0 +1,271 @@
+//! A differential base's way to its view. The whole-body QP alone is a local
+//! law: with no sideways velocity, a view beside the base is reached only
+//! through the yaw and the camera's lever arm, and the head or arm that keeps
+//! the optical axis runs into its joint limits while the base turns the wrong
+//! way (measured: TIAGo's head camera stalled 1.14 m short of the view 20 deg
+//! round the ring). So the base gets its own reference, a unicycle's parking
+//! law towards the base pose that puts the camera at the view with the arm at
+//! home (Astolfi's polar-coordinate law as in Siegwart, Nourbakhsh and
+//! Scaramuzza, *Introduction to Autonomous Mobile Robots*, 2nd ed., sec.
+//! 3.6.2.4: `v = k_rho rho`, `w = k_alpha alpha + k_beta beta`, reversing
+//! when the goal lies behind), and the objective pulls the base's velocity
+//! towards it; the camera task keeps the rest (height, optical axis, focus).
+
+use nalgebra::Vector3;
+
+use super::avoidance::path_round_cylinder;
+use super::qp::Qp;
+use super::{ControllerConfig, Task};
+
+/// The law's gains: `k_rho > 0`, `k_beta < 0`, `k_alpha > k_rho` make it
+/// converge (the book's example values).
+pub const K_RHO: f64 = 3.0;
+/// See [`K_RHO`].
+pub const K_ALPHA: f64 = 8.0;
+/// See [`K_RHO`].
+pub const K_BETA: f64 = -1.5;
+
+/// Closer than this (m) the base turns to its final heading and closes the
+/// rest along its heading only.
+const AT_GOAL_M: f64 = 0.005;
+
+/// The way round the object keeps this much (m) outside the forbidden
+/// circle of the base's spheres: following the arc, the base cuts inside
+/// its way by up to 8 cm (the unicycle test).
+pub const WAY_MARGIN_M: f64 = 0.1;
+
+/// Within this distance (m) of its goal the base hands over to the camera task.
+pub const HANDOVER_M: f64 = 0.03;
+/// ... and within this heading error (rad).
+pub const HANDOVER_RAD: f64 = 0.05;
+
+/// The approach point is this far behind the goal along its heading (m).
+pub const APPROACH_M: f64 = 0.5;
+
+/// Within the approach distance and this much more (m), the polar law parks the base.
+const APPROACH_SLACK_M: f64 = 0.05;
+
+/// `a` wrapped into (-pi, pi].
+pub fn wrap(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
+/// Where the camera is on the base with the arm at home: what the steering
+/// parks the base for.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HomeCamera {
+    /// The optical axis's azimuth from the base's heading (rad; 0 for an
+    /// axis straight up or down).
+    pub look_yaw: f64,
+    /// The optical axis's elevation (rad, up positive).
+    pub look_pitch: f64,
+    /// The camera's position in the base's frame, horizontally (m: ahead, left).
+    pub offset: [f64; 2],
+    /// The point in the base's frame (m) the camera swings round when the
+    /// arm turns its look's azimuth (a head's pan axis; the camera itself
+    /// for an arm that turns it in place).
+    pub pivot: [f64; 2],
+    /// The camera's position from the point it swings round when the arm
+    /// pitches its look (a head's tilt axis), in the base's vertical plane
+    /// (m: ahead, up).
+    pub pitch_lever: [f64; 2],
+}
+
+impl HomeCamera {
+    /// The camera's offset on the base with its look turned `turn` (rad)
+    /// and pitched up `pitch` (rad) from home by the arm: swung round the
+    /// pivot, then moved along the turned look by the pitch's swing.
+    pub fn offset_turned(&self, turn: f64, pitch: f64) -> [f64; 2] {
+        let ([ox, oy], [px, py]) = (self.offset, self.pivot);
+        let (c, s) = (turn.cos(), turn.sin());
+        let (dx, dy) = (ox - px, oy - py);
+        // pitching up turns the lever about the base's left axis by -pitch
+        let [ax, az] = self.pitch_lever;
+        let ahead = ax * pitch.cos() - az * pitch.sin() - ax;
+        [px + c * dx - s * dy + ahead * c, py + s * dx + c * dy + ahead * s]
+    }
+}
+
+/// The base pose (x, y, yaw) that puts the camera at `task`'s position: the
+/// base faces the object's axis from there (the camera's home azimuth
+/// allowed for), and the arm or head turns the rest of the view's direction
+/// (a view 30 deg to the side turned by the base would swing a held second
+/// arm into the forbidden cylinder). The camera's offset on the base is its
+/// home offset swung round the pivot by that turn.
+/// A target on the axis keeps the view's azimuth, a vertical one the base's heading.
+pub fn base_goal(q: &[f64], task: &Task, home: &HomeCamera) -> [f64; 3] {
+    let (t, d) = (task.position, task.direction);
+    let heading = if t.x.hypot(t.y) > 1e-6 {
+        wrap((-t.y).atan2(-t.x) - home.look_yaw)
+    } else if d.x.hypot(d.y) > 1e-6 {
+        wrap(d.y.atan2(d.x) - home.look_yaw)
+    } else {
+        q[2]
+    };
+    // the look's turn from home that the arm makes at the goal
+    let turn = if d.x.hypot(d.y) > 1e-6 { wrap(d.y.atan2(d.x) - heading - home.look_yaw) } else { 0.0 };
+    let [lx, ly] = home.offset_turned(turn, d.z.clamp(-1.0, 1.0).asin() - home.look_pitch);
+    let local = (lx, ly);
+    let (cg, sg) = (heading.cos(), heading.sin());
+    [t.x - (cg * local.0 - sg * local.1), t.y - (sg * local.0 + cg * local.1), heading]
+}
+
+/// The base's reference velocity (x_dot, y_dot, yaw_dot, world frame) towards
+/// `goal` (x, y, yaw). Far from it (more than [`APPROACH_M`] and a little, or
+/// where the straight line crosses a circle of `radius` about the object's
+/// axis), the base drives to the approach point [`APPROACH_M`] behind the
+/// goal along its heading, the shortest way round that circle, turning on the
+/// spot when the way is more than 45 deg off its heading; there it turns to
+/// the goal's heading, and from within reach the polar law parks it (speed
+/// and turn scaled together to the velocity limit: the law's path keeps its
+/// shape, which converges; reversing when the goal is behind).
+pub fn reference(c: &ControllerConfig, q: &[f64], goal: [f64; 3], radius: f64) -> Vector3<f64> {
+    let (x, y, yaw) = (q[0], q[1], q[2]);
+    let lim = c.base_velocity_limit;
+    let straight = (goal[0] - x).hypot(goal[1] - y);
+    // the straight line to a goal inside the circle may enter it, no deeper than the goal
+    let clear = segment_distance_to_axis([x, y], [goal[0], goal[1]]) >= radius.min(goal[0].hypot(goal[1])) - 1e-9;
+    let (v, w) = if clear && straight <= APPROACH_M + APPROACH_SLACK_M {
+        let (v, w) = park(x, y, yaw, goal);
+        let scale = [v.abs() / lim, w.abs() / lim].into_iter().fold(1.0, f64::max);
+        (v / scale, w / scale)
+    } else {
+        let (c, s) = (goal[2].cos(), goal[2].sin());
+        let approach = [goal[0] - APPROACH_M * c, goal[1] - APPROACH_M * s];
+        let (len, mut way) = path_round_cylinder([x, y], approach, radius);
+        let r = x.hypot(y);
+        if r < radius && r > 0.0 && len > radius - r {
+            // inside the way's circle: out onto it as well as along it
+            let out = ((radius - r) / WAY_MARGIN_M).min(1.0);
+            let (wx, wy) = (way[0] + out * x / r, way[1] + out * y / r);
+            let n = wx.hypot(wy).max(1e-12);
+            way = [wx / n, wy / n];
+        }
+        if len < AT_GOAL_M {
+            (0.0, K_ALPHA * wrap(goal[2] - yaw))
+        } else {
+            let alpha = wrap(way[1].atan2(way[0]) - yaw);
+            let v = if alpha.abs() > std::f64::consts::FRAC_PI_4 { 0.0 } else { (K_RHO * len).min(lim) * alpha.cos() };
+            (v, K_ALPHA * alpha)
+        }
+    };
+    let w = w.clamp(-lim, lim);
+    Vector3::new(v * yaw.cos(), v * yaw.sin(), w)
+}
+
+/// The distance of the segment from `a` to `b` to the axis (the origin).
+fn segment_distance_to_axis(a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let n2 = dx * dx + dy * dy;
+    let t = if n2 > 0.0 { (-(a[0] * dx + a[1] * dy) / n2).clamp(0.0, 1.0) } else { 0.0 };
+    (a[0] + t * dx).hypot(a[1] + t * dy)
+}
+
+/// The polar law towards `goal` (forward speed, turn rate), unscaled.
+fn park(x: f64, y: f64, yaw: f64, goal: [f64; 3]) -> (f64, f64) {
+    let (dx, dy) = (goal[0] - x, goal[1] - y);
+    let rho = dx.hypot(dy);
+    if rho < AT_GOAL_M {
+        // at the goal the bearing means nothing: turn to the final heading,
+        // closing what is left along the heading
+        return (K_RHO * (dx * yaw.cos() + dy * yaw.sin()), K_ALPHA * wrap(goal[2] - yaw));
+    }
+    let bearing = dy.atan2(dx);
+    let mut alpha = wrap(bearing - yaw);
+    let mut beta = wrap(goal[2] - bearing);
+    let mut v = K_RHO * rho;
+    if alpha.abs() > std::f64::consts::FRAC_PI_2 {
+        // the goal is behind: reverse
+        alpha = wrap(alpha + std::f64::consts::PI);
+        beta = wrap(beta + std::f64::consts::PI);
+        v = -v;
+    }
+    (v, K_ALPHA * alpha + K_BETA * beta)
+}
+
+/// How much of the steering's weight holds with the base at `q` (x, y, yaw)
+/// near its `goal`: all of it farther than [`HANDOVER_M`] or
+/// [`HANDOVER_RAD`] from the goal, fading as the square within: the goal is
+/// the arm-at-home estimate of the pose that puts the camera at the view
+/// (a tilted head moves the camera by millimetres), so the camera task has
+/// the last centimetres, where the yaw's lever and the arm do what the base
+/// cannot.
+pub fn handover(q: &[f64], goal: [f64; 3]) -> f64 {
+    let rho = (goal[0] - q[0]).hypot(goal[1] - q[1]);
+    let s = (rho / HANDOVER_M).max(wrap(goal[2] - q[2]).abs() / HANDOVER_RAD);
+    s.min(1.0).powi(2)
+}
+
+/// Adds `steering_weight handover ||qdot_base - r||^2` to the objective.
+pub fn objective(qp: &mut Qp, c: &ControllerConfig, r: &Vector3<f64>, handover: f64) {
+    let w = c.steering_weight * handover;
+    if w <= 0.0 {
+        return;
+    }
+    for k in 0..3 {
+        qp.p[(k, k)] += 2.0 * w;
+        qp.q[k] -= 2.0 * w * r[k];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Integrates the law alone as a unicycle (no QP) from `start` to `goal`.
+    fn park(start: [f64; 3], goal: [f64; 3], radius: f64) -> ([f64; 3], f64) {
+        let c = ControllerConfig::default();
+        let mut q = start;
+        let mut worst_sideways: f64 = 0.0;
+        for _ in 0..100_000 {
+            let r = reference(&c, &q, goal, radius);
+            worst_sideways = worst_sideways.max((-q[2].sin() * r[0] + q[2].cos() * r[1]).abs());
+            let dt = 0.01;
+            q = [q[0] + r[0] * dt, q[1] + r[1] * dt, q[2] + r[2] * dt];
+        }
+        (q, worst_sideways)
+    }
+
+    #[test]
+    fn the_law_parks_a_unicycle_sideways_behind_and_round_the_cylinder() {
+        use std::f64::consts::PI;
+        for (start, goal, radius) in [
+            ([3.5, 0.0, PI], [3.3, 1.2, PI + 0.35], 0.0), // beside
+            ([3.5, 0.0, PI], [4.5, 0.1, PI], 0.0),        // behind: reverses
+            ([3.5, 0.0, PI], [-3.4, 0.2, 0.0], 3.05),     // across the object
+        ] {
+            let (q, sideways) = park(start, goal, radius);
+            let e = (q[0] - goal[0]).hypot(q[1] - goal[1]);
+            assert!(e < 5e-3 && wrap(q[2] - goal[2]).abs() < 1e-3, "{start:?} -> {goal:?}: ended at {q:?}");
+            assert!(sideways < 1e-12, "the reference has no sideways part: {sideways}");
+        }
+    }
+
+    #[test]
+    fn the_way_round_the_cylinder_never_enters_it() {
+        let c = ControllerConfig::default();
+        let mut q = [3.5, 0.0, std::f64::consts::PI];
+        let goal = [-3.4, 0.2, 0.0];
+        let mut closest = f64::INFINITY;
+        for _ in 0..60_000 {
+            let r = reference(&c, &q, goal, 3.05);
+            q = [q[0] + r[0] * 0.01, q[1] + r[1] * 0.01, q[2] + r[2] * 0.01];
+            closest = closest.min(q[0].hypot(q[1]));
+        }
+        assert!(closest > 3.05 - WAY_MARGIN_M, "came within {closest} m of the axis");
+    }
+
+    #[test]
+    fn wrap_is_into_minus_pi_pi() {
+        use std::f64::consts::PI;
+        for (a, w) in [(0.0, 0.0), (PI, PI), (-PI, PI), (3.0 * PI, PI), (2.0 * PI + 0.1, 0.1), (-0.1, -0.1)] {
+            assert!((wrap(a) - w).abs() < 1e-12, "wrap({a}) = {} not {w}", wrap(a));
+        }
+    }
+}
