@@ -47,6 +47,13 @@ fn the_docs_example_robot_runs_an_episode() {
 /// sideways velocity stays below 1 mm/s at every control step of a motion
 /// towards a view 20 deg round the ring, where the same robot with a
 /// holonomic base moves sideways.
+/// The docs' robot's view 20 deg round the ring from home, looking at the axis.
+fn view_20_deg_round_the_ring() -> Task {
+    let a = 20f64.to_radians();
+    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
+    Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None }
+}
+
 #[test]
 fn a_differential_base_never_moves_sideways() {
     let dir = tempfile::tempdir().unwrap();
@@ -56,9 +63,7 @@ fn a_differential_base_never_moves_sideways() {
     let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
     let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
     let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
-    let a = 20f64.to_radians();
-    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
-    let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+    let mut task = view_20_deg_round_the_ring();
     let limits = focusnbv::motion::MotionLimits { time_limit_s: 120.0, ..cfg.motion };
     let watch = Watch::new(&scene, 0);
     let start = robot.camera_pose(&scene).position;
@@ -83,7 +88,7 @@ fn a_differential_base_never_moves_sideways() {
     let holo = RobotSpec::load(tiny_robot(dir.path(), |s| s).to_str().unwrap()).unwrap();
     let (mut scene, robot) = motion::robot_scene(&holo, &[], cfg.camera, None).unwrap();
     let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
-    let mut task = Task { position, direction: task.direction, focus: None };
+    let mut task = view_20_deg_round_the_ring();
     let mut sideways = 0.0f64;
     motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
         let qvel = scene.data.qvel();
@@ -199,9 +204,7 @@ fn a_held_joint_stays_at_its_pose_while_the_robot_moves() {
     let tilt = scene.model.jnt_qposadr()[j] as usize;
     assert!((scene.data.qpos()[tilt] - 0.3).abs() < 1e-12, "home puts the held joint at its pose");
     let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
-    let a = 20f64.to_radians();
-    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
-    let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+    let mut task = view_20_deg_round_the_ring();
     let limits = focusnbv::motion::MotionLimits { time_limit_s: 10.0, ..cfg.motion };
     let watch = Watch::new(&scene, 0);
     let mut worst = 0.0f64;
@@ -409,12 +412,10 @@ fn a_base_body_without_joints_gets_the_planar_joints() {
     let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
     assert_eq!(robot.n, 6);
     let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
-    let a = 20f64.to_radians();
-    let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), 0.7);
-    let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+    let mut task = view_20_deg_round_the_ring();
     let limits = focusnbv::motion::MotionLimits { time_limit_s: 60.0, ..cfg.motion };
     let watch = Watch::new(&scene, 0);
     let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |_, _, _| Ok(())).unwrap();
     assert_eq!(stats.termination, focusnbv::motion::Termination::Converged, "{stats:?}");
-    assert!((robot.camera_pose(&scene).position - position).norm() < 0.02);
+    assert!((robot.camera_pose(&scene).position - task.position).norm() < 0.02);
 }
