@@ -106,6 +106,17 @@ pub fn line_distance(p: &Point3<f64>, point: &Point3<f64>, dir: &Vector3<f64>) -
     Distance { value: n, gradient }
 }
 
+/// The angle `a` (rad) wrapped into (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
 /// Distance in the plane from `p` to the segment from `a` to `b` (to `a`
 /// when the segment has no length).
 pub fn segment_point_distance(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> f64 {
@@ -296,6 +307,14 @@ pub fn frustum_normals(hfov: f64, vfov: f64) -> [Vector3<f64>; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wrap_angle_is_into_minus_pi_pi() {
+        use std::f64::consts::PI;
+        for (a, w) in [(0.0, 0.0), (PI, PI), (-PI, PI), (3.0 * PI, PI), (2.0 * PI + 0.1, 0.1), (-0.1, -0.1)] {
+            assert!((wrap_angle(a) - w).abs() < 1e-12, "wrap_angle({a}) = {} not {w}", wrap_angle(a));
+        }
+    }
 
     #[test]
     fn segment_point_distance_takes_the_nearest_point_of_the_segment() {

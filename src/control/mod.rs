@@ -278,13 +278,13 @@ impl Controller {
         limits::position(&mut qp, c, st, &self.arm_limits);
         if self.differential_base {
             nonholonomic::row(&mut qp, st);
-            let goal = steering::base_goal(st.q.as_slice(), task, &self.home_camera);
+            let q = st.q.as_slice();
+            let goal = steering::base_goal(q, task, &self.home_camera);
             let radius = if c.constraints.forbidden_region {
                 c.forbidden_radius_m + robot_reach(st) + steering::WAY_MARGIN_M
             } else {
                 0.0
             };
-            let q = st.q.as_slice();
             steering::objective(&mut qp, c, &steering::reference(c, q, goal, radius), steering::handover(q, goal));
         }
         if let Some(f) = focus {

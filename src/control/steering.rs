@@ -4,8 +4,8 @@
 //! the optical axis runs into its joint limits while the base turns the wrong
 //! way (measured: TIAGo's head camera stalled 1.14 m short of the view 20 deg
 //! round the ring). So the base gets its own reference, a unicycle's parking
-//! law towards the base pose that puts the camera at the view with the arm at
-//! home (Astolfi's polar-coordinate law as in Siegwart, Nourbakhsh and
+//! law towards the base pose that puts the camera at the view facing the
+//! object's axis, the arm or head turning the rest (Astolfi's polar-coordinate law as in Siegwart, Nourbakhsh and
 //! Scaramuzza, *Introduction to Autonomous Mobile Robots*, 2nd ed., sec.
 //! 3.6.2.4: `v = k_rho rho`, `w = k_alpha alpha + k_beta beta`, reversing
 //! when the goal lies behind), and the objective pulls the base's velocity
@@ -16,6 +16,7 @@ use nalgebra::Vector3;
 use super::avoidance::path_round_cylinder;
 use super::qp::Qp;
 use super::{ControllerConfig, Task};
+use crate::geometry::{segment_point_distance, wrap_angle as wrap};
 
 /// The law's gains: `k_rho > 0`, `k_beta < 0`, `k_alpha > k_rho` make it
 /// converge (the book's example values).
@@ -44,17 +45,6 @@ pub const APPROACH_M: f64 = 0.5;
 
 /// Within the approach distance and this much more (m), the polar law parks the base.
 const APPROACH_SLACK_M: f64 = 0.05;
-
-/// `a` wrapped into (-pi, pi].
-pub fn wrap(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
-}
 
 /// Where the camera is on the base with the arm at home: what the steering
 /// parks the base for.
@@ -101,19 +91,17 @@ impl HomeCamera {
 /// A target on the axis keeps the view's azimuth, a vertical one the base's heading.
 pub fn base_goal(q: &[f64], task: &Task, home: &HomeCamera) -> [f64; 3] {
     let (t, d) = (task.position, task.direction);
+    let azimuth = (d.x.hypot(d.y) > 1e-6).then(|| d.y.atan2(d.x));
     let heading = if t.x.hypot(t.y) > 1e-6 {
         wrap((-t.y).atan2(-t.x) - home.look_yaw)
-    } else if d.x.hypot(d.y) > 1e-6 {
-        wrap(d.y.atan2(d.x) - home.look_yaw)
     } else {
-        q[2]
+        azimuth.map_or(q[2], |a| wrap(a - home.look_yaw))
     };
     // the look's turn from home that the arm makes at the goal
-    let turn = if d.x.hypot(d.y) > 1e-6 { wrap(d.y.atan2(d.x) - heading - home.look_yaw) } else { 0.0 };
+    let turn = azimuth.map_or(0.0, |a| wrap(a - heading - home.look_yaw));
     let [lx, ly] = home.offset_turned(turn, d.z.clamp(-1.0, 1.0).asin() - home.look_pitch);
-    let local = (lx, ly);
     let (cg, sg) = (heading.cos(), heading.sin());
-    [t.x - (cg * local.0 - sg * local.1), t.y - (sg * local.0 + cg * local.1), heading]
+    [t.x - (cg * lx - sg * ly), t.y - (sg * lx + cg * ly), heading]
 }
 
 /// The base's reference velocity (x_dot, y_dot, yaw_dot, world frame) towards
@@ -130,14 +118,14 @@ pub fn reference(c: &ControllerConfig, q: &[f64], goal: [f64; 3], radius: f64) -
     let lim = c.base_velocity_limit;
     let straight = (goal[0] - x).hypot(goal[1] - y);
     // the straight line to a goal inside the circle may enter it, no deeper than the goal
-    let clear = segment_distance_to_axis([x, y], [goal[0], goal[1]]) >= radius.min(goal[0].hypot(goal[1])) - 1e-9;
+    let clear =
+        segment_point_distance([x, y], [goal[0], goal[1]], [0.0, 0.0]) >= radius.min(goal[0].hypot(goal[1])) - 1e-9;
     let (v, w) = if clear && straight <= APPROACH_M + APPROACH_SLACK_M {
         let (v, w) = park(x, y, yaw, goal);
         let scale = [v.abs() / lim, w.abs() / lim].into_iter().fold(1.0, f64::max);
         (v / scale, w / scale)
     } else {
-        let (c, s) = (goal[2].cos(), goal[2].sin());
-        let approach = [goal[0] - APPROACH_M * c, goal[1] - APPROACH_M * s];
+        let approach = [goal[0] - APPROACH_M * goal[2].cos(), goal[1] - APPROACH_M * goal[2].sin()];
         let (len, mut way) = path_round_cylinder([x, y], approach, radius);
         let r = x.hypot(y);
         if r < radius && r > 0.0 && len > radius - r {
@@ -157,14 +145,6 @@ pub fn reference(c: &ControllerConfig, q: &[f64], goal: [f64; 3], radius: f64) -
     };
     let w = w.clamp(-lim, lim);
     Vector3::new(v * yaw.cos(), v * yaw.sin(), w)
-}
-
-/// The distance of the segment from `a` to `b` to the axis (the origin).
-fn segment_distance_to_axis(a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let n2 = dx * dx + dy * dy;
-    let t = if n2 > 0.0 { (-(a[0] * dx + a[1] * dy) / n2).clamp(0.0, 1.0) } else { 0.0 };
-    (a[0] + t * dx).hypot(a[1] + t * dy)
 }
 
 /// The polar law towards `goal` (forward speed, turn rate), unscaled.
@@ -259,13 +239,5 @@ mod tests {
             closest = closest.min(q[0].hypot(q[1]));
         }
         assert!(closest > 3.05 - WAY_MARGIN_M, "came within {closest} m of the axis");
-    }
-
-    #[test]
-    fn wrap_is_into_minus_pi_pi() {
-        use std::f64::consts::PI;
-        for (a, w) in [(0.0, 0.0), (PI, PI), (-PI, PI), (3.0 * PI, PI), (2.0 * PI + 0.1, 0.1), (-0.1, -0.1)] {
-            assert!((wrap(a) - w).abs() < 1e-12, "wrap({a}) = {} not {w}", wrap(a));
-        }
     }
 }

@@ -107,7 +107,7 @@ pub struct Robot {
     /// `qpos` address and pose of each held joint (`hold`).
     pub held_qpos: Vec<(usize, f64)>,
     /// The camera on the base with the robot at home: where a differential
-    /// base's steering leaves the arm.
+    /// base's steering leaves the arm (the default for other bases).
     pub home_camera: crate::control::steering::HomeCamera,
 }
 
@@ -372,7 +372,10 @@ impl Robot {
             held_qpos,
             home_camera: Default::default(),
         };
-        robot.home_camera = robot.camera_at_home(scene);
+        // only a differential base's steering asks where the camera is at home
+        if spec.base_kind == BaseKind::Differential {
+            robot.home_camera = robot.camera_at_home(scene);
+        }
         Ok(robot)
     }
 
@@ -383,7 +386,7 @@ impl Robot {
         let st = self.state(&home);
         let [x, y, yaw] = self.spec.home_base;
         let l = st.l;
-        let look_yaw = if l.x.hypot(l.y) > 1e-6 { crate::control::steering::wrap(l.y.atan2(l.x) - yaw) } else { 0.0 };
+        let look_yaw = if l.x.hypot(l.y) > 1e-6 { crate::geometry::wrap_angle(l.y.atan2(l.x) - yaw) } else { 0.0 };
         let (dx, dy) = (st.camera.position.x - x, st.camera.position.y - y);
         let (c, s) = (yaw.cos(), yaw.sin());
         let offset = [c * dx + s * dy, -s * dx + c * dy];
