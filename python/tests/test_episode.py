@@ -235,7 +235,11 @@ def test_run_with_a_planner_and_save(small, tmp_path):
 
 
 CTRL_C = textwrap.dedent("""
-    import sys, time, focusnbv
+    import signal, sys, time, focusnbv
+
+    # Python leaves SIGINT ignored when it starts ignored (a job started with & from a
+    # non-interactive shell, as CI may start the suite): install the handler a terminal gives it
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
     def centre(state):
         # called as the segment starts, inside step(): the robot is about to move
