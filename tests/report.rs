@@ -188,7 +188,19 @@ fn t_comp_is_a_factor_and_groups_name_their_commits() {
     // a run of another results epoch in the group is flagged
     episode_by(dir.path(), "obj0", "focus", 0.1, program("c", 2));
     let (_, out) = report(dir.path(), &[]);
-    assert!(out.contains("mixed results epochs in this group: epoch 1 (29), epoch 2 (1)"), "{out}");
+    assert!(out.contains("mixed results epochs in focus's episodes: epoch 1 (9), epoch 2 (1)"), "{out}");
+    assert!(!out.contains("of different results epochs"), "{out}");
+    // each method of one epoch, the methods of two: said, without the warning
+    for i in 1..10 {
+        episode_by(dir.path(), &format!("obj{i}"), "focus", 0.1, program("c", 2));
+    }
+    let (_, out) = report(dir.path(), &[]);
+    assert!(!out.contains("mixed results epochs"), "{out}");
+    assert!(out.contains("of different results epochs: focus epoch 2, no_path epoch 1, sampling epoch 1"), "{out}");
+    for i in 1..10 {
+        let wobble = 1.0 + 0.05 * ((i * 7 % 5) as f64 - 2.0);
+        episode_by(dir.path(), &format!("obj{i}"), "focus", 0.1 * wobble, program(if i < 5 { "a" } else { "b" }, 1));
+    }
     assert!(!out.contains("processors"), "{out}");
     // episodes that say their processor: one processor is no note, two are
     let with_cpu = |d: &Path, cpu: &str| {

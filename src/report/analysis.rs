@@ -294,16 +294,23 @@ fn mixed_settings(runs: &[&EpisodeRun], notes: &mut Vec<String>) {
         v
     };
     let first = strip(&runs[0].config);
-    let mut differing = BTreeSet::new();
+    let (mut differing, mut one_sided) = (BTreeSet::new(), BTreeSet::new());
     for r in &runs[1..] {
-        let mut d = vec![];
-        config_differences(&first, &strip(&r.config), "", &mut d);
+        let (mut d, mut o) = (vec![], vec![]);
+        config_differences(&first, &strip(&r.config), "", &mut d, &mut o);
         differing.extend(d);
+        one_sided.extend(o);
     }
     if !differing.is_empty() {
         notes.push(format!(
             "mixed settings in this group: {} differ between its episodes",
             differing.into_iter().collect::<Vec<_>>().join(", ")
+        ));
+    }
+    if !one_sided.is_empty() {
+        notes.push(format!(
+            "settings only some of this group's episodes record (added to the program after the others ran): {}",
+            one_sided.into_iter().collect::<Vec<_>>().join(", ")
         ));
     }
 }
@@ -449,13 +456,15 @@ fn compare_methods(
 /// Names with their episode counts.
 type Counts = Vec<(String, usize)>;
 
-/// The group's commits and processors; a note where its episodes come from
-/// builds whose results could differ (different results epochs, or results
-/// that do not say), from a build with uncommitted changes, or from several
-/// processors (their times do not compare).
+/// The group's commits and processors; a note where a method's episodes come
+/// from builds whose results could differ (different results epochs, or
+/// results that do not say), where its methods come from different epochs
+/// (each epoch moves what its note in `provenance.rs` names, e.g. one
+/// method's runs rerun), from a build with uncommitted changes, or from
+/// several processors (their times do not compare).
 fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> (Counts, Counts) {
     let mut commits: BTreeMap<String, usize> = BTreeMap::new();
-    let mut epochs: BTreeMap<String, usize> = BTreeMap::new();
+    let mut epochs: BTreeMap<&str, BTreeMap<String, usize>> = BTreeMap::new();
     let mut cpus: BTreeMap<&str, usize> = BTreeMap::new();
     let mut dirty = 0;
     for r in runs {
@@ -470,12 +479,22 @@ fn provenance_notes(runs: &[&EpisodeRun], notes: &mut Vec<String>) -> (Counts, C
             None => ("unrecorded".to_string(), "unrecorded".to_string()),
         };
         *commits.entry(c).or_default() += 1;
-        *epochs.entry(e).or_default() += 1;
+        *epochs.entry(r.method.as_str()).or_default().entry(e).or_default() += 1;
     }
-    if epochs.len() > 1 {
-        let list: Vec<String> = epochs.iter().map(|(e, n)| format!("{e} ({n})")).collect();
+    for (method, es) in epochs.iter().filter(|(_, es)| es.len() > 1) {
+        let list: Vec<String> = es.iter().map(|(e, n)| format!("{e} ({n})")).collect();
         notes.push(format!(
-            "mixed results epochs in this group: {}; builds of different epochs compute different episodes",
+            "mixed results epochs in {method}'s episodes: {}; builds of different epochs compute different episodes",
+            list.join(", ")
+        ));
+    }
+    let uniform: BTreeMap<&str, &String> =
+        epochs.iter().filter_map(|(m, es)| es.keys().next().filter(|_| es.len() == 1).map(|e| (*m, e))).collect();
+    if uniform.values().collect::<BTreeSet<_>>().len() > 1 {
+        let list: Vec<String> = uniform.iter().map(|(m, e)| format!("{m} {e}")).collect();
+        notes.push(format!(
+            "the methods' episodes are of different results epochs: {}; an epoch moves only what its note in \
+             src/provenance.rs names",
             list.join(", ")
         ));
     }

@@ -175,8 +175,16 @@ fn read_one(path: &Path, run_dir: &Path) -> Result<EpisodeRun> {
     })
 }
 
-/// The dotted keys whose values differ between two settings documents.
-pub fn config_differences(a: &serde_json::Value, b: &serde_json::Value, prefix: &str, out: &mut Vec<String>) {
+/// The dotted keys whose values differ between two settings documents
+/// (`differ`), and those only one of them has (`one_sided`: a setting added
+/// to the program after the other episode ran).
+pub fn config_differences(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    prefix: &str,
+    differ: &mut Vec<String>,
+    one_sided: &mut Vec<String>,
+) {
     match (a, b) {
         (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
             let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
@@ -185,12 +193,12 @@ pub fn config_differences(a: &serde_json::Value, b: &serde_json::Value, prefix: 
             for k in keys {
                 let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
                 match (x.get(k), y.get(k)) {
-                    (Some(u), Some(v)) => config_differences(u, v, &p, out),
-                    _ => out.push(p),
+                    (Some(u), Some(v)) => config_differences(u, v, &p, differ, one_sided),
+                    _ => one_sided.push(p),
                 }
             }
         }
-        _ if a != b => out.push(prefix.to_string()),
+        _ if a != b => differ.push(prefix.to_string()),
         _ => {}
     }
 }
