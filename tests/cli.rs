@@ -279,7 +279,7 @@ fn goto_makes_a_video_following_the_robot_and_scene_writes_mjcf() {
     assert!(frames >= 2, "{frames} frames");
     let scene = dir.path().join("scene");
     let (code, out, err) =
-        focusnbv(&["scene", "--robot", "legged", "--object", "lamp/0", "--out", scene.to_str().unwrap()]);
+        focusnbv(&["scene", "--robot", "b1_z1", "--object", "lamp/0", "--out", scene.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("scene.xml"), "{out}");
     let xml = std::fs::read_to_string(scene.join("scene.xml")).unwrap();

@@ -10,7 +10,7 @@ use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Metho
 use focusnbv::robot::RobotRef;
 
 mod common;
-use common::{legged, result_without_wall_times, small_options, wheeled};
+use common::{b1_z1, result_without_wall_times, small_options, wheeled};
 
 /// Tight skip-if-still thresholds beside the shared small settings: the
 /// frame at each view is taken unless the last one was within 1 mm and
@@ -186,11 +186,11 @@ fn the_built_in_methods_complete_short_episodes() {
 #[test]
 fn the_legged_robot_completes_a_short_focus_episode() {
     let dir = tempfile::tempdir().unwrap();
-    let r = small(legged(), Method::Focus, 2, dir.path(), true);
+    let r = small(b1_z1(), Method::Focus, 2, dir.path(), true);
     check_steps(&r, 2);
-    assert_eq!(r.robot, "legged");
+    assert_eq!(r.robot, "b1_z1");
     // a rerun into the same folder replaces every output
-    let again = small(legged(), Method::Focus, 1, dir.path(), true);
+    let again = small(b1_z1(), Method::Focus, 1, dir.path(), true);
     check_steps(&again, 1);
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap()).unwrap();
@@ -346,7 +346,7 @@ fn an_episode_killed_after_its_second_nbv_leaves_a_valid_result() {
 fn robot_defaults_apply_where_the_user_set_nothing() {
     let set = |s: &[&str]| s.iter().map(|v| v.to_string()).collect::<Vec<_>>();
     // the legged robot's views sit at 0.8 m: a band from 0.75 m is valid for it
-    let leg = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(&legged()).unwrap();
+    let leg = LoadedConfig::load(None, &set(&["rrt.z_min_m=0.75"])).unwrap().for_robot(&b1_z1()).unwrap();
     assert_eq!(leg.config.views.height_m, 0.8);
     assert_eq!(leg.config.rrt.z_min_m, 0.75);
     assert!(leg.config.rrt.z_max_m > 0.75);
@@ -373,7 +373,7 @@ fn robot_defaults_apply_where_the_user_set_nothing() {
     assert!(w.config.controller.circulate_forbidden);
     // a user's value wins for the legged robot too
     let l =
-        LoadedConfig::load(None, &set(&["controller.circulate_forbidden=true"])).unwrap().for_robot(&legged()).unwrap();
+        LoadedConfig::load(None, &set(&["controller.circulate_forbidden=true"])).unwrap().for_robot(&b1_z1()).unwrap();
     assert!(l.config.controller.circulate_forbidden);
 }
 

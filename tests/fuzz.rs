@@ -358,15 +358,15 @@ fn wheeled() -> focusnbv::robot::RobotRef {
 
 #[test]
 fn robot_descriptions_load_or_name_the_file() {
-    // the docs' robot and the built-in legged one, their models by absolute path
+    // the docs' robot and the built-in B1 + Z1 (a model with an attached arm), their models by absolute path
     let models = tempfile::tempdir().unwrap();
     let tiny = models.path().join("tiny_robot.xml");
     std::fs::write(&tiny, common::robots_docs_block("<!-- tiny_robot.xml -->")).unwrap();
     let docs = common::robots_docs_block("# tiny_robot.toml").replace("\"tiny_robot.xml\"", &format!("{:?}", tiny));
     let root = env!("CARGO_MANIFEST_DIR");
-    let legged = std::fs::read_to_string(format!("{root}/models/robots/legged.toml"))
+    let legged = std::fs::read_to_string(format!("{root}/models/robots/b1_z1.toml"))
         .unwrap()
-        .replace("\"../legged_manipulator.xml\"", &format!("\"{root}/models/legged_manipulator.xml\""));
+        .replace("\"../thirdparty/", &format!("\"{root}/models/thirdparty/"));
     let camera = focusnbv::config::CameraConfig::default();
     let (ok, err) = fuzz("robot.toml", &[docs.into_bytes(), legged.into_bytes()], 7, |p| {
         let spec = match focusnbv::robot::RobotSpec::from_file(p) {

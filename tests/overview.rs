@@ -11,7 +11,7 @@ use std::sync::atomic::AtomicBool;
 use focusnbv::episode::{self, EpisodeOptions, EpisodeResult, LoadedConfig, Method, Quiet};
 
 mod common;
-use common::{legged, result_without_wall_times, small_options, wheeled};
+use common::{b1_z1, result_without_wall_times, small_options, wheeled};
 
 fn options(method: Method, out: &Path, extra: &[&str], video: Option<PathBuf>) -> EpisodeOptions {
     let sets: Vec<String> = ["nbvs=2"].iter().chain(extra).map(|s| s.to_string()).collect();
@@ -211,7 +211,7 @@ fn an_exported_scene_loads_and_steps_in_mujocos_python_package() {
         return;
     };
     let dir = tempfile::tempdir().unwrap();
-    for (robot, object, scene) in [(wheeled(), "table", "cluttered"), (legged(), "airplane/0", "free")] {
+    for (robot, object, scene) in [(wheeled(), "table", "cluttered"), (b1_z1(), "airplane/0", "free")] {
         let mut opts = options(Method::Focus, &dir.path().join("ep"), &[], None);
         opts.robot = robot.clone();
         opts.object = object.into();

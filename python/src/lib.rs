@@ -305,7 +305,7 @@ fn method_of(method: &Bound<'_, PyAny>, raised: &Raised) -> PyResult<Method> {
 impl Episode {
     /// Sets an episode up as `focusnbv episode` does and senses its initial view.
     ///
-    /// robot: a built-in's name (wheeled, legged, b1_z1, spot_arm) or a
+    /// robot: a built-in's name (wheeled, b1_z1, spot_arm, tiago) or a
     /// description file (.toml). object: a built-in name, CATEGORY/N or a mesh
     /// path. method: focus, no_path, sampling, only_focus, only_visibility, or
     /// a focus policy (a callable taking a FocusState and returning a point;

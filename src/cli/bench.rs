@@ -25,7 +25,7 @@ pub struct BenchArgs {
     /// Frames per measurement.
     #[arg(long, default_value_t = 24)]
     frames: usize,
-    /// sweep: the robot, a built-in's name (wheeled, legged, b1_z1, spot_arm, tiago; `robot list`) or a description file (.toml; docs/robots.md).
+    /// sweep: the robot, a built-in's name (wheeled, b1_z1, spot_arm, tiago; `robot list`) or a description file (.toml; docs/robots.md).
     #[arg(long, default_value = "wheeled")]
     robot: String,
     /// sweep: free, cluttered, cluttered:N (a seeded layout) or a TOML scene file.

@@ -11,7 +11,7 @@ use super::common::{print_video, stop_requests, Bar, ObjectArgs};
 
 #[derive(clap::Args)]
 pub struct EpisodeArgs {
-    /// The robot: a built-in's name (wheeled, legged, b1_z1, spot_arm, tiago; `robot list`) or a robot description file (.toml; docs/robots.md).
+    /// The robot: a built-in's name (wheeled, b1_z1, spot_arm, tiago; `robot list`) or a robot description file (.toml; docs/robots.md).
     #[arg(long)]
     robot: String,
     /// A built-in name, a library name CATEGORY/N or a path to an .obj, .stl or .ply mesh.

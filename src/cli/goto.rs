@@ -12,7 +12,7 @@ use super::common::{parse_vec3, print_video, stop_requests};
 
 #[derive(clap::Args)]
 pub struct GotoArgs {
-    /// The robot: a built-in's name (wheeled, legged, b1_z1, spot_arm, tiago; `robot list`) or a robot description file (.toml; docs/robots.md).
+    /// The robot: a built-in's name (wheeled, b1_z1, spot_arm, tiago; `robot list`) or a robot description file (.toml; docs/robots.md).
     #[arg(long)]
     robot: String,
     /// Target camera position X,Y,Z (m).

@@ -10,7 +10,7 @@ use super::common::ObjectArgs;
 
 #[derive(clap::Args)]
 pub struct SceneArgs {
-    /// The robot: a built-in's name (wheeled, legged, b1_z1, spot_arm, tiago; `robot list`) or a robot description file (.toml; docs/robots.md).
+    /// The robot: a built-in's name (wheeled, b1_z1, spot_arm, tiago; `robot list`) or a robot description file (.toml; docs/robots.md).
     #[arg(long)]
     robot: String,
     /// A built-in name, a library name CATEGORY/N or a path to an .obj, .stl or .ply mesh.

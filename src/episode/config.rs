@@ -621,7 +621,7 @@ mod tests {
 
     #[test]
     fn robot_defaults_fill_only_what_the_user_left_unset() {
-        let spec = &crate::robot::RobotSpec::load("legged").unwrap();
+        let spec = &crate::robot::RobotSpec::load("b1_z1").unwrap();
         let l = LoadedConfig::load(None, &[]).unwrap().for_robot(spec).unwrap();
         assert_eq!(l.config.views.height_m, spec.view_height_m);
         assert!((l.config.rrt.z_min_m - (spec.view_height_m - 0.15)).abs() < 1e-12);

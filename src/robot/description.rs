@@ -314,7 +314,7 @@ pub fn builtin_names() -> Vec<String> {
 
 impl RobotSpec {
     /// The robot of a `--robot` argument: a built-in's name (`wheeled`,
-    /// `legged`, ... in `models/robots/`) or a path to a description file.
+    /// `b1_z1`, ... in `models/robots/`) or a path to a description file.
     pub fn load(arg: &str) -> Result<RobotRef> {
         let as_path = Path::new(arg);
         let looks_like_path = arg.ends_with(".toml") || arg.contains(std::path::MAIN_SEPARATOR) || arg.contains('/');

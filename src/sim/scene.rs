@@ -511,12 +511,13 @@ mod tests {
         }
     }
 
-    /// The built-in robots' models already put their geoms in the robot's
-    /// group and collision classes: marking them changes nothing.
+    /// A compiled scene's robot geoms are in the robot's group and collision
+    /// classes (the hand-made model's own, a third-party model's marked):
+    /// marking them again changes nothing.
     #[test]
     fn marking_the_built_in_robots_geoms_changes_nothing() {
         let empty = Object { name: "none".into(), parts: vec![] };
-        for name in ["wheeled", "legged"] {
+        for name in ["wheeled", "b1_z1"] {
             let robot = crate::robot::RobotSpec::load(name).unwrap();
             let spec = SceneSpec {
                 object: &empty,

@@ -85,8 +85,8 @@ pub fn wheeled() -> RobotRef {
     focusnbv::robot::RobotSpec::load("wheeled").unwrap()
 }
 
-pub fn legged() -> RobotRef {
-    focusnbv::robot::RobotSpec::load("legged").unwrap()
+pub fn b1_z1() -> RobotRef {
+    focusnbv::robot::RobotSpec::load("b1_z1").unwrap()
 }
 
 /// The fenced block of `docs/robots.md` whose first line is `first` (the
