@@ -100,6 +100,41 @@ fn a_differential_base_never_moves_sideways() {
     assert!(sideways > 0.01, "a holonomic base moves sideways on the same task ({sideways} m/s)");
 }
 
+/// TIAGo (differential) goes round the cluttered scene to the view across
+/// the object: its grid's way leaves the corridor between the forbidden
+/// cylinder and the obstacles where an obstacle narrows it below the robot's
+/// reach (the cylinder at 140 deg), outside the obstacles and back, never
+/// sideways; and it parks at a view between two of them. (Before the way:
+/// stopped at the first obstacle, 3.9 m short.)
+#[test]
+fn tiago_goes_round_the_clutter_and_never_sideways() {
+    let obstacles = focusnbv::sim::scene::cluttered();
+    let spec = RobotSpec::load("tiago").unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    for (deg, outside) in [(180.0f64, true), (60.0, false)] {
+        let (mut scene, robot) = motion::robot_scene(&spec, &obstacles, cfg.camera, None).unwrap();
+        let solids = obstacles.iter().map(|o| o.solid()).collect();
+        let controller = motion::controller_for(&robot, cfg.controller, solids, &cfg.camera).unwrap();
+        let a = deg.to_radians();
+        let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), spec.view_height_m);
+        let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
+        let watch = Watch::new(&scene, obstacles.len());
+        let (mut sideways, mut farthest) = (0.0f64, 0.0f64);
+        let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &cfg.motion, &watch, |scene, _, _| {
+            let (qvel, q) = (scene.data.qvel(), robot.q(scene));
+            sideways = sideways.max(sideways_velocity(q[2], &[qvel[robot.dof_adr[0]], qvel[robot.dof_adr[1]]]).abs());
+            farthest = farthest.max(q[0].hypot(q[1]));
+            Ok(())
+        })
+        .unwrap();
+        assert!(stats.converged, "{deg} deg: {:?} {:.3} m short", stats.termination, stats.final_position_error_m);
+        assert_eq!(stats.robot_obstacle_contacts, 0, "{deg} deg: {:?}", stats.contact_pairs);
+        assert!(sideways < 1e-3, "{deg} deg: sideways base velocity up to {sideways} m/s");
+        // the obstacles' inner edges are 3.7-3.8 m from the axis, their outer 4.2-4.4 m
+        assert_eq!(farthest > 4.4, outside, "{deg} deg: the base went {farthest:.2} m out");
+    }
+}
+
 #[test]
 fn the_built_in_descriptions_load_and_resolve() {
     for name in focusnbv::robot::description::builtin_names() {
@@ -111,7 +146,7 @@ fn the_built_in_descriptions_load_and_resolve() {
         assert_eq!(robot.n, 3 + spec.arm_joints.len(), "{name}");
     }
     let e = RobotSpec::load("wheelie").unwrap_err().to_string();
-    assert!(e.contains("unknown robot 'wheelie'") && e.contains("wheeled") && e.contains("legged"), "{e}");
+    assert!(e.contains("unknown robot 'wheelie'") && e.contains("wheeled") && e.contains("b1_z1"), "{e}");
     let e = RobotSpec::load("no/such/robot.toml").unwrap_err().to_string();
     assert!(e.contains("no such description file"), "{e}");
 }

@@ -24,6 +24,7 @@
 //! view crosses it ([`avoidance::path_round_cylinder`]).
 
 pub mod avoidance;
+pub mod base_way;
 pub mod circulation;
 pub mod config;
 pub mod forbidden;
@@ -36,7 +37,7 @@ pub mod task;
 pub mod vfi;
 pub mod visibility;
 
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 
 use nalgebra::{DVector, Point3, Vector3};
 
@@ -178,6 +179,39 @@ pub struct Controller {
     /// The circulation's sense at the last step built while the base was
     /// within D_0 of something (`circulation_sense_hold`); None otherwise.
     circulation_sense: Cell<Option<f64>>,
+    /// A differential base's way round the obstacles to its current goal.
+    way: RefCell<Option<BaseWay>>,
+}
+
+/// A differential base's way for one goal and the approach point it leads
+/// to: planned when the goal, the robot's reach or the circle it keeps out of
+/// moves by more than a millimetre or a centimetre.
+#[derive(Debug, Clone)]
+struct BaseWay {
+    key: [i64; 5],
+    approach: [f64; 2],
+    map: base_way::WayMap,
+}
+
+impl BaseWay {
+    fn key(goal: [f64; 3], reach: f64, radius: f64) -> [i64; 5] {
+        let mm = |v: f64| (v * 1e3).round() as i64;
+        [mm(goal[0]), mm(goal[1]), mm(goal[2]), mm(reach / 10.0), mm(radius / 10.0)]
+    }
+
+    /// The grid round `obstacles` from the base at `q`; the approach point is
+    /// the farthest free one behind the goal up to [`steering::APPROACH_M`]
+    /// (an obstacle behind the view shortens it), else the goal itself.
+    fn plan(obstacles: &[Solid], q: &[f64], goal: [f64; 3], reach: f64, radius: f64) -> Self {
+        let mut map = base_way::WayMap::new(obstacles, reach + base_way::OBSTACLE_MARGIN_M, radius, [q[0], q[1]]);
+        let approach = (0..=10)
+            .rev()
+            .map(|k| steering::approach_at(goal, steering::APPROACH_M * k as f64 / 10.0))
+            .find(|p| map.is_free(*p))
+            .unwrap_or([goal[0], goal[1]]);
+        map.plan(approach);
+        Self { key: Self::key(goal, reach, radius), approach, map }
+    }
 }
 
 impl Controller {
@@ -201,12 +235,15 @@ impl Controller {
             differential_base: false,
             home_camera: steering::HomeCamera::default(),
             circulation_sense: Cell::new(None),
+            way: RefCell::new(None),
         })
     }
 
-    /// Forgets the circulation's held sense: a new motion chooses afresh.
+    /// Forgets the circulation's held sense and the base's way: a new motion
+    /// chooses afresh.
     pub fn reset(&self) {
         self.circulation_sense.set(None);
+        self.way.replace(None);
     }
 
     /// Sets the arm posture the posture term pulls towards.
@@ -221,6 +258,12 @@ impl Controller {
         self.differential_base = differential;
         self.home_camera = home_camera;
         self
+    }
+
+    /// A differential base's steering follows a grid's way round the
+    /// obstacles (there are some, and the base's obstacle rows are on).
+    fn steers_round_obstacles(&self) -> bool {
+        self.differential_base && self.cfg.constraints.base_obstacles && !self.obstacles.is_empty()
     }
 
     /// Why no motion can bring the camera (a sphere of `ee_radius`) to the
@@ -268,24 +311,44 @@ impl Controller {
         vfi::end_effector(&mut qp, c, st, &self.obstacles, &mut info);
         let near = vfi::base(&mut qp, c, st, &self.obstacles, &mut info);
         let mut forbidden = forbidden::rows(&mut qp, c, st);
-        if self.differential_base && c.steering_weight > 0.0 {
+        let steered = self.differential_base && c.steering_weight > 0.0;
+        if steered {
             // the steering's way goes round the cylinder; a circulation round
             // it would hold the base against the way's sense (TIAGo stalled)
             forbidden.clear();
         }
-        circulation::row(&mut qp, c, near, forbidden, reference.heading, reference.p_err, &self.circulation_sense);
+        if !(steered && self.steers_round_obstacles()) {
+            // (the grid's way goes round the obstacles too: a circulation
+            // round them, with no sideways velocity a push along the heading,
+            // reversed TIAGo away from its way and held it there)
+            circulation::row(&mut qp, c, near, forbidden, reference.heading, reference.p_err, &self.circulation_sense);
+        }
         limits::velocity(&mut qp, c, st);
         limits::position(&mut qp, c, st, &self.arm_limits);
         if self.differential_base {
             nonholonomic::row(&mut qp, st);
             let q = st.q.as_slice();
             let goal = steering::base_goal(q, task, &self.home_camera);
+            let reach = robot_reach(st);
             let radius = if c.constraints.forbidden_region {
-                c.forbidden_radius_m + robot_reach(st) + steering::WAY_MARGIN_M
+                c.forbidden_radius_m + reach + steering::WAY_MARGIN_M
             } else {
                 0.0
             };
-            steering::objective(&mut qp, c, &steering::reference(c, q, goal, radius), steering::handover(q, goal));
+            let r = if self.steers_round_obstacles() {
+                // round the obstacles: the grid's way (planned once a goal)
+                let mut way = self.way.borrow_mut();
+                if way.as_ref().is_none_or(|w| w.key != BaseWay::key(goal, reach, radius)) {
+                    *way = Some(BaseWay::plan(&self.obstacles, q, goal, reach, radius));
+                }
+                match way.as_ref() {
+                    Some(w) => steering::reference(c, q, goal, w.approach, radius, Some(&w.map)),
+                    None => steering::reference(c, q, goal, steering::approach_point(goal), radius, None),
+                }
+            } else {
+                steering::reference(c, q, goal, steering::approach_point(goal), radius, None)
+            };
+            steering::objective(&mut qp, c, &r, steering::handover(q, goal));
         }
         if let Some(f) = focus {
             info.visibility = Some(visibility::rows(&mut qp, c, st, &f, self.hfov, self.vfov));

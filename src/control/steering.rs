@@ -14,6 +14,7 @@
 use nalgebra::Vector3;
 
 use super::avoidance::path_round_cylinder;
+use super::base_way::WayMap;
 use super::qp::Qp;
 use super::{ControllerConfig, Task};
 use crate::geometry::{segment_point_distance, wrap_angle as wrap};
@@ -104,37 +105,66 @@ pub fn base_goal(q: &[f64], task: &Task, home: &HomeCamera) -> [f64; 3] {
     [t.x - (cg * lx - sg * ly), t.y - (sg * lx + cg * ly), heading]
 }
 
+/// The point [`APPROACH_M`] behind `goal` (x, y, yaw) along its heading,
+/// where the parking law takes over.
+pub fn approach_point(goal: [f64; 3]) -> [f64; 2] {
+    approach_at(goal, APPROACH_M)
+}
+
+/// The point `distance` (m) behind `goal` along its heading.
+pub fn approach_at(goal: [f64; 3], distance: f64) -> [f64; 2] {
+    [goal[0] - distance * goal[2].cos(), goal[1] - distance * goal[2].sin()]
+}
+
 /// The base's reference velocity (x_dot, y_dot, yaw_dot, world frame) towards
-/// `goal` (x, y, yaw). Far from it (more than [`APPROACH_M`] and a little, or
-/// where the straight line crosses a circle of `radius` about the object's
-/// axis), the base drives to the approach point [`APPROACH_M`] behind the
-/// goal along its heading, the shortest way round that circle, turning on the
-/// spot when the way is more than 45 deg off its heading; there it turns to
-/// the goal's heading, and from within reach the polar law parks it (speed
-/// and turn scaled together to the velocity limit: the law's path keeps its
-/// shape, which converges; reversing when the goal is behind).
-pub fn reference(c: &ControllerConfig, q: &[f64], goal: [f64; 3], radius: f64) -> Vector3<f64> {
+/// `goal` (x, y, yaw). Far from it (farther than the `approach` point and a
+/// little, or where the straight line crosses a circle of `radius` about the
+/// object's axis), the base drives to the approach point ([`approach_point`],
+/// or one a grid's way found free), along `way` where one is given (round the
+/// obstacles, [`super::base_way`]) and else the shortest way round that
+/// circle, turning on the spot when the way is more than 45 deg off its
+/// heading; there it turns to the goal's heading, and from within reach the
+/// polar law parks it (speed and turn scaled together to the velocity limit:
+/// the law's path keeps its shape, which converges; reversing when the goal
+/// is behind).
+pub fn reference(
+    c: &ControllerConfig,
+    q: &[f64],
+    goal: [f64; 3],
+    approach: [f64; 2],
+    radius: f64,
+    way: Option<&WayMap>,
+) -> Vector3<f64> {
     let (x, y, yaw) = (q[0], q[1], q[2]);
     let lim = c.base_velocity_limit;
     let straight = (goal[0] - x).hypot(goal[1] - y);
-    // the straight line to a goal inside the circle may enter it, no deeper than the goal
-    let clear =
-        segment_point_distance([x, y], [goal[0], goal[1]], [0.0, 0.0]) >= radius.min(goal[0].hypot(goal[1])) - 1e-9;
-    let (v, w) = if clear && straight <= APPROACH_M + APPROACH_SLACK_M {
+    let park_within = (goal[0] - approach[0]).hypot(goal[1] - approach[1]) + APPROACH_SLACK_M;
+    // the straight line to a goal inside the circle may enter it, no deeper
+    // than the goal and a little (with none, a base parked a hair nearer the
+    // axis than its goal left the law every other step: the yaw chattered
+    // +-0.1 rad/s and the camera stalled 1.7 cm short)
+    let clear = segment_point_distance([x, y], [goal[0], goal[1]], [0.0, 0.0])
+        >= radius.min(goal[0].hypot(goal[1])) - APPROACH_SLACK_M;
+    let (v, w) = if clear && straight <= park_within {
         let (v, w) = park(x, y, yaw, goal);
         let scale = [v.abs() / lim, w.abs() / lim].into_iter().fold(1.0, f64::max);
         (v / scale, w / scale)
     } else {
-        let approach = [goal[0] - APPROACH_M * goal[2].cos(), goal[1] - APPROACH_M * goal[2].sin()];
-        let (len, mut way) = path_round_cylinder([x, y], approach, radius);
-        let r = x.hypot(y);
-        if r < radius && r > 0.0 && len > radius - r {
-            // inside the way's circle: out onto it as well as along it
-            let out = ((radius - r) / WAY_MARGIN_M).min(1.0);
-            let (wx, wy) = (way[0] + out * x / r, way[1] + out * y / r);
-            let n = wx.hypot(wy).max(1e-12);
-            way = [wx / n, wy / n];
-        }
+        let (len, way) = match way.and_then(|m| m.way([x, y])) {
+            Some(w) => w,
+            None => {
+                let (len, mut way) = path_round_cylinder([x, y], approach, radius);
+                let r = x.hypot(y);
+                if r < radius && r > 0.0 && len > radius - r {
+                    // inside the way's circle: out onto it as well as along it
+                    let out = ((radius - r) / WAY_MARGIN_M).min(1.0);
+                    let (wx, wy) = (way[0] + out * x / r, way[1] + out * y / r);
+                    let n = wx.hypot(wy).max(1e-12);
+                    way = [wx / n, wy / n];
+                }
+                (len, way)
+            }
+        };
         if len < AT_GOAL_M {
             (0.0, K_ALPHA * wrap(goal[2] - yaw))
         } else {
@@ -204,7 +234,7 @@ mod tests {
         let mut q = start;
         let mut worst_sideways: f64 = 0.0;
         for _ in 0..100_000 {
-            let r = reference(&c, &q, goal, radius);
+            let r = reference(&c, &q, goal, approach_point(goal), radius, None);
             worst_sideways = worst_sideways.max((-q[2].sin() * r[0] + q[2].cos() * r[1]).abs());
             let dt = 0.01;
             q = [q[0] + r[0] * dt, q[1] + r[1] * dt, q[2] + r[2] * dt];
@@ -228,13 +258,24 @@ mod tests {
     }
 
     #[test]
+    fn a_base_parked_a_hair_nearer_the_axis_than_its_goal_turns_to_its_heading() {
+        // the goal inside the way's circle (a view's parking pose), the base
+        // 0.1 mm nearer the axis and 0.18 rad off the heading: the law turns it
+        // (it left the law every other step and chattered +-0.1 rad/s)
+        let goal = [0.0, 3.195, -std::f64::consts::FRAC_PI_2];
+        let (q, _) = park([0.0004, 3.1949, goal[2] - 0.18], goal, 3.24);
+        let e = (q[0] - goal[0]).hypot(q[1] - goal[1]);
+        assert!(e < 5e-3 && wrap(q[2] - goal[2]).abs() < 1e-3, "ended at {q:?}");
+    }
+
+    #[test]
     fn the_way_round_the_cylinder_never_enters_it() {
         let c = ControllerConfig::default();
         let mut q = [3.5, 0.0, std::f64::consts::PI];
         let goal = [-3.4, 0.2, 0.0];
         let mut closest = f64::INFINITY;
         for _ in 0..60_000 {
-            let r = reference(&c, &q, goal, 3.05);
+            let r = reference(&c, &q, goal, approach_point(goal), 3.05, None);
             q = [q[0] + r[0] * 0.01, q[1] + r[1] * 0.01, q[2] + r[2] * 0.01];
             closest = closest.min(q[0].hypot(q[1]));
         }
