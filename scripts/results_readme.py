@@ -11,6 +11,7 @@ the paper the program implements); nothing here is computed from them."""
 import json
 import os
 import sys
+import tomllib
 
 ROOT = sys.argv[1] if len(sys.argv) > 1 else "results"
 METRICS = [("coverage", "coverage", 3), ("auc", "AUC", 3), ("entropy", "entropy (10³)", 1),
@@ -77,8 +78,13 @@ def counts(campaign):
                 done += json.load(open(os.path.join(dirpath, "result.json"))).get("complete", False)
             except ValueError:
                 pass
-    text = open(os.path.join(d, "campaign.toml")).read()
-    return done, text
+    with open(os.path.join(d, "campaign.toml"), "rb") as f:
+        spec = tomllib.load(f)
+    # every combination of the spec's lists, per variant (src/campaign/spec.rs)
+    runs = len(spec.get("variants", {"default": []}))
+    for key in ("robots", "objects", "methods", "seeds", "scenes"):
+        runs *= len(spec.get(key, []))
+    return done, runs
 
 
 def fmt(metric, ms, digits):
@@ -310,13 +316,11 @@ def main():
          "the paper; ours: the same protocol on the 114-object library (see [docs/episode.md](../docs/episode.md#coverage-and-its-ground-truth) for "
          "what our coverage counts). Each report lists the commits that computed its episodes.", ""]
     status = ["| campaign | complete runs | runs |", "| --- | --- | --- |"]
-    # table3: its stated subset (scripts/table3_subset.toml), its default variant Table II's
-    expected = {"table2": 342, "table4": 114, "table5": 40, "table3": 180, "legged": 80, "legged_handbuilt": 80,
-                "robots": 8, "sensitivity": 80, "table5_paths": 20, "table5_corridor": 20, "table3_dth": 20, "noise": 180}
+    # the runs each campaign's spec lists (table3's default variant is Table II's)
     for c in ["table2", "table4", "table5", "table3", "table3_dth", "legged", "legged_handbuilt", "robots",
               "sensitivity", "table5_paths", "table5_corridor", "noise"]:
         n = counts(c)
-        status.append(f"| {c} | {n[0] if n else 0} | {expected[c]} |")
+        status.append(f"| {c} | {n[0] if n else 0} | {n[1] if n else 'not run'} |")
     s += ["## Status", ""] + status + [""]
     t2 = summary("table2")
     if t2 and t2["groups"]:
@@ -467,7 +471,7 @@ def front_page(group, n):
     if BEGIN not in text or END not in text:
         sys.exit(f"{readme}: the markers of the results block are missing ({BEGIN} ... {END})")
     block = [BEGIN, "",
-             f"Table II (wheeled robot, free scene, NBV 10; {n[0] if n else 0} of 342 runs), ours beside the paper's:", "",
+             f"Table II (wheeled robot, free scene, NBV 10; {n[0] if n else 0} of {n[1] if n else 342} runs), ours beside the paper's:", "",
              side_by_side(group, PAPER_T2, ["focus", "sampling", "no_path"], METRICS),
              "The paper's claims (abstract and conclusion) and ours:", "", claims(group, summary("table3"), summary("table3_dth")),
              "![coverage, entropy and time by NBV](results/table2/report/figures/curves_default_wheeled_free.png)", ""]

@@ -337,6 +337,7 @@ pub fn drive(
         }
         for _ in 0..substeps {
             robot.drive_gait(scene, scene.data.time(), moving);
+            robot.steer_base(scene);
             scene.data.step();
             stats.robot_obstacle_contacts += watch.contacts(scene, &mut stats.contact_pairs);
         }

@@ -269,7 +269,8 @@ print(json.dumps({"bodies": names(mujoco.mjtObj.mjOBJ_BODY, m.nbody), "geoms": n
         };
         assert!(relative(&floats("geom_size"), &sizes), "{object}: geom sizes");
         assert!(relative(&floats("body_mass"), &masses), "{object}: body masses");
-        assert!(strings("cameras").contains(&"depth_camera".to_string()));
+        // the robot's depth camera: the model's own, or the one focusnbv adds
+        assert!(strings("cameras").contains(&robot.camera_name().to_string()), "{:?}", strings("cameras"));
         assert!(v["finite"].as_bool().unwrap() && (v["time"].as_f64().unwrap() - 1.0).abs() < 1e-6, "{v}");
         // the keyframe holds the robot at home, not at the model's zero
         assert!(v["start_moved"].as_f64().unwrap() > 0.1, "{v}");

@@ -230,6 +230,26 @@ impl WayMap {
         // lookahead would cut the corners of the margins) once past MIN_AIM_M
         let mut at = start;
         let mut walked = extra;
+        // the direction is the mean of those to the cells walked: one cell's
+        // staircase step turned the aim by up to 9 deg, and the heading's
+        // saturated law answered +-0.1 rad/s by turns (the base wiggled,
+        // 1.5 mm/s sideways from its servos' lag)
+        // seen from the cell the way starts at: a base in a blocked cell
+        // (drifted a centimetre into the margin the way hugs) keeps the way's
+        // direction, turned out by its depth below (the nearest free cell
+        // changes as it moves: aims at it chattered)
+        let from = if extra > 0.0 { self.centre(start) } else { p };
+        let towards = |q: [f64; 2]| {
+            let (dx, dy) = (q[0] - from[0], q[1] - from[1]);
+            let d = dx.hypot(dy);
+            (d > 1e-9).then(|| [dx / d, dy / d])
+        };
+        let mut sum = [0.0, 0.0];
+        let mut add = |q: [f64; 2]| {
+            if let Some(u) = towards(q) {
+                sum = [sum[0] + u[0], sum[1] + u[1]];
+            }
+        };
         while walked < LOOKAHEAD_M && self.cost[at] > 0.0 {
             let Some((n, step)) = self
                 .neighbours(at)
@@ -245,15 +265,27 @@ impl WayMap {
             }
             at = n;
             walked += step;
+            add(if self.cost[at] == 0.0 { self.target } else { self.centre(at) });
         }
-        let aim = if self.cost[at] == 0.0 { self.target } else { self.centre(at) };
-        let (dx, dy) = (aim[0] - p[0], aim[1] - p[1]);
-        let d = dx.hypot(dy);
         let length = extra + self.cost[start];
-        if d < 1e-9 {
+        if at == start {
+            add(if self.cost[at] == 0.0 { self.target } else { self.centre(at) });
+        }
+        if extra > 0.0 {
+            // out by the depth, fully at two cells
+            let (ox, oy) = (from[0] - p[0], from[1] - p[1]);
+            let d = ox.hypot(oy).max(1e-12);
+            let n = sum[0].hypot(sum[1]);
+            let w = (extra / (2.0 * CELL_M)).min(1.0) * n.max(1.0);
+            sum = [sum[0] + w * ox / d, sum[1] + w * oy / d];
+        }
+        let n = sum[0].hypot(sum[1]);
+        if n < 1e-9 {
             return Some((length, [0.0, 0.0]));
         }
-        Some((length.max(d), [dx / d, dy / d]))
+        let aim = if self.cost[at] == 0.0 { self.target } else { self.centre(at) };
+        let d = (aim[0] - p[0]).hypot(aim[1] - p[1]);
+        Some((length.max(d), [sum[0] / n, sum[1] / n]))
     }
 }
 

@@ -27,6 +27,13 @@ pub const K_ALPHA: f64 = 8.0;
 /// See [`K_RHO`].
 pub const K_BETA: f64 = -1.5;
 
+/// The heading's gain along a grid's way (1/s): its direction moves by a few
+/// degrees from cell to cell, and at [`K_ALPHA`] the turn rate saturated at
+/// 0.7 deg: it answered by turns of +-0.1 rad/s at every step (TIAGo wiggled
+/// round the clutter, 1.5 mm/s sideways from its servos' lag). At this gain
+/// it saturates beyond 11 deg.
+pub const K_WAY: f64 = 0.5;
+
 /// Closer than this (m) the base turns to its final heading and closes the
 /// rest along its heading only.
 const AT_GOAL_M: f64 = 0.005;
@@ -138,7 +145,10 @@ pub fn reference(
     let (x, y, yaw) = (q[0], q[1], q[2]);
     let lim = c.base_velocity_limit;
     let straight = (goal[0] - x).hypot(goal[1] - y);
-    let park_within = (goal[0] - approach[0]).hypot(goal[1] - approach[1]) + APPROACH_SLACK_M;
+    // the law parks from the approach distance whatever the approach point (a
+    // nearer one, where an obstacle stands behind the view, only shortens
+    // the way there: a base between it and the law's reach stalled 0.3 m short)
+    let park_within = (goal[0] - approach[0]).hypot(goal[1] - approach[1]).max(APPROACH_M) + APPROACH_SLACK_M;
     // the straight line to a goal inside the circle may enter it, no deeper
     // than the goal and a little (with none, a base parked a hair nearer the
     // axis than its goal left the law every other step: the yaw chattered
@@ -150,8 +160,8 @@ pub fn reference(
         let scale = [v.abs() / lim, w.abs() / lim].into_iter().fold(1.0, f64::max);
         (v / scale, w / scale)
     } else {
-        let (len, way) = match way.and_then(|m| m.way([x, y])) {
-            Some(w) => w,
+        let (len, way, gain) = match way.and_then(|m| m.way([x, y])) {
+            Some((len, w)) => (len, w, K_WAY),
             None => {
                 let (len, mut way) = path_round_cylinder([x, y], approach, radius);
                 let r = x.hypot(y);
@@ -162,7 +172,7 @@ pub fn reference(
                     let n = wx.hypot(wy).max(1e-12);
                     way = [wx / n, wy / n];
                 }
-                (len, way)
+                (len, way, K_ALPHA)
             }
         };
         if len < AT_GOAL_M {
@@ -170,7 +180,7 @@ pub fn reference(
         } else {
             let alpha = wrap(way[1].atan2(way[0]) - yaw);
             let v = if alpha.abs() > std::f64::consts::FRAC_PI_4 { 0.0 } else { (K_RHO * len).min(lim) * alpha.cos() };
-            (v, K_ALPHA * alpha)
+            (v, gain * alpha)
         }
     };
     let w = w.clamp(-lim, lim);

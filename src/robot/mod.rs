@@ -545,6 +545,25 @@ impl Robot {
         }
     }
 
+    /// A differential base's commanded planar velocity turned to its heading
+    /// now, its speed kept: called at every simulation step, as wheels keep
+    /// driving along the base as it turns. The command holds for a control
+    /// period (10 steps), and a world-frame velocity held while the base
+    /// turns slid it sideways (up to 1.5 mm/s measured, TIAGo round the clutter).
+    pub fn steer_base(&self, scene: &mut Scene) {
+        if self.spec.base_kind != BaseKind::Differential {
+            return;
+        }
+        let yaw = scene.data.qpos()[self.qpos_adr[2]];
+        let (c, s) = (yaw.cos(), yaw.sin());
+        let ctrl = scene.data.ctrl_mut();
+        let (ax, ay) = (self.actuators[0], self.actuators[1]);
+        let along = ctrl[ax] * c + ctrl[ay] * s;
+        let speed = ctrl[ax].hypot(ctrl[ay]).copysign(along);
+        ctrl[ax] = speed * c;
+        ctrl[ay] = speed * s;
+    }
+
     /// Sets the gait joints' targets at simulated time `t` (legged robot): a
     /// trot while `moving` (weight 0..1), standing otherwise.
     pub fn drive_gait(&self, scene: &mut Scene, t: f64, moving: f64) {

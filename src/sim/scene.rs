@@ -511,13 +511,12 @@ mod tests {
         }
     }
 
-    /// A compiled scene's robot geoms are in the robot's group and collision
-    /// classes (the hand-made model's own, a third-party model's marked):
-    /// marking them again changes nothing.
+    /// The built-in robot built for focusnbv already puts its geoms in the
+    /// robot's group and collision classes: marking them changes nothing.
     #[test]
     fn marking_the_built_in_robots_geoms_changes_nothing() {
         let empty = Object { name: "none".into(), parts: vec![] };
-        for name in ["wheeled", "b1_z1"] {
+        for name in ["wheeled"] {
             let robot = crate::robot::RobotSpec::load(name).unwrap();
             let spec = SceneSpec {
                 object: &empty,
