@@ -511,12 +511,14 @@ mod tests {
         }
     }
 
-    /// The built-in robot built for focusnbv already puts its geoms in the
+    /// The models built for focusnbv (the wheeled robot's, and the retired
+    /// hand-built legged one's, a test fixture) already put their geoms in the
     /// robot's group and collision classes: marking them changes nothing.
     #[test]
     fn marking_the_built_in_robots_geoms_changes_nothing() {
         let empty = Object { name: "none".into(), parts: vec![] };
-        for name in ["wheeled"] {
+        let fixture = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/robots/legged_handbuilt.toml");
+        for name in ["wheeled", fixture] {
             let robot = crate::robot::RobotSpec::load(name).unwrap();
             let spec = SceneSpec {
                 object: &empty,
