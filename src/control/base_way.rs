@@ -299,18 +299,28 @@ mod tests {
         Solid::Cylinder { center: Point3::new(x, y, 0.0), radius: r, z_min: 0.0, z_max: 1.0 }
     }
 
-    /// Drives a point along the way at 1 cm steps; the closest it came to each
-    /// solid's footprint and to the axis, and where it ended.
-    fn follow(map: &WayMap, from: [f64; 2], solids: &[Solid]) -> ([f64; 2], f64, f64) {
-        let (mut p, mut near, mut axis) = (from, f64::INFINITY, f64::INFINITY);
+    /// Where a point driven along the way at 1 cm steps came: where it
+    /// ended, the closest it came to the solids' footprints and to the axis,
+    /// and the highest y it reached.
+    struct Followed {
+        end: [f64; 2],
+        near: f64,
+        axis: f64,
+        highest: f64,
+    }
+
+    fn follow(map: &WayMap, from: [f64; 2], solids: &[Solid]) -> Followed {
+        let mut f = Followed { end: from, near: f64::INFINITY, axis: f64::INFINITY, highest: f64::NEG_INFINITY };
         for _ in 0..5000 {
-            let Some((len, d)) = map.way(p) else { break };
+            let Some((len, d)) = map.way(f.end) else { break };
             let step = len.min(0.01);
-            p = [p[0] + step * d[0], p[1] + step * d[1]];
-            near = solids.iter().map(|s| footprint_distance(s, p)).fold(near, f64::min);
-            axis = axis.min(p[0].hypot(p[1]));
+            let p = [f.end[0] + step * d[0], f.end[1] + step * d[1]];
+            f.near = solids.iter().map(|s| footprint_distance(s, p)).fold(f.near, f64::min);
+            f.axis = f.axis.min(p[0].hypot(p[1]));
+            f.highest = f.highest.max(p[1]);
+            f.end = p;
         }
-        (p, near, axis)
+        f
     }
 
     #[test]
@@ -337,7 +347,7 @@ mod tests {
         let (from, target) = ([2.5, 2.9], [-2.5, 2.9]);
         let mut map = WayMap::new(&solids, 0.4, 2.0, from);
         map.plan(target);
-        let (end, near, axis) = follow(&map, from, &solids);
+        let Followed { end, near, axis, .. } = follow(&map, from, &solids);
         assert!((end[0] - target[0]).hypot(end[1] - target[1]) < 0.02, "ended at {end:?}");
         // the grid's cells round the clearance down by at most half a diagonal
         assert!(near > 0.4 - CELL_M, "came within {near} m of the post");
@@ -356,16 +366,9 @@ mod tests {
         let (from, target) = ([1.8, 1.8], [-1.8, 1.8]);
         let mut map = WayMap::new(&solids, 0.4, 2.0, from);
         map.plan(target);
-        let (end, near, _) = follow(&map, from, &solids);
+        let Followed { end, near, highest, .. } = follow(&map, from, &solids);
         assert!((end[0] - target[0]).hypot(end[1] - target[1]) < 0.02, "ended at {end:?}");
         assert!(near > 0.4 - CELL_M, "came within {near} m of the post");
-        let mut p = from;
-        let mut highest: f64 = 0.0;
-        for _ in 0..5000 {
-            let (len, d) = map.way(p).unwrap();
-            p = [p[0] + len.min(0.01) * d[0], p[1] + len.min(0.01) * d[1]];
-            highest = highest.max(p[1]);
-        }
         assert!(highest > 2.6 + 0.3 + 0.4 - CELL_M, "the way stayed inside: y at most {highest}");
     }
 
@@ -378,7 +381,7 @@ mod tests {
         let (_, d) = map.way([3.2, 0.0]).unwrap();
         // outwards and round (counter-clockwise, the shorter way)
         assert!(d[0] > 0.0 || d[1] > 0.0, "{d:?}");
-        let (end, _, axis) = follow(&map, [3.2, 0.0], &[]);
+        let Followed { end, axis, .. } = follow(&map, [3.2, 0.0], &[]);
         assert!((end[0]).hypot(end[1] - 3.6) < 0.02, "ended at {end:?}");
         assert!(axis > 3.0, "went further in: {axis}");
     }
