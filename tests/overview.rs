@@ -277,7 +277,12 @@ print(json.dumps({"bodies": names(mujoco.mjtObj.mjOBJ_BODY, m.nbody), "geoms": n
         let meshes = std::fs::read_dir(&out)
             .unwrap()
             .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "obj"));
-        assert_eq!(meshes.count() as u64, v["meshes"].as_u64().unwrap(), "one file per mesh");
+        // the object's meshes are written beside scene.xml, one file each; a
+        // robot's own (robot.xml) stay where its model has them, by absolute path
+        let object_meshes = std::fs::read_to_string(&path).unwrap().matches("<mesh ").count();
+        assert_eq!(meshes.count(), object_meshes, "one file per object mesh");
+        let robot_meshes = std::fs::read_to_string(out.join("robot.xml")).unwrap().matches("<mesh ").count();
+        assert_eq!((object_meshes + robot_meshes) as u64, v["meshes"].as_u64().unwrap(), "the model's meshes");
         assert!(geoms.iter().any(|g| g.starts_with("object_")));
     }
 }
