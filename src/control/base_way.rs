@@ -154,7 +154,7 @@ impl WayMap {
     }
 
     /// Path lengths over the free cells to `target` (the cells within
-    /// [`TARGET_BUBBLE_M`] of it count as free: a target in a margin is still
+    /// `TARGET_BUBBLE_M` (0.3 m) of it count as free: a target in a margin is still
     /// reached).
     pub fn plan(&mut self, target: [f64; 2]) {
         self.target = target;
@@ -195,7 +195,7 @@ impl WayMap {
 
     /// The way from `p`: its length (m) and the unit direction to drive; None
     /// where the grid has no way (outside it, or no free cell reaches the
-    /// target from within [`ESCAPE_M`]).
+    /// target from within `ESCAPE_M` (1 m)).
     pub fn way(&self, p: [f64; 2]) -> Option<(f64, [f64; 2])> {
         let k = self.cell(p)?;
         let (start, extra) = if self.cost[k].is_finite() {
