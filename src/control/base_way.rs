@@ -135,6 +135,15 @@ impl WayMap {
         [self.origin[0] + (k % self.nx) as f64 * CELL_M, self.origin[1] + (k / self.nx) as f64 * CELL_M]
     }
 
+    /// Where cell `k` leads: the target itself for its own cell, else the cell's centre.
+    fn point(&self, k: usize) -> [f64; 2] {
+        if self.cost[k] == 0.0 {
+            self.target
+        } else {
+            self.centre(k)
+        }
+    }
+
     fn neighbours(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
         [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)].into_iter().filter_map(
@@ -225,19 +234,19 @@ impl WayMap {
             let q = self.centre(c);
             (c, (q[0] - p[0]).hypot(q[1] - p[1]))
         };
-        // down the navigation function for the lookahead's length, as far as
-        // the straight line from the base stays on cells with a way (the
-        // lookahead would cut the corners of the margins) once past MIN_AIM_M
-        let mut at = start;
-        let mut walked = extra;
-        // the direction is the mean of those to the cells walked: one cell's
+        // Down the navigation function for the lookahead's length, as far as
+        // the straight line from the base stays on cells with a way once past
+        // MIN_AIM_M (the lookahead would cut the corners of the margins). The
+        // direction is the mean of those to the cells walked: one cell's
         // staircase step turned the aim by up to 9 deg, and the heading's
         // saturated law answered +-0.1 rad/s by turns (the base wiggled,
-        // 1.5 mm/s sideways from its servos' lag)
-        // seen from the cell the way starts at: a base in a blocked cell
-        // (drifted a centimetre into the margin the way hugs) keeps the way's
-        // direction, turned out by its depth below (the nearest free cell
-        // changes as it moves: aims at it chattered)
+        // 1.5 mm/s sideways from its servos' lag). It is seen from the cell
+        // the way starts at: a base in a blocked cell (drifted a centimetre
+        // into the margin the way hugs) keeps the way's direction, turned out
+        // by its depth below (the nearest free cell changes as it moves: aims
+        // at it chattered).
+        let mut at = start;
+        let mut walked = extra;
         let from = if extra > 0.0 { self.centre(start) } else { p };
         let towards = |q: [f64; 2]| {
             let (dx, dy) = (q[0] - from[0], q[1] - from[1]);
@@ -265,11 +274,11 @@ impl WayMap {
             }
             at = n;
             walked += step;
-            add(if self.cost[at] == 0.0 { self.target } else { self.centre(at) });
+            add(self.point(at));
         }
         let length = extra + self.cost[start];
         if at == start {
-            add(if self.cost[at] == 0.0 { self.target } else { self.centre(at) });
+            add(self.point(at));
         }
         if extra > 0.0 {
             // out by the depth, fully at two cells
@@ -283,7 +292,7 @@ impl WayMap {
         if n < 1e-9 {
             return Some((length, [0.0, 0.0]));
         }
-        let aim = if self.cost[at] == 0.0 { self.target } else { self.centre(at) };
+        let aim = self.point(at);
         let d = (aim[0] - p[0]).hypot(aim[1] - p[1]);
         Some((length.max(d), [sum[0] / n, sum[1] / n]))
     }

@@ -337,14 +337,13 @@ impl Controller {
             };
             let r = if self.steers_round_obstacles() {
                 // round the obstacles: the grid's way (planned once a goal)
+                let key = BaseWay::key(goal, reach, radius);
                 let mut way = self.way.borrow_mut();
-                if way.as_ref().is_none_or(|w| w.key != BaseWay::key(goal, reach, radius)) {
-                    *way = Some(BaseWay::plan(&self.obstacles, q, goal, reach, radius));
-                }
-                match way.as_ref() {
-                    Some(w) => steering::reference(c, q, goal, w.approach, radius, Some(&w.map)),
-                    None => steering::reference(c, q, goal, steering::approach_point(goal), radius, None),
-                }
+                let w = match &mut *way {
+                    Some(w) if w.key == key => w,
+                    slot => slot.insert(BaseWay::plan(&self.obstacles, q, goal, reach, radius)),
+                };
+                steering::reference(c, q, goal, w.approach, radius, Some(&w.map))
             } else {
                 steering::reference(c, q, goal, steering::approach_point(goal), radius, None)
             };
