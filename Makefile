@@ -186,6 +186,13 @@ results: build
 	      --out results/$$c/report || exit 1; \
 	  fi; \
 	done
+	@# Table III over more objects than its stated subset: the subset's report beside it
+	@if [ -f results/table3/campaign.toml ] && [ -f results/table2/campaign.toml ] && $(PYTHON) -c \
+	  'import sys, tomllib; sys.exit(len(tomllib.load(open("results/table3/campaign.toml", "rb"))["objects"]) <= 20)'; then \
+	  echo "results: table3 (the stated subset)"; \
+	  ./target/release/focusnbv report results/table2 results/table3 --methods focus,no_path,sampling \
+	    --objects-of scripts/table3_subset.toml --out results/table3/report_subset || exit 1; \
+	fi
 	@# the noise campaign beside Table II's ideal-camera runs of its objects
 	@if [ -f results/noise/campaign.toml ] && [ -f results/table2/campaign.toml ]; then \
 	  echo "results: noise"; \

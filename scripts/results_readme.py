@@ -61,8 +61,8 @@ PAPER_T3 = {
 }
 
 
-def summary(campaign):
-    p = os.path.join(ROOT, campaign, "report", "summary.json")
+def summary(campaign, report="report"):
+    p = os.path.join(ROOT, campaign, report, "summary.json")
     return json.load(open(p)) if os.path.exists(p) else None
 
 
@@ -162,6 +162,11 @@ def metrics_by_method(group):
     return {r["method"]: r["metrics"] for r in group["rows"]} if group else {}
 
 
+def less_or_more(frac):
+    """A fraction of sampling's T_total that focus saves, in words ("12.3 % less", "4.5 % more")."""
+    return f"{100 * abs(frac):.1f} % {'less' if frac >= 0 else 'more'}"
+
+
 def total_less(group, focus=None):
     """How much less T_total focus takes than sampling (a fraction), or None; `focus`: focus's
     metrics from elsewhere (a campaign that ran focus alone) against the group's sampling."""
@@ -172,8 +177,23 @@ def total_less(group, focus=None):
     return None
 
 
+SUBSET_N = 20  # Table III's stated subset (scripts/table3_subset.toml)
+
+
+def objects_in(summ):
+    """How many objects a summary's groups pair (the fewest of any group), or None."""
+    ns = [len(g["paired"]) for g in (summ or {}).get("groups", [])]
+    return min(ns) if ns else None
+
+
+def t3_scope(t3):
+    """Which objects Table III's runs are over, as a table's label says it."""
+    n = objects_in(t3)
+    return "Table III's subset" if n == SUBSET_N else f"Table III, {n} objects"
+
+
 def table3_claims(t3, dth):
-    """The T_comp and T_total claims, which span Table III's settings: on its subset, each setting."""
+    """The T_comp and T_total claims, which span Table III's settings: each setting."""
     comp, total = [], []
     for variant in PAPER_T3:
         g = group_of(t3, variant=variant)
@@ -185,16 +205,16 @@ def table3_claims(t3, dth):
     out = []
     if comp:
         out.append("| T_comp 6.2 to 19.4 times faster, over Table III's settings | "
-                   + ", ".join(f"{v} {f[0]:.1f}" for v, f in comp) + " times (Table III's subset) | "
+                   + ", ".join(f"{v} {f[0]:.1f}" for v, f in comp) + f" times ({t3_scope(t3)}) | "
                    + ("yes" if all(f[1] > 1 for _, f in comp) else "no") + " |")
     if total:
         # the d_th check ran focus alone: its T_total against fov45x36's sampling
         scaled = next((metrics_by_method(d).get("focus") for d in (dth or {}).get("groups", [])), None)
         less = total_less(group_of(t3, variant="fov45x36"), focus=scaled) if scaled else None
-        note = f"; fov45x36 with d_th scaled to the FoV {100 * less:.1f} % less" if less is not None else ""
+        note = f"; fov45x36 with d_th scaled to the FoV {less_or_more(less)}" if less is not None else ""
         held = sum(less > 0 for _, less in total)
         out.append("| T_total 13.8 to 27.9 % less than sampling, over Table III's settings | "
-                   + ", ".join(f"{v} {100 * less:.1f} %" for v, less in total) + " less (Table III's subset)"
+                   + ", ".join(f"{v} {less_or_more(less)}" for v, less in total) + f" ({t3_scope(t3)})"
                    + note + " | " + ("yes" if held == len(total) else f"in {held} of {len(total)} settings") + " |")
     return out
 
@@ -221,7 +241,7 @@ def claims(group, t3=None, dth=None):
                    f"{f[1]:.1f} to {f[2]:.1f}; Table II setting) | {'yes' if f[1] > 1 else 'no'} |")
     less = total_less(group)
     if less is not None:
-        out.append(f"| T_total 13.8 to 27.9 % less than sampling | {100 * less:.1f} % less (Table II setting) | "
+        out.append(f"| T_total 13.8 to 27.9 % less than sampling | {less_or_more(less)} (Table II setting) | "
                    f"{'yes' if less > 0 else 'no'} |")
     out += table3_claims(t3, dth)
     if "focus" in rows and "no_path" in rows:
@@ -276,7 +296,7 @@ def noise_claims(ns):
         if c and less is not None:
             m, lo, hi, v, p = signed(c, "focus")
             word = "yes" if hi < 0 and v == "different" else ("no" if lo > 0 else "not decided")
-            cells.append(f"{word}: {100 * less:.1f} % less, difference {m:+.0f} s, HDI [{lo:+.0f}, {hi:+.0f}] s")
+            cells.append(f"{word}: {less_or_more(less)}, difference {m:+.0f} s, HDI [{lo:+.0f}, {hi:+.0f}] s")
         else:
             cells.append("—")
         out.append(f"| {name} | " + " | ".join(cells) + " |")
@@ -354,7 +374,7 @@ def main():
         s += head + [""]
     else:
         s += ["## Table V", "", "Not run yet.", ""]
-    s += table3_section(summary("table3"), summary("table3_dth")) + legged_section(summary("legged"), summary("legged_handbuilt")) + robots_section(summary("robots"))
+    s += table3_section(summary("table3"), summary("table3_dth"), summary("table3", "report_subset")) + legged_section(summary("legged"), summary("legged_handbuilt")) + robots_section(summary("robots"))
     s += layout_section({"obstacles on the chords": summary("table5_paths"),
                          "obstacles in the corridor": summary("table5_corridor")}, t5)
     s += noise_section(summary("noise"))
@@ -377,12 +397,17 @@ def group_of(summ, **key):
     return None
 
 
-def table3_section(t3, dth=None):
-    """Table III: each FoV / resolution variant of the stated subset beside the paper's (all 114 objects),
-    and at (45, 36) deg the focus method with d_th scaled to the FoV (scripts/table3_dth.toml)."""
-    out = ["## Table III: camera FoV and planning resolution (the stated subset: one object of each of 20 categories)", ""]
+def table3_section(t3, dth=None, subset=None):
+    """Table III: each FoV / resolution variant beside the paper's (all 114 objects), at (45, 36) deg the
+    focus method with d_th scaled to the FoV (scripts/table3_dth.toml), and, where the runs are over more
+    objects than the stated subset, the claims on the subset against the whole (`subset`: the report of
+    the subset's objects)."""
+    out = ["## Table III: camera FoV and planning resolution", ""]
     if not t3:
         return out + ["Not run yet.", ""]
+    n = objects_in(t3)
+    out += [f"Ours over {n} objects" + (": the stated subset, one object of each of 20 categories "
+            "(`scripts/table3_subset.toml`)." if n == SUBSET_N else " of Table II's library (`scripts/table3.toml`)."), ""]
     for variant, (title, paper) in PAPER_T3.items():
         g = group_of(t3, variant=variant)
         out += [f"### {title} (`{variant}`)", ""]
@@ -399,8 +424,49 @@ def table3_section(t3, dth=None):
                         "| " + " | ".join(name for _, name, _ in METRICS) + " |",
                         "| " + " | ".join("---" for _ in METRICS) + " |",
                         "| " + " | ".join(metric_cells(row, keys)) + " |", ""]
-    return out + ["The paper's columns are over its 114 objects, ours over the subset; "
-                  "`results/table3/report/` compares each variant with Table II's runs of the same objects.", ""]
+    out += ["The paper's columns are over its 114 objects; `results/table3/report/` compares each variant with "
+            "Table II's runs of the same objects.", ""]
+    if subset and objects_in(subset) == SUBSET_N and n != SUBSET_N:
+        out += subset_against_library(subset, t3)
+    return out
+
+
+def claim_cells(g):
+    """One setting's claims, focus against sampling: coverage's verdict, T_comp's factor, T_total's
+    difference (BEST: median, 95 % HDI, verdict)."""
+    cells = []
+    c = find(g, "focus", "sampling", "coverage") if g else None
+    if c:
+        m, lo, hi, v, _ = signed(c, "focus")
+        cells.append(f"{m:+.4f} [{lo:+.4f}, {hi:+.4f}], {v}")
+    else:
+        cells.append("—")
+    f = comp_factor(g)
+    cells.append(f"{f[0]:.1f} ({f[1]:.1f} to {f[2]:.1f})" if f else "—")
+    c, less = (find(g, "focus", "sampling", "t_total"), total_less(g)) if g else (None, None)
+    if c and less is not None:
+        m, lo, hi, v, _ = signed(c, "focus")
+        cells.append(f"{less_or_more(less)}: {m:+.0f} s [{lo:+.0f}, {hi:+.0f}], {v}")
+    else:
+        cells.append("—")
+    return cells
+
+
+def subset_against_library(subset, whole):
+    """Each setting's claims on the stated subset's 20 objects beside the whole library's."""
+    out = ["### The stated subset against the library", "",
+           f"The claims per setting on the subset's {SUBSET_N} objects (`results/table3/report_subset`, "
+           f"`--objects-of scripts/table3_subset.toml`) and on all {objects_in(whole)} "
+           "(BEST on the paired differences, NBV 10: median [95 % HDI], verdict against the ROPE):", "",
+           "| setting | objects | coverage, focus − sampling | T_comp: sampling's / focus's | "
+           "T_total, focus − sampling |", "| --- | --- | --- | --- | --- |"]
+    for variant, title in [("default", "FoV (74°, 60°), 0.03 m (Table II's runs)")] + [
+            (v, t) for v, (t, _) in PAPER_T3.items()]:
+        for summ in (subset, whole):
+            g = group_of(summ, variant=variant)
+            if g:
+                out.append(f"| {title} | {len(g['paired'])} | " + " | ".join(claim_cells(g)) + " |")
+    return out + [""]
 
 
 def legged_section(lg, old):

@@ -312,3 +312,35 @@ fn accuracy_is_a_column_where_every_episode_has_it_and_objects_of_filters() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains("--objects-of") && err.contains("no result.json"), "{err}");
 }
+
+/// `--objects-of` takes a campaign spec file too: Table III's stated subset
+/// (scripts/table3_subset.toml) cut from the whole library's runs; a spec
+/// that does not load is an error naming the option and the file.
+#[test]
+fn objects_of_a_spec_file_keeps_the_objects_it_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = json!({"nbvs": 4, "map": {"resolution_m": 0.03}, "seed": 0});
+    // airplane/0 and bag/0 are in the subset, bus/1 and chair/1 are not
+    for obj in ["airplane/0", "bag/0", "bus/1", "chair/1"] {
+        episode(dir.path(), obj, "focus", 0.9, 10.0, cfg.clone());
+        episode(dir.path(), obj, "no_path", 0.8, 8.0, cfg.clone());
+    }
+    let subset = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/table3_subset.toml");
+    let out = tempfile::tempdir().unwrap();
+    let (code, text) = report(dir.path(), &["--objects-of", subset, "--out", out.path().to_str().unwrap()]);
+    assert_eq!(code, 0, "{text}");
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.path().join("summary.json")).unwrap()).unwrap();
+    let paired: Vec<&str> = s["groups"][0]["paired"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_str().or_else(|| p["object"].as_str()).unwrap())
+        .collect();
+    assert_eq!(paired.len(), 2, "{paired:?}");
+    assert!(paired.iter().all(|p| p.starts_with("airplane/0") || p.starts_with("bag/0")), "{paired:?}");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "objects = [\"no_such_object/7\"]\n").unwrap();
+    let (code, text) = report(dir.path(), &["--objects-of", bad.to_str().unwrap()]);
+    assert!(code != 0 && text.contains("--objects-of") && text.contains("bad.toml"), "{text}");
+}

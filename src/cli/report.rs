@@ -16,9 +16,11 @@ pub struct ReportArgs {
     /// Only these methods (comma-separated; default: every method found).
     #[arg(long, value_delimiter = ',')]
     methods: Vec<String>,
-    /// Only the objects that this folder has episodes of (e.g. Table II's
-    /// ideal-camera runs of the noise campaign's objects).
-    #[arg(long, value_name = "DIR")]
+    /// Only the objects that this folder has episodes of, or that this
+    /// campaign spec file names (e.g. Table II's ideal-camera runs of the
+    /// noise campaign's objects; Table III's stated subset,
+    /// scripts/table3_subset.toml).
+    #[arg(long, value_name = "DIR|SPEC")]
     objects_of: Option<PathBuf>,
     /// The NBV the tables are read at (default: the episodes' NBV count).
     #[arg(long)]

@@ -201,8 +201,9 @@ pub struct ReportOptions {
     pub baseline: String,
     /// Only these methods (empty: every method found).
     pub methods: Vec<String>,
-    /// Only the objects that this folder has episodes of (None: every
-    /// object): the ideal camera's Table II runs of the noise campaign's 20.
+    /// Only the objects that this folder has episodes of, or that this
+    /// campaign spec file names (None: every object): the ideal camera's
+    /// Table II runs of the noise campaign's 20, Table III's stated subset.
     pub objects_of: Option<std::path::PathBuf>,
     /// The sampler of the Bayesian comparisons.
     pub sampler: SamplerConfig,

@@ -68,13 +68,9 @@ pub fn write(dirs: &[std::path::PathBuf], out: &Path, opts: &ReportOptions) -> R
         }
         c.runs.retain(|r| opts.methods.contains(&r.method));
     }
-    if let Some(dir) = &opts.objects_of {
-        let of = collect::collect(dir).map_err(|e| Error::Input(format!("--objects-of: {e}")))?;
-        let objects: std::collections::BTreeSet<&str> = of.runs.iter().map(|r| r.object.as_str()).collect();
-        if objects.is_empty() {
-            return Err(Error::Input(format!("--objects-of {}: no episodes there", dir.display())));
-        }
-        c.runs.retain(|r| objects.contains(r.object.as_str()));
+    if let Some(path) = &opts.objects_of {
+        let objects = objects_of(path)?;
+        c.runs.retain(|r| objects.contains(&r.object));
     }
     let groups = analysis::analyse(&c, opts);
     let took_s = t0.elapsed().as_secs_f64();
@@ -116,4 +112,22 @@ pub fn write(dirs: &[std::path::PathBuf], out: &Path, opts: &ReportOptions) -> R
     write_json_atomic(&out.join("summary.json"), &SummaryJson { groups: &groups, problems: &c.problems })?;
     let terminal = render::terminal(&groups);
     Ok(Written { dir: out.to_path_buf(), groups, problems: c.problems, terminal, took_s })
+}
+
+/// The objects `--objects-of` keeps: a campaign spec file's (its resolved
+/// object list: Table III's stated subset, `scripts/table3_subset.toml`), or
+/// those a folder has episodes of.
+fn objects_of(path: &Path) -> Result<std::collections::BTreeSet<String>> {
+    let objects: std::collections::BTreeSet<String> = if path.is_file() {
+        let (spec, _) = crate::campaign::CampaignSpec::load_resolved(path)
+            .map_err(|e| Error::Input(format!("--objects-of: {e}")))?;
+        spec.objects.into_iter().collect()
+    } else {
+        let of = collect::collect(path).map_err(|e| Error::Input(format!("--objects-of: {e}")))?;
+        of.runs.into_iter().map(|r| r.object).collect()
+    };
+    if objects.is_empty() {
+        return Err(Error::Input(format!("--objects-of {}: no episodes there", path.display())));
+    }
+    Ok(objects)
 }
