@@ -24,7 +24,14 @@ use serde::{Deserialize, Serialize};
 /// upper part the wheeled robot's camera cannot reach pitched up: issue 43);
 /// the ground truth's reference scan keeps its rings (0.25, 0.45, 0.70 m),
 /// so focus, no_path and the other methods do not move.
-pub const RESULTS_EPOCH: u32 = 3;
+///
+/// 4: a differential base's visibility rows act through its arm (head)
+/// joints only: its heading is its way's (TIAGo's focus segments stalled
+/// where the rows turned the base towards a focus point beyond the head's
+/// pan). Only differential bases' focus and only_visibility episodes move
+/// (results/robots' TIAGo focus runs); holonomic and legged bases' episodes
+/// are those of epoch 3.
+pub const RESULTS_EPOCH: u32 = 4;
 
 /// The program that computed a result.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

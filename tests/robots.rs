@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 use focusnbv::control::nonholonomic::sideways_velocity;
+use focusnbv::control::visibility::visibility_distances;
 use focusnbv::control::Task;
 use focusnbv::episode::{self, Method, Quiet};
 use focusnbv::motion::{self, Watch};
@@ -133,6 +134,47 @@ fn tiago_goes_round_the_clutter_and_never_sideways() {
         // the obstacles' inner edges are 3.7-3.8 m from the axis, their outer 4.2-4.4 m
         assert_eq!(farthest > 4.4, outside, "{deg} deg: the base went {farthest:.2} m out");
     }
+}
+
+/// TIAGo's focus point, the first that the focus method's chair episode
+/// computes, lies beside and behind a base that leaves home for the view
+/// across the object round the forbidden cylinder: its head (pan +-75 deg)
+/// cannot keep it in view all the way. The visibility rows act through the
+/// head alone (a differential base's heading is its way's), so the base goes
+/// its way and converges; whole-body rows turned the base towards the point
+/// and held it there (stalled 6.0 m short after 53 s). Where the head can
+/// reach, its rows keep the point in view longer than no rows do.
+#[test]
+fn tiago_keeps_a_focus_point_with_its_head_and_goes_its_way() {
+    let spec = RobotSpec::load("tiago").unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let focus = Point3::new(2.146, 0.741, 2.643);
+    let (hfov, vfov) = (cfg.camera.hfov_deg().to_radians(), cfg.camera.vfov_deg.to_radians());
+    let mut in_view = vec![];
+    for visibility in [true, false] {
+        let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
+        let mut controller_cfg = cfg.controller;
+        controller_cfg.constraints.visibility = visibility;
+        let controller = motion::controller_for(&robot, controller_cfg, vec![], &cfg.camera).unwrap();
+        let position = Point3::new(-3.0, 0.0, spec.view_height_m);
+        let mut task = Task { position, direction: nalgebra::Vector3::x(), focus: Some(focus) };
+        let watch = Watch::new(&scene, 0);
+        let (mut steps, mut seen) = (0usize, 0usize);
+        let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &cfg.motion, &watch, |scene, _, _| {
+            let (d, _) = visibility_distances(&robot.state(scene), &focus, hfov, vfov, 0.0);
+            steps += 1;
+            seen += usize::from(d.iter().all(|&v| v >= 0.0));
+            Ok(())
+        })
+        .unwrap();
+        assert!(
+            stats.converged,
+            "visibility {visibility}: {:?} {:.3} m short",
+            stats.termination, stats.final_position_error_m
+        );
+        in_view.push(seen as f64 / steps as f64);
+    }
+    assert!(in_view[0] > in_view[1] + 0.1, "in view with the head's rows {:.2}, without {:.2}", in_view[0], in_view[1]);
 }
 
 #[test]

@@ -10,6 +10,7 @@
 //!       |qdot|                    <= qdot_lim            velocity limits
 //!       -lambda_phi (q - q_l) <= qdot_arm <= -lambda_phi (q - q_u)
 //!       -J_v qdot - kappa         <= lambda_v d~_v       soft visibility, kappa >= 0
+//!                                                      (a differential base: the arm's J_v)
 //!       n_yaw^T qdot_base         =  0                   differential base only
 //! ```
 //! with `lambda_kappa = alpha ||p~||^gamma`. Every group can be switched off;
@@ -350,7 +351,12 @@ impl Controller {
             steering::objective(&mut qp, c, &r, steering::handover(q, goal));
         }
         if let Some(f) = focus {
-            info.visibility = Some(visibility::rows(&mut qp, c, st, &f, self.hfov, self.vfov));
+            let joints = if self.differential_base {
+                visibility::VisibilityJoints::ArmOnly
+            } else {
+                visibility::VisibilityJoints::WholeBody
+            };
+            info.visibility = Some(visibility::rows(&mut qp, c, st, &f, self.hfov, self.vfov, joints));
         }
         (qp, info)
     }

@@ -36,9 +36,22 @@ pub fn visibility_distances(
     (d, jv)
 }
 
+/// Which joints the visibility rows act through.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VisibilityJoints {
+    /// Every joint, the base's included (the paper's whole-body rows).
+    WholeBody,
+    /// The arm's (or head's) joints only: a differential base's heading is
+    /// its way's ([`super::steering`]), and rows that turn the base towards
+    /// a focus point beyond the head's reach held it in place (TIAGo: the
+    /// pan's 75 deg short of a point beside a base driving round the
+    /// object, 23 of 40 segments converged; with the arm's rows, 40).
+    ArmOnly,
+}
+
 /// The soft visibility rows (group `visibility`) into `qp`, whose last four
 /// variables are their slacks kappa: `-J_v qdot - kappa <= lambda_v d~_v`
-/// and `kappa >= 0` per side plane. Returns `d~_v`.
+/// and `kappa >= 0` per side plane, over `joints`. Returns `d~_v`.
 pub fn rows(
     qp: &mut Qp,
     c: &ControllerConfig,
@@ -46,12 +59,18 @@ pub fn rows(
     focus: &Point3<f64>,
     hfov: f64,
     vfov: f64,
+    joints: VisibilityJoints,
 ) -> [f64; 4] {
     let n = st.q.len();
     let (d, jv) = visibility_distances(st, focus, hfov, vfov, c.d_th_m);
+    // the base's joints are the state's first three (x, y, yaw)
+    let first = match joints {
+        VisibilityJoints::WholeBody => 0,
+        VisibilityJoints::ArmOnly => 3.min(n),
+    };
     for k in 0..4 {
         let mut r = vec![0.0; qp.n()];
-        for a in 0..n {
+        for a in first..n {
             r[a] = -jv[(k, a)];
         }
         r[n + k] = -1.0;
