@@ -28,9 +28,11 @@ use serde::{Deserialize, Serialize};
 /// 4: a differential base's visibility rows act through its arm (head)
 /// joints only: its heading is its way's (TIAGo's focus segments stalled
 /// where the rows turned the base towards a focus point beyond the head's
-/// pan). Only differential bases' focus and only_visibility episodes move
-/// (results/robots' TIAGo focus runs); holonomic and legged bases' episodes
-/// are those of epoch 3.
+/// pan); and among obstacles a turn on the spot that a row holds is taken
+/// the other way round. Only differential bases' episodes move: focus and
+/// only_visibility anywhere (results/robots' TIAGo focus runs), any method
+/// among obstacles; holonomic and legged bases' episodes are those of
+/// epoch 3.
 pub const RESULTS_EPOCH: u32 = 4;
 
 /// The program that computed a result.

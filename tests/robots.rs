@@ -177,6 +177,38 @@ fn tiago_keeps_a_focus_point_with_its_head_and_goes_its_way() {
     assert!(in_view[0] > in_view[1] + 0.1, "in view with the head's rows {:.2}, without {:.2}", in_view[0], in_view[1]);
 }
 
+/// TIAGo chained through the clutter: a view next to the cylinder at 140 deg
+/// ended with the base heading along the ring inside the way's circle and an
+/// elbow's sphere on the forbidden cylinder. The way to the next view (144
+/// deg) asks a clockwise turn on the spot, which swings that sphere inwards:
+/// the forbidden row held it (0.01 of the 0.1 rad/s asked), the base crept
+/// backwards along the ring and wedged at the box at 95 deg, 2.37 m short.
+/// The held turn is told and taken the other way round: the base turns
+/// counterclockwise and drives on to the view's side of the cylinder.
+#[test]
+fn tiago_turns_the_other_way_where_the_shorter_turn_is_held() {
+    let obstacles = focusnbv::sim::scene::cluttered();
+    let spec = RobotSpec::load("tiago").unwrap();
+    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
+    let start = [-1.9754, 2.3652, 3.8421, 0.1135, 1.1242, 0.0];
+    let (mut scene, robot) = motion::robot_scene(&spec, &obstacles, cfg.camera, Some(&start)).unwrap();
+    let solids = obstacles.iter().map(|o| o.solid()).collect();
+    let controller = motion::controller_for(&robot, cfg.controller, solids, &cfg.camera).unwrap();
+    let position = Point3::new(-2.4271, 1.7634, spec.view_height_m);
+    let mut task = Task { position, direction: nalgebra::Vector3::new(0.8090, -0.5878, 0.0), focus: None };
+    let watch = Watch::new(&scene, obstacles.len());
+    let mut least_deg = f64::INFINITY;
+    let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &cfg.motion, &watch, |scene, _, _| {
+        let q = robot.q(scene);
+        least_deg = least_deg.min(q[1].atan2(q[0]).to_degrees());
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(stats.robot_obstacle_contacts, 0, "{:?}", stats.contact_pairs);
+    assert!(least_deg > 125.0, "the base went back along the ring to {least_deg:.1} deg");
+    assert!(stats.final_position_error_m < 0.2, "{:?} {:.3} m short", stats.termination, stats.final_position_error_m);
+}
+
 #[test]
 fn the_built_in_descriptions_load_and_resolve() {
     for name in focusnbv::robot::description::builtin_names() {

@@ -192,6 +192,10 @@ struct BaseWay {
     key: [i64; 5],
     approach: [f64; 2],
     map: base_way::WayMap,
+    /// The sense a turn on the spot holds once its shorter sense was
+    /// blocked (once a goal: a turn blocked both ways is not flipped back).
+    turn_sense: Cell<Option<f64>>,
+    flipped: Cell<bool>,
 }
 
 impl BaseWay {
@@ -211,7 +215,13 @@ impl BaseWay {
             .find(|p| map.is_free(*p))
             .unwrap_or([goal[0], goal[1]]);
         map.plan(approach);
-        Self { key: Self::key(goal, reach, radius), approach, map }
+        Self {
+            key: Self::key(goal, reach, radius),
+            approach,
+            map,
+            turn_sense: Cell::new(None),
+            flipped: Cell::new(false),
+        }
     }
 }
 
@@ -344,9 +354,15 @@ impl Controller {
                     Some(w) if w.key == key => w,
                     slot => slot.insert(BaseWay::plan(&self.obstacles, q, goal, reach, radius)),
                 };
-                steering::reference(c, q, goal, w.approach, radius, Some(&w.map))
+                let r = steering::reference(c, q, goal, w.approach, radius, Some(&w.map), w.turn_sense.get());
+                if r.xy().norm() > 0.0 {
+                    // driving: the turn is over
+                    w.turn_sense.set(None);
+                }
+                info.way_turn = Some(r);
+                r
             } else {
-                steering::reference(c, q, goal, steering::approach_point(goal), radius, None)
+                steering::reference(c, q, goal, steering::approach_point(goal), radius, None, None)
             };
             steering::objective(&mut qp, c, &r, steering::handover(q, goal));
         }
@@ -396,6 +412,15 @@ impl Controller {
         }
         let solve_s = t.elapsed().as_secs_f64();
         let n = st.q.len();
+        if let (Some(r), Ok((x, status))) = (info.way_turn, &sol) {
+            // the shorter sense held by a row: the other one, from the next step
+            if let Some(w) = self.way.borrow().as_ref() {
+                if status.accepted() && !w.flipped.get() && steering::turn_is_blocked(&self.cfg, &r, x[2]) {
+                    w.turn_sense.set(Some(-r[2].signum()));
+                    w.flipped.set(true);
+                }
+            }
+        }
         let (qdot, status) = match sol {
             Ok((x, status)) if status.accepted() && x.iter().take(n).all(|v| v.is_finite()) => {
                 (DVector::from_iterator(n, x.iter().take(n).cloned()), status)
@@ -458,6 +483,9 @@ pub struct ControlInfo {
     pub ee_distance: Option<f64>,
     /// Smallest obstacle D~ of the base spheres (m).
     pub base_distance: Option<f64>,
+    /// A differential base's steering reference along a grid's way (x_dot,
+    /// y_dot, yaw_dot), to tell a blocked turn on the spot.
+    pub way_turn: Option<nalgebra::Vector3<f64>>,
 }
 
 #[cfg(test)]

@@ -133,7 +133,9 @@ pub fn approach_at(goal: [f64; 3], distance: f64) -> [f64; 2] {
 /// heading; there it turns to the goal's heading, and from within reach the
 /// polar law parks it (speed and turn scaled together to the velocity limit:
 /// the law's path keeps its shape, which converges; reversing when the goal
-/// is behind).
+/// is behind). A turn on the spot takes the shorter sense, or `turn_sense`
+/// (+1 counterclockwise, -1 clockwise) where the controller holds one (the
+/// shorter was blocked: [`turn_is_blocked`]).
 pub fn reference(
     c: &ControllerConfig,
     q: &[f64],
@@ -141,6 +143,7 @@ pub fn reference(
     approach: [f64; 2],
     radius: f64,
     way: Option<&WayMap>,
+    turn_sense: Option<f64>,
 ) -> Vector3<f64> {
     let (x, y, yaw) = (q[0], q[1], q[2]);
     let lim = c.base_velocity_limit;
@@ -178,13 +181,27 @@ pub fn reference(
         if len < AT_GOAL_M {
             (0.0, K_ALPHA * wrap(goal[2] - yaw))
         } else {
-            let alpha = wrap(way[1].atan2(way[0]) - yaw);
-            let v = if alpha.abs() > std::f64::consts::FRAC_PI_4 { 0.0 } else { (K_RHO * len).min(lim) * alpha.cos() };
+            let mut alpha = wrap(way[1].atan2(way[0]) - yaw);
+            let on_the_spot = alpha.abs() > std::f64::consts::FRAC_PI_4;
+            let v = if on_the_spot { 0.0 } else { (K_RHO * len).min(lim) * alpha.cos() };
+            if let Some(sense) = turn_sense.filter(|s| on_the_spot && s * alpha < 0.0) {
+                alpha += sense * std::f64::consts::TAU;
+            }
             (v, gain * alpha)
         }
     };
     let w = w.clamp(-lim, lim);
     Vector3::new(v * yaw.cos(), v * yaw.sin(), w)
+}
+
+/// True when the steering asks a turn on the spot (`reference`: no forward
+/// speed, a turn of at least half the velocity limit) and the QP's answer
+/// `yaw_rate` turns less than a quarter of it that way: a row holds the turn
+/// (TIAGo parked with an elbow on the forbidden cylinder, which the shorter
+/// sense swings inwards: 0.01 of the 0.1 rad/s asked).
+pub fn turn_is_blocked(c: &ControllerConfig, reference: &Vector3<f64>, yaw_rate: f64) -> bool {
+    let w = reference[2];
+    reference.xy().norm() < 1e-12 && w.abs() >= 0.5 * c.base_velocity_limit && yaw_rate * w < 0.25 * w * w
 }
 
 /// The polar law towards `goal` (forward speed, turn rate), unscaled.
@@ -244,7 +261,7 @@ mod tests {
         let mut q = start;
         let mut worst_sideways: f64 = 0.0;
         for _ in 0..100_000 {
-            let r = reference(&c, &q, goal, approach_point(goal), radius, None);
+            let r = reference(&c, &q, goal, approach_point(goal), radius, None, None);
             worst_sideways = worst_sideways.max((-q[2].sin() * r[0] + q[2].cos() * r[1]).abs());
             let dt = 0.01;
             q = [q[0] + r[0] * dt, q[1] + r[1] * dt, q[2] + r[2] * dt];
@@ -268,6 +285,27 @@ mod tests {
     }
 
     #[test]
+    fn a_held_turn_sense_turns_the_long_way_and_a_held_turn_is_told() {
+        let c = ControllerConfig::default();
+        // facing away from the way round the cylinder: a turn on the spot
+        let (q, goal) = ([3.5, 0.0, 0.0], [-3.4, 0.2, 0.0]);
+        let short = reference(&c, &q, goal, approach_point(goal), 3.05, None, None);
+        assert!(short.xy().norm() == 0.0 && short[2].abs() == c.base_velocity_limit, "{short:?}");
+        let sense = -short[2].signum();
+        let long = reference(&c, &q, goal, approach_point(goal), 3.05, None, Some(sense));
+        assert_eq!(long[2], sense * c.base_velocity_limit, "the other sense, at the limit");
+        // a sense that is already the shorter changes nothing
+        assert_eq!(reference(&c, &q, goal, approach_point(goal), 3.05, None, Some(-sense)), short);
+        // held: a tenth of the turn asked, or the other way; not held: most of it
+        assert!(turn_is_blocked(&c, &short, 0.1 * short[2]));
+        assert!(turn_is_blocked(&c, &short, -0.5 * short[2]));
+        assert!(!turn_is_blocked(&c, &short, 0.9 * short[2]));
+        // driving is not a turn on the spot
+        let driving = Vector3::new(0.05, 0.0, short[2]);
+        assert!(!turn_is_blocked(&c, &driving, 0.0));
+    }
+
+    #[test]
     fn a_base_parked_a_hair_nearer_the_axis_than_its_goal_turns_to_its_heading() {
         // the goal inside the way's circle (a view's parking pose), the base
         // 0.1 mm nearer the axis and 0.18 rad off the heading: the law turns it
@@ -285,7 +323,7 @@ mod tests {
         let goal = [-3.4, 0.2, 0.0];
         let mut closest = f64::INFINITY;
         for _ in 0..60_000 {
-            let r = reference(&c, &q, goal, approach_point(goal), 3.05, None);
+            let r = reference(&c, &q, goal, approach_point(goal), 3.05, None, None);
             q = [q[0] + r[0] * 0.01, q[1] + r[1] * 0.01, q[2] + r[2] * 0.01];
             closest = closest.min(q[0].hypot(q[1]));
         }
