@@ -359,7 +359,7 @@ impl Controller {
                     // driving: the turn is over
                     w.turn_sense.set(None);
                 }
-                info.way_turn = Some(r);
+                info.way_reference = Some(r);
                 r
             } else {
                 steering::reference(c, q, goal, steering::approach_point(goal), radius, None, None)
@@ -412,7 +412,7 @@ impl Controller {
         }
         let solve_s = t.elapsed().as_secs_f64();
         let n = st.q.len();
-        if let (Some(r), Ok((x, status))) = (info.way_turn, &sol) {
+        if let (Some(r), Ok((x, status))) = (info.way_reference, &sol) {
             // the shorter sense held by a row: the other one, from the next step
             if let Some(w) = self.way.borrow().as_ref() {
                 if status.accepted() && !w.flipped.get() && steering::turn_is_blocked(&self.cfg, &r, x[2]) {
@@ -485,7 +485,7 @@ pub struct ControlInfo {
     pub base_distance: Option<f64>,
     /// A differential base's steering reference along a grid's way (x_dot,
     /// y_dot, yaw_dot), to tell a blocked turn on the spot.
-    pub way_turn: Option<nalgebra::Vector3<f64>>,
+    pub way_reference: Option<nalgebra::Vector3<f64>>,
 }
 
 #[cfg(test)]
