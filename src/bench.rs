@@ -367,7 +367,9 @@ pub fn sweep(
             "--stride {stride}: expected a number coprime with the {count} views swept"
         )));
     }
-    for v in (0..count).map(|k| chosen[k * stride % count]) {
+    // stride taken modulo the count first: k * stride cannot overflow
+    let stride_mod = stride % count.max(1);
+    for v in (0..count).map(|k| chosen[k * stride_mod % count]) {
         if !opts.chained || rows.is_empty() {
             robot.set_home(&mut scene);
         }

@@ -58,7 +58,8 @@ impl CameraConfig {
     }
 
     /// Checks image size (8..4096 px), FoV (1..170 deg), range (0..50 m), floor
-    /// height and integration period; an input error naming the key otherwise.
+    /// height, integration period and the motion thresholds; an input error
+    /// naming the key otherwise.
     pub fn validate(&self) -> Result<()> {
         if !(8..=4096).contains(&self.width) || !(8..=4096).contains(&self.height) {
             return Err(Error::Input(format!(
@@ -79,6 +80,16 @@ impl CameraConfig {
             return Err(Error::Input(format!(
                 "camera.integration_period_s = {}: expected a positive number of seconds",
                 self.integration_period_s
+            )));
+        }
+        // NaN would fail every comparison and silently stop frames while the robot moves
+        if !(self.min_motion_m >= 0.0 && self.min_motion_m <= 100.0) {
+            return Err(Error::Input(format!("camera.min_motion_m = {}: expected 0..100 m", self.min_motion_m)));
+        }
+        if !(self.min_rotation_deg >= 0.0 && self.min_rotation_deg <= 360.0) {
+            return Err(Error::Input(format!(
+                "camera.min_rotation_deg = {}: expected 0..360 degrees",
+                self.min_rotation_deg
             )));
         }
         self.noise.validate()
@@ -230,7 +241,7 @@ impl Default for ViewSpaceConfig {
 }
 
 impl ViewSpaceConfig {
-    /// Checks the number of positions (1..10000), the radius and the height.
+    /// Checks the number of positions (1..10000), the radius, the height and the offset.
     pub fn validate(&self) -> Result<()> {
         if self.positions == 0 || self.positions > 10_000 {
             return Err(Error::Input(format!("views.positions = {}: expected 1..10000", self.positions)));
@@ -239,6 +250,12 @@ impl ViewSpaceConfig {
             return Err(Error::Input(format!(
                 "views.radius_m = {}, views.height_m = {}: expected a radius in 0..50 m and a height in -50..50 m",
                 self.radius_m, self.height_m
+            )));
+        }
+        if !(self.offset_deg >= 0.0 && self.offset_deg < 90.0) {
+            return Err(Error::Input(format!(
+                "views.offset_deg = {}: expected 0..90 degrees (90 excluded)",
+                self.offset_deg
             )));
         }
         Ok(())

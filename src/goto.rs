@@ -271,11 +271,12 @@ pub fn run_to_dir(opts: &GotoOptions, out: &Path, stop: &AtomicBool) -> Result<G
     Ok(report)
 }
 
+/// Written whole or not at all: a failure leaves no half trace beside an older goto.json.
 fn write_trace(path: &Path, trace: &[TraceRow]) -> Result<()> {
-    let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut w = csv::Writer::from_writer(file);
+    let mut w = csv::Writer::from_writer(vec![]);
     for row in trace {
         w.serialize(row).map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
     }
-    w.flush().map_err(|e| Error::io(path, e))
+    let bytes = w.into_inner().map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
+    crate::util::write_atomic(path, &bytes)
 }

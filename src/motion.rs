@@ -48,13 +48,33 @@ pub fn robot_scene_drawn(
     let mut scene = Scene::build(&spec)?;
     let robot = Robot::resolve(&scene, robot)?;
     match start {
-        Some(q) if q.len() == robot.n => robot.set_q(&mut scene, q),
+        Some(q) if q.len() == robot.n => {
+            check_start(q)?;
+            robot.set_q(&mut scene, q)
+        }
         Some(q) => {
             return Err(Error::Input(format!("start configuration has {} values, expected {}", q.len(), robot.n)))
         }
         None => robot.set_home(&mut scene),
     }
     Ok((scene, robot))
+}
+
+/// A start configuration's values: finite, the base within the scene's reach (a NaN
+/// would reach MuJoCo's state and the QP). A joint past its limit is a start the
+/// relaxed QP drives back, so limits are not checked.
+fn check_start(q: &[f64]) -> Result<()> {
+    if let Some((k, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(Error::Input(format!("start configuration: value {} is {v}: expected a finite number", k + 1)));
+    }
+    let reach = crate::sim::scene::SCENE_EXTENT_M;
+    if q.iter().take(2).any(|v| v.abs() > reach) {
+        return Err(Error::Input(format!(
+            "start configuration: base x, y = {}, {}: expected within {reach} m of the object's axis",
+            q[0], q[1]
+        )));
+    }
+    Ok(())
 }
 
 /// The controller of `robot` among `obstacles`, for a camera of `camera`'s

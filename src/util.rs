@@ -70,12 +70,26 @@ pub fn write_json_atomic(path: &Path, value: &impl serde::Serialize) -> Result<(
     write_atomic(path, &json)
 }
 
-/// Every file under `dir` (recursively) that `keep` accepts.
+/// Every file under `dir` (recursively) that `keep` accepts. Linked folders are
+/// followed (a ShapeNet copy may link its categories in), each folder once: a
+/// link back to a folder above would otherwise recurse until the stack overflows.
 pub fn files_under(dir: &Path, keep: &dyn Fn(&Path) -> bool, out: &mut Vec<std::path::PathBuf>) -> Result<()> {
+    files_under_once(dir, keep, out, &mut std::collections::HashSet::new())
+}
+
+fn files_under_once(
+    dir: &Path,
+    keep: &dyn Fn(&Path) -> bool,
+    out: &mut Vec<std::path::PathBuf>,
+    seen: &mut std::collections::HashSet<std::path::PathBuf>,
+) -> Result<()> {
+    if !seen.insert(std::fs::canonicalize(dir).map_err(|e| Error::io(dir, e))?) {
+        return Ok(());
+    }
     for e in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
         let p = e.map_err(|e| Error::io(dir, e))?.path();
         if p.is_dir() {
-            files_under(&p, keep, out)?;
+            files_under_once(&p, keep, out, seen)?;
         } else if keep(&p) {
             out.push(p);
         }
@@ -96,6 +110,20 @@ pub fn extend_unique<T: PartialEq + Clone>(v: &mut Vec<T>, items: &[T]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn files_under_follows_a_linked_folder_once_and_survives_a_loop() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a");
+        std::fs::create_dir_all(a.join("b")).unwrap();
+        std::fs::write(a.join("b").join("m.obj"), "").unwrap();
+        // a link back up (a loop) and a link beside it to the same folder
+        std::os::unix::fs::symlink(&a, a.join("b").join("up")).unwrap();
+        std::os::unix::fs::symlink(a.join("b"), dir.path().join("b_again")).unwrap();
+        let mut out = vec![];
+        files_under(dir.path(), &|p| p.extension().is_some_and(|e| e == "obj"), &mut out).unwrap();
+        assert_eq!(out.len(), 1, "{out:?}");
+    }
 
     #[test]
     fn an_rgb_png_reads_back_as_the_pixels_written() {

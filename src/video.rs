@@ -45,14 +45,18 @@ pub struct VideoStats {
     pub bytes: u64,
 }
 
-/// A video being written, frame by frame.
+/// A video being written, frame by frame, to a hidden file beside `path`
+/// that [`Video::finish`] renames into place: a failed or stopped-for-good
+/// episode leaves no truncated video, and an older one stays whole.
 pub struct Video {
     path: PathBuf,
+    tmp: PathBuf,
     width: u32,
     height: u32,
     fps: f64,
     frames: usize,
-    kind: Kind,
+    /// None once finished (or given up).
+    kind: Option<Kind>,
 }
 
 enum Kind {
@@ -72,9 +76,13 @@ impl Video {
             return Err(Error::Input(format!("video frame rate {fps}: expected a finite value > 0")));
         }
         let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        static N: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = path.with_file_name(format!(".{name}.{}.{n}.tmp", std::process::id()));
         let kind = match ext.as_deref() {
             Some("gif") => {
-                let file = std::fs::File::create(path).map_err(|e| Error::io(path, e))?;
+                let file = std::fs::File::create(&tmp).map_err(|e| Error::io(path, e))?;
                 Kind::Gif(Box::new(GifWriter::new(std::io::BufWriter::new(file), width, height, fps)))
             }
             Some("mp4") => {
@@ -92,7 +100,9 @@ impl Video {
                     .arg("-framerate")
                     .arg(format!("{fps}"))
                     .args(["-i", "-", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-movflags", "+faststart"])
-                    .arg(path)
+                    // the hidden file's name says nothing of its format
+                    .args(["-f", "mp4"])
+                    .arg(&tmp)
                     .stdin(Stdio::piped())
                     .stdout(Stdio::null())
                     .stderr(Stdio::piped())
@@ -118,7 +128,7 @@ impl Video {
                 return Err(Error::Input(format!("--video {}: expected a file ending in .gif or .mp4", path.display())))
             }
         };
-        Ok(Self { path: path.to_path_buf(), width, height, fps, frames: 0, kind })
+        Ok(Self { path: path.to_path_buf(), tmp, width, height, fps, frames: 0, kind: Some(kind) })
     }
 
     /// Adds a frame (of the video's size).
@@ -129,7 +139,7 @@ impl Video {
                 img.width, img.height, self.width, self.height
             )));
         }
-        match &mut self.kind {
+        match self.kind.as_mut().ok_or_else(|| Error::Runtime("the video is finished".into()))? {
             Kind::Gif(g) => g.push(&img.pixels).map_err(|e| Error::io(&self.path, e))?,
             Kind::Ffmpeg { child, stdin } => {
                 let pipe = stdin.as_mut().ok_or_else(|| Error::Runtime("ffmpeg's input is closed".into()))?;
@@ -153,9 +163,10 @@ impl Video {
         Ok(())
     }
 
-    /// Finishes the file.
-    pub fn finish(self) -> Result<VideoStats> {
-        let Video { path, fps, frames, kind, .. } = self;
+    /// Finishes the file and moves it into place.
+    pub fn finish(mut self) -> Result<VideoStats> {
+        let (path, tmp, fps, frames) = (self.path.clone(), self.tmp.clone(), self.fps, self.frames);
+        let kind = self.kind.take().ok_or_else(|| Error::Runtime("the video is finished".into()))?;
         match kind {
             Kind::Gif(g) => g.finish().map_err(|e| Error::io(&path, e))?,
             Kind::Ffmpeg { mut child, stdin } => {
@@ -169,11 +180,24 @@ impl Video {
                     return Err(Error::Runtime(format!("ffmpeg failed writing {}: {}", path.display(), err.trim())));
                 }
                 // on disk before a complete result.json vouches for it
-                std::fs::File::open(&path).and_then(|f| f.sync_all()).map_err(|e| Error::io(&path, e))?;
+                std::fs::File::open(&tmp).and_then(|f| f.sync_all()).map_err(|e| Error::io(&path, e))?;
             }
         }
+        std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
         let bytes = std::fs::metadata(&path).map_err(|e| Error::io(&path, e))?.len();
         Ok(VideoStats { path, frames, duration_s: frames as f64 / fps, bytes })
+    }
+}
+
+impl Drop for Video {
+    /// Not finished (an error on the way, or `finish` failed): no half file is left.
+    fn drop(&mut self) {
+        if let Some(Kind::Ffmpeg { mut child, stdin }) = self.kind.take() {
+            drop(stdin);
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+        let _ = std::fs::remove_file(&self.tmp);
     }
 }
 

@@ -66,6 +66,9 @@ fn objects_export_and_preview_write_their_files() {
     assert_eq!(&bytes[1..4], b"PNG");
     let (code, _, _) = focusnbv(&["objects", "preview", "lamp/0", "--columns", "3", "--out", png.to_str().unwrap()]);
     assert_eq!(code, 2, "--columns needs --all");
+    let (code, _, err) =
+        focusnbv(&["objects", "preview", "lamp/0", "--elevation", "120", "--out", png.to_str().unwrap()]);
+    assert!(code == 2 && err.contains("--elevation 120"), "{code}: {err}");
 }
 
 #[test]

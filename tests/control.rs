@@ -652,6 +652,26 @@ fn a_held_circulation_sense_gets_the_base_past_an_obstacle_straight_in_the_way()
     assert!(afresh.stats.final_position_error_m > 1.0, "{:?}", afresh.stats);
 }
 
+/// A start configuration is the user's (`goto --start`): a NaN or a base far away is
+/// refused, naming the value; a joint past its limit is allowed (the test below).
+#[test]
+fn a_start_with_a_nan_or_a_base_far_away_is_an_input_error() {
+    let (target, direction) = view(&wheeled(), 20.0);
+    let mut opts = GotoOptions::new(wheeled(), target, direction);
+    let (scene, robot) = goto_scene(&opts).unwrap();
+    let q: Vec<f64> = robot.q(&scene).iter().cloned().collect();
+    for (k, v, want) in [(4, f64::NAN, "value 5 is NaN"), (3, f64::INFINITY, "value 4 is inf"), (0, 1e7, "within 50 m")]
+    {
+        let mut start = q.clone();
+        start[k] = v;
+        opts.start = Some(start);
+        match goto_scene(&opts) {
+            Err(e) => assert!(e.is_input() && e.to_string().contains(want), "{e}"),
+            Ok(_) => panic!("start value {k} = {v} was accepted"),
+        }
+    }
+}
+
 #[test]
 fn a_start_past_a_joint_limit_is_driven_back_by_the_relaxed_qp() {
     // the wheeled arm's second joint 0.35 rad past its upper limit: its limit

@@ -335,7 +335,8 @@ fn campaign_specs_parse_or_name_the_file() {
     assert!(ok > 0 && err > 0);
 }
 
-/// Found by the fuzzer above: an infinite or NaN yaw, radius or height was accepted.
+/// Found by the fuzzer above: an infinite or NaN yaw, radius or height was accepted;
+/// and by reading the steering's grid: obstacles far away or huge.
 #[test]
 fn scene_values_at_their_limits_are_refused_with_the_entry_named() {
     let dir = tempfile::tempdir().unwrap();
@@ -345,6 +346,10 @@ fn scene_values_at_their_limits_are_refused_with_the_entry_named() {
         ("[[box]]\ncenter = [1.5, 0.5]\nsize = [0.4, 0.3, 0.8]\nyaw_deg = nan\n", "box 0"),
         ("[[cylinder]]\ncenter = [-1.2, 0.7]\nradius = inf\nheight = 1.1\n", "cylinder 0"),
         ("[[cylinder]]\ncenter = [-1.2, 0.7]\nradius = 0.2\nheight = inf\n", "cylinder 0"),
+        // far away or huge: the steering's grid would span it (gigabytes at 5 cm a cell)
+        ("[[box]]\ncenter = [2000.0, 2000.0]\nsize = [0.4, 0.3, 0.8]\nyaw_deg = 0.0\n", "within 50 m"),
+        ("[[box]]\ncenter = [1.5, 0.5]\nsize = [400.0, 0.3, 0.8]\nyaw_deg = 0.0\n", "box 0"),
+        ("[[cylinder]]\ncenter = [-1.2, 1e7]\nradius = 0.2\nheight = 1.1\n", "cylinder 0"),
     ] {
         std::fs::write(&p, entry).unwrap();
         let e = load_obstacles(p.to_str().unwrap()).unwrap_err().to_string();

@@ -126,6 +126,10 @@ fn built_in_objects_are_scaled_like_the_authors_and_fit_the_scene() {
     };
     assert!((f(ObjectScale::Longest(3.0)).max() - 3.0).abs() < 1e-9);
     assert!((f(ObjectScale::Factor(0.5)) - (hi - lo) * 0.5).norm() < 1e-9);
+    // a factor is not fitted, but one that reaches into the robot's ring is refused
+    let c = ObjectConfig { scale: ObjectScale::Factor(1000.0), grid_offset: false, ..ObjectConfig::default() };
+    let e = objects::place(raw.clone(), &c, &fit).unwrap_err();
+    assert!(e.is_input() && e.to_string().contains("factor:1000") && e.to_string().contains("table"), "{e}");
     assert!(objects::builtin("sofa").is_none());
     let e = objects::resolve("sofa", &cfg.object, &fit).unwrap_err();
     assert!(e.is_input() && e.to_string().contains("sofa"), "{e}");

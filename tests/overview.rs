@@ -192,6 +192,34 @@ fn an_mp4_needs_ffmpeg_and_says_which_package() {
     }
 }
 
+/// A video is written beside its name and moved into place when finished: one
+/// given up (an error on the way) leaves nothing, not a truncated file.
+#[test]
+fn a_video_is_in_place_only_once_finished() {
+    let dir = tempfile::tempdir().unwrap();
+    let img = focusnbv::sim::preview::Rgb { width: 64, height: 48, pixels: vec![128; 64 * 48 * 3] };
+    let p = dir.path().join("v.gif");
+    let names = || {
+        let mut n: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        n.sort();
+        n
+    };
+    let mut v = focusnbv::video::Video::create(&p, 64, 48, 10.0).unwrap();
+    v.push(&img).unwrap();
+    assert!(!p.exists());
+    drop(v);
+    assert!(names().is_empty(), "{:?}", names());
+    let mut v = focusnbv::video::Video::create(&p, 64, 48, 10.0).unwrap();
+    for _ in 0..3 {
+        v.push(&img).unwrap();
+    }
+    assert!(v.finish().unwrap().bytes > 0);
+    assert_eq!(names(), ["v.gif"]);
+}
+
 /// The Python interpreter with the `mujoco` package (`make setup` makes
 /// `.venv`), or None.
 fn mujoco_python() -> Option<PathBuf> {

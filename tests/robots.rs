@@ -281,6 +281,8 @@ fn bad_descriptions_name_the_file_the_field_and_what_the_model_has() {
     assert!(m.contains("[gait]"), "{m}");
     let m = error_with("view_height_m = 0.7", "view_height_m = 0.7\ncolour = \"red\"");
     assert!(m.contains("colour"), "{m}");
+    let m = error_with("home = [3.5, 0.0,", "home = [3500.0, 0.0,");
+    assert!(m.contains("base.home") && m.contains("within 50 m"), "{m}");
     let hold = |h: &str| error_with("[defaults.controller]", &format!("[hold]\n{h}\n\n[defaults.controller]"));
     let m = hold("joints = [\"tilt\"]\npositions = [0.3]\nstiffness = 50.0");
     assert!(m.contains("hold.joints") && m.contains("'tilt' is driven already"), "{m}");

@@ -67,14 +67,19 @@ pub fn ranges(indices: &[usize]) -> String {
     out.join(",")
 }
 
-/// Seconds of `HH:MM:SS` (None when it is not that).
+/// Seconds of `HH:MM:SS` (None when it is not that, when minutes or seconds
+/// are 60 or more, or when it is no time at all).
 fn seconds(t: &str) -> Option<u64> {
     let parts: Vec<&str> = t.split(':').collect();
     if parts.len() != 3 || !parts.iter().all(|p| !p.is_empty() && p.chars().all(|c| c.is_ascii_digit())) {
         return None;
     }
     let v: Vec<u64> = parts.iter().map(|p| p.parse().ok()).collect::<Option<_>>()?;
-    Some(v[0] * 3600 + v[1] * 60 + v[2])
+    if v[1] >= 60 || v[2] >= 60 {
+        return None;
+    }
+    let s = v[0].checked_mul(3600)?.checked_add(v[1] * 60 + v[2])?;
+    (s > 0).then_some(s)
 }
 
 fn hms(s: u64) -> String {
@@ -100,7 +105,10 @@ pub fn queued_jobs(c: &Campaign) -> Vec<String> {
 /// with `sbatch` (unless a dry run). `exe` is the focusnbv binary the tasks run.
 pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> Result<Submission> {
     let Some(per_run) = seconds(&opts.time) else {
-        return Err(Error::Input(format!("--time '{}': expected HH:MM:SS", opts.time)));
+        return Err(Error::Input(format!(
+            "--time '{}': expected HH:MM:SS (minutes and seconds below 60, more than none)",
+            opts.time
+        )));
     };
     if !opts.dry_run {
         // a second array beside a running one would run the same runs twice at once
@@ -130,7 +138,7 @@ pub fn submit(c: &Campaign, todo: &[usize], exe: &Path, opts: &SlurmOptions) -> 
         // more runs than array indices: each task takes every k-th pending run
         let k = opts.array_limit.min(todo.len());
         // a task runs its runs one after another: its time limit covers them all
-        time = hms(per_run * todo.len().div_ceil(k) as u64);
+        time = hms(per_run.saturating_mul(todo.len().div_ceil(k) as u64));
         let list: String = todo.iter().map(|i| format!("{i}\n")).collect();
         crate::util::write_atomic(&dir.join("pending.txt"), list.as_bytes())?;
         let cmd = format!(
@@ -217,6 +225,10 @@ mod tests {
         assert_eq!(all, (0..2500).map(|i| i * 2).collect::<Vec<_>>());
         assert!(chunk_of(&p, 3, 3).is_err());
         assert_eq!((seconds("2h"), seconds("02:00:30")), (None, Some(7230)));
+        // minutes and seconds below 60, a time above zero, no overflow
+        for bad in ["00:60:00", "01:00:75", "00:00:00", "99999999999999999:00:00"] {
+            assert_eq!(seconds(bad), None, "{bad}");
+        }
         assert_eq!(hms(9000), "02:30:00");
     }
 }

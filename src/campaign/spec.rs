@@ -226,8 +226,8 @@ impl CampaignSpec {
                 *s = p;
             }
         }
-        // two objects or scenes of one name would share a run folder
-        for (what, list) in [("objects", &r.objects), ("scenes", &r.scenes)] {
+        // two robots, objects or scenes of one name would share a run folder
+        for (what, list) in [("robots", &r.robots), ("objects", &r.objects), ("scenes", &r.scenes)] {
             let mut seen: BTreeMap<String, &String> = BTreeMap::new();
             for o in list {
                 if let Some(other) = seen.insert(label(o), o) {
@@ -236,6 +236,17 @@ impl CampaignSpec {
                         label(o)
                     )));
                 }
+            }
+        }
+        // a method's run folder is its name, a seed's its number
+        let seeds: Vec<String> = r.seeds.iter().map(u64::to_string).collect();
+        for (what, list) in [("methods", &r.methods), ("seeds", &seeds)] {
+            if let Some((i, m)) = list.iter().enumerate().find(|(i, m)| list[..*i].contains(m)) {
+                return Err(Error::Input(format!(
+                    "campaign spec: '{what}' lists {m} twice (entries {} and {}): its runs would share a run folder",
+                    list.iter().position(|x| x == m).unwrap_or(0) + 1,
+                    i + 1
+                )));
             }
         }
         // every --set must parse and validate, with the profile and for each robot
@@ -631,6 +642,24 @@ mod tests {
             CampaignSpec { log: "verbose".into(), ..Default::default() },
         ] {
             assert!(bad.resolve().unwrap_err().is_input());
+        }
+        // entries that would share a run folder, each named in the error
+        for (bad, want) in [
+            (CampaignSpec { seeds: vec![0, 1, 0], ..Default::default() }, "'seeds' lists 0 twice"),
+            (
+                CampaignSpec { methods: vec!["focus".into(), "focus".into()], ..Default::default() },
+                "'methods' lists focus",
+            ),
+            (
+                CampaignSpec {
+                    robots: vec!["wheeled".into(), "models/robots/wheeled.toml".into()],
+                    ..Default::default()
+                },
+                "robots 'wheeled' and 'models/robots/wheeled.toml'",
+            ),
+        ] {
+            let e = bad.resolve().unwrap_err();
+            assert!(e.is_input() && e.to_string().contains(want), "{e}");
         }
         assert_eq!(python_method("python:my_pkg.policies:Greedy.plan"), Some(("my_pkg.policies", "Greedy.plan")));
         for bad in ["python::greedy", "python:pkg:", "python:1pkg:f", "python:pkg:f:g", "focus"] {

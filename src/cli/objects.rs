@@ -111,6 +111,12 @@ pub fn run(args: ObjectsArgs) -> anyhow::Result<()> {
                 return Err(focusnbv::Error::Input("--columns: only for a contact sheet (--all)".into()).into());
             }
             let cfg = object_cfg(shape_args.sets())?;
+            if !azimuth.is_finite() || !(-90.0..=90.0).contains(&elevation) {
+                return Err(focusnbv::Error::Input(format!(
+                    "--azimuth {azimuth}, --elevation {elevation}: expected a finite azimuth and an elevation in -90..90 degrees"
+                ))
+                .into());
+            }
             let view = preview::View { azimuth_deg: azimuth, elevation_deg: elevation };
             let names = if all { procedural::library_names() } else { name.into_iter().collect() };
             let size = size.unwrap_or(if all { 160 } else { 640 });

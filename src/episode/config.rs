@@ -514,8 +514,31 @@ impl EpisodeConfig {
             }
         }
         let g = &self.rrt;
-        if !(g.step_m > 0.0 && g.max_iterations > 0 && g.views_per_node > 0 && g.z_min_m < g.z_max_m) {
-            return Err(bad("rrt: step_m, max_iterations and views_per_node must be > 0 and z_min_m < z_max_m"));
+        // a zero edge spacing would check ~1e19 points an edge; NaN poses would reach the controller
+        for (k, v, lo, hi) in [
+            ("rrt.step_m", g.step_m, 1e-3, 100.0),
+            ("rrt.goal_bias", g.goal_bias, 0.0, 1.0),
+            ("rrt.rewire_radius_m", g.rewire_radius_m, 0.0, 100.0),
+            ("rrt.edge_check_m", g.edge_check_m, 1e-3, 10.0),
+            ("rrt.drop_near_m", g.drop_near_m, 0.0, 100.0),
+            ("rrt.sample_radius_max_m", g.sample_radius_max_m, 0.0, 100.0),
+            ("rrt.sample_angle_deg", g.sample_angle_deg, 0.0, 90.0),
+            ("rrt.z_min_m", g.z_min_m, -100.0, 100.0),
+            ("rrt.z_max_m", g.z_max_m, -100.0, 100.0),
+            ("rrt.region_radius_m", g.region_radius_m, 0.01, 1000.0),
+            ("rrt.clearance_m", g.clearance_m, 0.0, 10.0),
+            ("rrt.forbidden_radius_m", g.forbidden_radius_m, 0.0, 100.0),
+        ] {
+            if !(v >= lo && v <= hi) {
+                return Err(bad(format!("{k} = {v}: expected {lo}..{hi}")));
+            }
+        }
+        if !(g.max_iterations > 0 && g.views_per_node > 0 && g.z_min_m < g.z_max_m) {
+            return Err(bad(format!(
+                "rrt: max_iterations = {}, views_per_node = {}, z_min_m = {}, z_max_m = {}: expected \
+                 max_iterations and views_per_node > 0 and z_min_m < z_max_m",
+                g.max_iterations, g.views_per_node, g.z_min_m, g.z_max_m
+            )));
         }
         if g.max_iterations > 10_000_000 || g.views_per_node > 10_000 {
             return Err(bad(format!(
@@ -588,6 +611,14 @@ mod tests {
             ("gt.scan_width=4", "gt.scan_width"),
             ("gt.rings=2", "gt.rings"),
             ("map.resolution_m=-1", "map.resolution_m"),
+            ("rrt.edge_check_m=0", "rrt.edge_check_m"),
+            ("rrt.step_m=inf", "rrt.step_m"),
+            ("rrt.goal_bias=1.5", "rrt.goal_bias"),
+            ("rrt.sample_angle_deg=nan", "rrt.sample_angle_deg"),
+            ("rrt.region_radius_m=0", "rrt.region_radius_m"),
+            ("views.offset_deg=nan", "views.offset_deg"),
+            ("camera.min_motion_m=nan", "camera.min_motion_m"),
+            ("camera.min_rotation_deg=-1", "camera.min_rotation_deg"),
         ] {
             let c = LoadedConfig::load(None, &sets(&[s])).unwrap().config;
             let e = c.validate().unwrap_err();

@@ -432,6 +432,14 @@ impl RobotSpec {
             return Err(bad(format!("view_height_m = {}: expected a height above the floor (> 0 m)", f.view_height_m)));
         }
         finite("base.home", &f.base.home)?;
+        // the view space is within 50 m of the axis; the steering's grid spans the start
+        if f.base.home[..2].iter().any(|v| v.abs() > crate::sim::scene::SCENE_EXTENT_M) {
+            return Err(bad(format!(
+                "base.home = {:?}: expected x and y within {} m of the object's axis",
+                f.base.home,
+                crate::sim::scene::SCENE_EXTENT_M
+            )));
+        }
         finite("arm.home", &f.arm.home)?;
         if f.arm.joints.is_empty() {
             return Err(bad("arm.joints: expected at least one controlled joint besides the base's".into()));

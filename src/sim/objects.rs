@@ -270,11 +270,25 @@ pub fn place(mut object: Object, cfg: &ObjectConfig, fit: &Fit) -> Result<Object
         ObjectScale::Longest(l) => l / ext.max(),
         ObjectScale::Factor(f) => f,
     };
-    if !matches!(cfg.scale, ObjectScale::Factor(_)) {
-        let r = object.extreme_radius();
-        // the grid offset below moves it by up to half a voxel in x and y
-        let max_r =
-            fit.max_radius_m - if cfg.grid_offset { fit.resolution_m * std::f64::consts::FRAC_1_SQRT_2 } else { 0.0 };
+    let r = object.extreme_radius();
+    // the grid offset below moves it by up to half a voxel in x and y
+    let max_r =
+        fit.max_radius_m - if cfg.grid_offset { fit.resolution_m * std::f64::consts::FRAC_1_SQRT_2 } else { 0.0 };
+    if let ObjectScale::Factor(f) = cfg.scale {
+        // not fitted, but refused where it would reach into the robot's ring or out of the
+        // metrics box (and a huge one would ask the ground truth for billions of samples)
+        if r * f > max_r || ext.z * f > fit.max_height_m {
+            return Err(Error::Input(format!(
+                "object.scale = factor:{f} makes '{}' {:.2} m in radius and {:.2} m tall: expected at most \
+                 {max_r:.2} m (inside the forbidden cylinder) and {:.2} m (the metrics box); use a smaller \
+                 factor, or diagonal:/longest:, which shrink to fit",
+                object.name,
+                r * f,
+                ext.z * f,
+                fit.max_height_m
+            )));
+        }
+    } else {
         if r * s > max_r {
             s = max_r / r;
         }

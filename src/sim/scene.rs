@@ -441,6 +441,10 @@ pub fn cluttered_seeded(seed: u64) -> Vec<Obstacle> {
         .collect()
 }
 
+/// How far from the object's axis (m) a scene file's obstacles may reach, in
+/// centre and in size.
+pub const SCENE_EXTENT_M: f64 = 50.0;
+
 /// True for the scenes built into the program: `free`, `cluttered`, `cluttered:N`.
 pub fn is_builtin(spec: &str) -> bool {
     matches!(spec, "free" | "cluttered")
@@ -472,14 +476,17 @@ pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::input_file(path, format!("cannot read: {e}")))?;
     let file: SceneFile = toml::from_str(&text).map_err(|e| Error::input_file(path, format!("invalid scene: {e}")))?;
     let mut out = vec![];
+    // the steering's grid spans every obstacle: one far away would ask for gigabytes
+    let within = |v: &f64| v.is_finite() && v.abs() <= SCENE_EXTENT_M;
     for (i, b) in file.boxes.iter().enumerate() {
-        if b.size.iter().any(|v| !(v.is_finite() && *v > 0.0))
-            || b.center.iter().any(|v| !v.is_finite())
-            || !b.yaw_deg.is_finite()
-        {
+        if b.size.iter().any(|v| !(within(v) && *v > 0.0)) || !b.center.iter().all(within) || !b.yaw_deg.is_finite() {
             return Err(Error::input_file(
                 path,
-                format!("box {i}: size must be finite and positive, center and yaw_deg finite"),
+                format!(
+                    "box {i}: size {:?}, center {:?}, yaw_deg {}: expected sizes in 0..{SCENE_EXTENT_M} m, a \
+                     center within {SCENE_EXTENT_M} m of the object's axis and a finite yaw",
+                    b.size, b.center, b.yaw_deg
+                ),
             ));
         }
         out.push(Obstacle::Box {
@@ -489,10 +496,14 @@ pub fn load_obstacles(spec: &str) -> Result<Vec<Obstacle>> {
         });
     }
     for (i, c) in file.cylinders.iter().enumerate() {
-        if ![c.radius, c.height].iter().all(|v| v.is_finite() && *v > 0.0) || c.center.iter().any(|v| !v.is_finite()) {
+        if ![c.radius, c.height].iter().all(|v| within(v) && *v > 0.0) || !c.center.iter().all(within) {
             return Err(Error::input_file(
                 path,
-                format!("cylinder {i}: radius and height must be finite and positive, center finite"),
+                format!(
+                    "cylinder {i}: radius {}, height {}, center {:?}: expected a radius and a height in \
+                     0..{SCENE_EXTENT_M} m and a center within {SCENE_EXTENT_M} m of the object's axis",
+                    c.radius, c.height, c.center
+                ),
             ));
         }
         out.push(Obstacle::Cylinder { center_xy: c.center, radius: c.radius, height: c.height });

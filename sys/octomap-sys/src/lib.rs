@@ -397,7 +397,10 @@ impl OcTree {
     /// and the tree itself is left as it was (the same bytes either way).
     pub fn write_binary(&self, path: &Path) -> Result<()> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        // per process and per call: two maps written to one path at once never share a file
+        static N: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let tmp = path.with_file_name(format!(".{name}.{}.{n}.tmp", std::process::id()));
         let written = path_str(&tmp)
             .and_then(|p| Ok(self.tree().write_binary_file(p)?))
             .and_then(|()| sync_file(&tmp).map_err(|e| Error::Octomap(format!("writing {}: {e}", path.display()))));
