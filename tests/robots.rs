@@ -11,11 +11,39 @@ use std::sync::atomic::AtomicBool;
 
 use focusnbv::control::nonholonomic::sideways_velocity;
 use focusnbv::control::visibility::visibility_distances;
-use focusnbv::control::Task;
-use focusnbv::episode::{self, Method, Quiet};
+use focusnbv::control::{Controller, ControllerConfig, Task};
+use focusnbv::episode::{self, EpisodeConfig, Method, Quiet};
 use focusnbv::motion::{self, Watch};
-use focusnbv::robot::{BaseKind, RobotSpec};
+use focusnbv::robot::{BaseKind, Robot, RobotRef, RobotSpec};
+use focusnbv::sim::scene::{Obstacle, Scene};
 use nalgebra::Point3;
+
+/// A robot's motion set up as an episode's: its settings, its scene among
+/// `obstacles` with the robot at `start` (or home), a controller of those
+/// settings as `edit` leaves them, and a watch on the obstacles.
+struct Motion {
+    cfg: EpisodeConfig,
+    scene: Scene,
+    robot: Robot,
+    controller: Controller,
+    watch: Watch,
+}
+
+fn motion_of(
+    spec: &RobotRef,
+    obstacles: &[Obstacle],
+    start: Option<&[f64]>,
+    edit: impl Fn(&mut ControllerConfig),
+) -> Motion {
+    let cfg = episode::LoadedConfig::load(None, &[]).unwrap().for_robot(spec).unwrap().config;
+    let (scene, robot) = motion::robot_scene(spec, obstacles, cfg.camera, start).unwrap();
+    let mut controller_cfg = cfg.controller;
+    edit(&mut controller_cfg);
+    let solids = obstacles.iter().map(|o| o.solid()).collect();
+    let controller = motion::controller_for(&robot, controller_cfg, solids, &cfg.camera).unwrap();
+    let watch = Watch::new(&scene, obstacles.len());
+    Motion { cfg, scene, robot, controller, watch }
+}
 
 /// The docs' example robot written into `dir` (its description, edited by
 /// `edit`): the description's path.
@@ -61,12 +89,9 @@ fn a_differential_base_never_moves_sideways() {
     let differential = |s: String| s.replace("kind = \"holonomic\"", "kind = \"differential\"");
     let spec = RobotSpec::load(tiny_robot(dir.path(), differential).to_str().unwrap()).unwrap();
     assert_eq!(spec.base_kind, BaseKind::Differential);
-    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
-    let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
-    let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
+    let Motion { cfg, mut scene, robot, controller, watch } = motion_of(&spec, &[], None, |_| ());
     let mut task = view_20_deg_round_the_ring();
     let limits = focusnbv::motion::MotionLimits { time_limit_s: 120.0, ..cfg.motion };
-    let watch = Watch::new(&scene, 0);
     let start = robot.camera_pose(&scene).position;
     let (mut worst, mut steps) = (0.0f64, 0);
     let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
@@ -87,8 +112,7 @@ fn a_differential_base_never_moves_sideways() {
     assert!((end - start).norm() > 0.1, "the camera moved: {start} -> {end}");
     // the same task with the holonomic base moves sideways: the row is what held it
     let holo = RobotSpec::load(tiny_robot(dir.path(), |s| s).to_str().unwrap()).unwrap();
-    let (mut scene, robot) = motion::robot_scene(&holo, &[], cfg.camera, None).unwrap();
-    let controller = motion::controller_for(&robot, cfg.controller, vec![], &cfg.camera).unwrap();
+    let Motion { mut scene, robot, controller, .. } = motion_of(&holo, &[], None, |_| ());
     let mut task = view_20_deg_round_the_ring();
     let mut sideways = 0.0f64;
     motion::drive(&mut scene, &robot, &controller, &mut task, &limits, &watch, |scene, _, _| {
@@ -111,15 +135,11 @@ fn a_differential_base_never_moves_sideways() {
 fn tiago_goes_round_the_clutter_and_never_sideways() {
     let obstacles = focusnbv::sim::scene::cluttered();
     let spec = RobotSpec::load("tiago").unwrap();
-    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
     for (deg, outside) in [(180.0f64, true), (60.0, false)] {
-        let (mut scene, robot) = motion::robot_scene(&spec, &obstacles, cfg.camera, None).unwrap();
-        let solids = obstacles.iter().map(|o| o.solid()).collect();
-        let controller = motion::controller_for(&robot, cfg.controller, solids, &cfg.camera).unwrap();
+        let Motion { cfg, mut scene, robot, controller, watch } = motion_of(&spec, &obstacles, None, |_| ());
         let a = deg.to_radians();
         let position = Point3::new(3.0 * a.cos(), 3.0 * a.sin(), spec.view_height_m);
         let mut task = Task { position, direction: -position.coords.xy().push(0.0).normalize(), focus: None };
-        let watch = Watch::new(&scene, obstacles.len());
         let (mut sideways, mut farthest) = (0.0f64, 0.0f64);
         let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &cfg.motion, &watch, |scene, _, _| {
             let (qvel, q) = (scene.data.qvel(), robot.q(scene));
@@ -147,18 +167,14 @@ fn tiago_goes_round_the_clutter_and_never_sideways() {
 #[test]
 fn tiago_keeps_a_focus_point_with_its_head_and_goes_its_way() {
     let spec = RobotSpec::load("tiago").unwrap();
-    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
     let focus = Point3::new(2.146, 0.741, 2.643);
-    let (hfov, vfov) = (cfg.camera.hfov_deg().to_radians(), cfg.camera.vfov_deg.to_radians());
     let mut in_view = vec![];
     for visibility in [true, false] {
-        let (mut scene, robot) = motion::robot_scene(&spec, &[], cfg.camera, None).unwrap();
-        let mut controller_cfg = cfg.controller;
-        controller_cfg.constraints.visibility = visibility;
-        let controller = motion::controller_for(&robot, controller_cfg, vec![], &cfg.camera).unwrap();
+        let Motion { cfg, mut scene, robot, controller, watch } =
+            motion_of(&spec, &[], None, |c| c.constraints.visibility = visibility);
+        let (hfov, vfov) = (cfg.camera.hfov_deg().to_radians(), cfg.camera.vfov_deg.to_radians());
         let position = Point3::new(-3.0, 0.0, spec.view_height_m);
         let mut task = Task { position, direction: nalgebra::Vector3::x(), focus: Some(focus) };
-        let watch = Watch::new(&scene, 0);
         let (mut steps, mut seen) = (0usize, 0usize);
         let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &cfg.motion, &watch, |scene, _, _| {
             let (d, _) = visibility_distances(&robot.state(scene), &focus, hfov, vfov, 0.0);
@@ -189,14 +205,10 @@ fn tiago_keeps_a_focus_point_with_its_head_and_goes_its_way() {
 fn tiago_turns_the_other_way_where_the_shorter_turn_is_held() {
     let obstacles = focusnbv::sim::scene::cluttered();
     let spec = RobotSpec::load("tiago").unwrap();
-    let cfg = focusnbv::episode::LoadedConfig::load(None, &[]).unwrap().for_robot(&spec).unwrap().config;
     let start = [-1.9754, 2.3652, 3.8421, 0.1135, 1.1242, 0.0];
-    let (mut scene, robot) = motion::robot_scene(&spec, &obstacles, cfg.camera, Some(&start)).unwrap();
-    let solids = obstacles.iter().map(|o| o.solid()).collect();
-    let controller = motion::controller_for(&robot, cfg.controller, solids, &cfg.camera).unwrap();
+    let Motion { cfg, mut scene, robot, controller, watch } = motion_of(&spec, &obstacles, Some(&start), |_| ());
     let position = Point3::new(-2.4271, 1.7634, spec.view_height_m);
     let mut task = Task { position, direction: nalgebra::Vector3::new(0.8090, -0.5878, 0.0), focus: None };
-    let watch = Watch::new(&scene, obstacles.len());
     let mut least_deg = f64::INFINITY;
     let stats = motion::drive(&mut scene, &robot, &controller, &mut task, &cfg.motion, &watch, |scene, _, _| {
         let q = robot.q(scene);
