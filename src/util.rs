@@ -24,9 +24,7 @@ pub fn median(v: &[f64]) -> f64 {
 /// Writes `bytes` to `path` atomically: a temporary file beside it (unique to
 /// this process and call, so concurrent writers never share one), then rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    static N: AtomicU64 = AtomicU64::new(0);
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.{}.{}.tmp", std::process::id(), N.fetch_add(1, Ordering::Relaxed)));
+    let tmp = temp_path(path);
     let written = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -38,6 +36,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         return Err(Error::io(path, e));
     }
     std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}
+
+/// A hidden file beside `path`, unique per process and per call, to write and
+/// then rename into place (a campaign's clean-up knows the pattern).
+pub fn temp_path(path: &Path) -> std::path::PathBuf {
+    static N: AtomicU64 = AtomicU64::new(0);
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.{}.tmp", std::process::id(), N.fetch_add(1, Ordering::Relaxed)))
 }
 
 /// Encodes an 8-bit RGB image (`w` x `h`, row by row) as PNG at the `png`

@@ -76,10 +76,7 @@ impl Video {
             return Err(Error::Input(format!("video frame rate {fps}: expected a finite value > 0")));
         }
         let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
-        static N: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let tmp = path.with_file_name(format!(".{name}.{}.{n}.tmp", std::process::id()));
+        let tmp = crate::util::temp_path(path);
         let kind = match ext.as_deref() {
             Some("gif") => {
                 let file = std::fs::File::create(&tmp).map_err(|e| Error::io(path, e))?;
