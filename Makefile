@@ -164,7 +164,7 @@ bench: setup
 # presets, and spec files for Table III's stated subset and the sensitivity
 # variants (docs/sensitivity.md).
 RESULTS_PRESETS := table2 table4 table5
-RESULTS_SPECS   := table3:scripts/table3_subset.toml legged:--preset\ legged sensitivity:scripts/sensitivity.toml \
+RESULTS_SPECS   := table3:scripts/table3.toml legged:--preset\ legged sensitivity:scripts/sensitivity.toml \
                    table5_paths:scripts/table5_paths.toml table5_corridor:scripts/table5_corridor.toml \
                    table3_dth:scripts/table3_dth.toml noise:scripts/noise.toml
 

@@ -225,7 +225,7 @@ def main():
               " for table5_corridor).")
     print("\n## Table III: the visibility threshold at a narrow FoV\n")
     if not narrow_fov():
-        print("Not run yet (`focusnbv campaign scripts/table3_subset.toml --out results/table3`, and"
+        print("Not run yet (`focusnbv campaign scripts/table3.toml --out results/table3`, and"
               " scripts/table3_dth.toml into results/table3_dth).")
 
 

@@ -536,7 +536,7 @@ mod tests {
             ("sensitivity.toml", 80),
             ("table3_subset.toml", 180),
             ("table3.toml", 3 * 114 * 3),
-            ("table3_dth.toml", 20),
+            ("table3_dth.toml", 114),
             ("table5_paths.toml", 20),
             ("table5_corridor.toml", 20),
         ];
