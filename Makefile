@@ -161,7 +161,7 @@ bench: setup
 	$(CARGO) run --release -- bench all
 
 # The paper's campaigns, kept in results/ (result.json and run.json per run):
-# presets, and spec files for Table III's stated subset and the sensitivity
+# presets, and spec files for Table III on the library (scripts/table3.toml) and the sensitivity
 # variants (docs/sensitivity.md).
 RESULTS_PRESETS := table2 table4 table5
 RESULTS_SPECS   := table3:scripts/table3.toml legged:--preset\ legged sensitivity:scripts/sensitivity.toml \
